@@ -1,0 +1,57 @@
+#pragma once
+// phi(T) = sum over frames and LiDAR points p of 1[T p in G] * H * I (DESIGN.md), a pure
+// function of (frames, options, T). Points are evaluated in parallel in fixed blocks whose
+// partial sums are added in block order, so the value does not depend on the thread count.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "liraco/cost/prepared_frame.hpp"
+#include "liraco/cost/restrainer.hpp"
+
+namespace liraco {
+
+struct CostOptions {
+  Restrainer restrainer = Restrainer::kParabolic;
+  bool normalised = false;  // phi / (restrainer-weighted count of in-band, in-range points)
+  int num_threads = 0;      // 0: OpenMP's default
+};
+
+struct CostValue {
+  double phi = 0.0;          // sum of H * I over contained points
+  double band_weight = 0.0;  // sum of H over points in the height band and range limits
+  std::int64_t contained_points = 0;
+  std::int64_t band_points = 0;
+  double normalised() const { return band_weight > 0.0 ? phi / band_weight : 0.0; }
+  double objective(bool use_normalised) const { return use_normalised ? normalised() : phi; }
+  void add(const CostValue& other);
+};
+
+class CostFunction {
+ public:
+  CostFunction(std::vector<PreparedFrame> frames, CostOptions options);
+  CostValue evaluate(const Eigen::Isometry3d& T_radar_lidar) const;
+  double objective(const Eigen::Isometry3d& T_radar_lidar) const {
+    return evaluate(T_radar_lidar).objective(options_.normalised);
+  }
+  const CostOptions& options() const { return options_; }
+  const std::vector<PreparedFrame>& frames() const { return frames_; }
+  std::size_t point_count() const;
+  std::int64_t evaluations() const { return evaluations_; }
+
+ private:
+  struct Block {
+    std::size_t frame, begin, end;
+  };
+  CostValue evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const;
+
+  std::vector<PreparedFrame> frames_;
+  CostOptions options_;
+  std::vector<Block> blocks_;
+  mutable std::int64_t evaluations_ = 0;
+};
+
+// The contained frustum of every point of one frame under T (for tests and analysis).
+std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar);
+
+}  // namespace liraco

@@ -1,0 +1,33 @@
+#pragma once
+// Which occupied frustum holds a radar-frame point. Implementations are exact and agree.
+#include <memory>
+#include <string>
+
+#include "liraco/occupancy/occupancy_grid.hpp"
+#include "liraco/occupancy/polar_point.hpp"
+
+namespace liraco {
+
+struct Containment {
+  float weight = 0.0f;  // intensity factor I of the containing frustum, 0 when none
+  int row = -1;
+  int bin = -1;
+};
+
+class ContainmentIndex {
+ public:
+  virtual ~ContainmentIndex() = default;
+  // `sample` is band_sample(grid, x, y, z) and must be in band.
+  virtual Containment locate(double x, double y, double z, const BandSample& sample) const = 0;
+  virtual const char* name() const = 0;
+};
+
+enum class IndexKind { kAuto, kPolar, kEmbree };
+IndexKind index_kind_from_name(const std::string& name);  // throws std::invalid_argument
+const char* index_kind_name(IndexKind kind);
+// The polar lookup needs a regular sweep with frusta no wider than the row spacing.
+bool polar_index_applies(const OccupancyGrid& grid);
+// kAuto picks the polar lookup where it applies (it is the faster; docs/performance.md).
+std::unique_ptr<ContainmentIndex> make_containment_index(const OccupancyGrid& grid, IndexKind kind);
+
+}  // namespace liraco

@@ -1,0 +1,40 @@
+#pragma once
+// Embree user geometry: one primitive per run of occupied frusta along range in a row, with
+// exact bounds; the exact containment test runs in the point-query callback. One committed
+// scene per sweep, reused by every evaluation (queries are thread-safe).
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+#include "liraco/index/containment_index.hpp"
+
+namespace liraco {
+
+struct FrustumRun {
+  int row = 0;
+  int bin_begin = 0;  // first bin
+  int bin_end = 0;    // one past the last bin
+};
+
+class EmbreeIndex final : public ContainmentIndex {
+ public:
+  explicit EmbreeIndex(const OccupancyGrid& grid, int max_run_bins = 24);
+  ~EmbreeIndex() override;
+  EmbreeIndex(const EmbreeIndex&) = delete;
+  EmbreeIndex& operator=(const EmbreeIndex&) = delete;
+
+  Containment locate(double x, double y, double z, const BandSample& sample) const override;
+  const char* name() const override { return "embree"; }
+  std::size_t primitive_count() const { return runs_.size(); }
+
+ private:
+  static void bounds_callback(const RTCBoundsFunctionArguments* args);
+  static bool query_callback(RTCPointQueryFunctionArguments* args);
+
+  const OccupancyGrid& grid_;
+  std::vector<FrustumRun> runs_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+};
+
+}  // namespace liraco

@@ -1,0 +1,24 @@
+#pragma once
+// Direct O(1) lookup in a regular polar sweep.
+#include "liraco/index/containment_index.hpp"
+
+namespace liraco {
+
+class PolarIndex final : public ContainmentIndex {
+ public:
+  explicit PolarIndex(const OccupancyGrid& grid);  // throws std::invalid_argument if !applies
+  Containment locate(double x, double y, double z, const BandSample& sample) const override {
+    (void)z;
+    const int row = regular_row_of(grid_, x, y);
+    if (row < 0) return {};
+    const float weight = grid_.weight_at(row, sample.bin);
+    if (weight == 0.0f) return {};
+    return {weight, row, sample.bin};
+  }
+  const char* name() const override { return "polar"; }
+
+ private:
+  const OccupancyGrid& grid_;
+};
+
+}  // namespace liraco

@@ -1,0 +1,78 @@
+#pragma once
+// Reads an ORR or a Boreas folder into frames: layout detection, radar/LiDAR pairing,
+// ego-motion, ground truth and stationary selection.
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "liraco/data/frame.hpp"
+#include "liraco/geometry/extrinsic.hpp"
+#include "liraco/io/lidar_bin.hpp"
+
+namespace liraco {
+
+enum class DatasetLayout { kOrr, kBoreas };
+const char* dataset_layout_name(DatasetLayout layout);
+
+enum class Pairing {
+  kNearest,  // the one scan closest to the sweep's middle time (the paper's choice)
+  kOverlap,  // every scan whose time lies within the sweep
+};
+Pairing pairing_from_name(const std::string& name);  // throws std::invalid_argument
+const char* pairing_name(Pairing pairing);
+
+struct DatasetOptions {
+  Pairing pairing = Pairing::kNearest;
+  double max_pair_gap_s = 0.1;  // nearest: farthest a scan may be from the sweep middle
+  std::optional<double> radar_resolution_m;   // override the dataset's value
+  std::optional<double> radar_range_offset_m;
+  std::optional<AzimuthReading> azimuth_reading;
+  std::string orr_lidar = "velodyne_left";
+  int first_frame = 0;
+  int max_frames = 0;  // 0: all
+  bool stationary_only = false;
+  bool drop_unpaired = false;  // otherwise a sweep with no LiDAR scan is a fatal problem
+  bool load_points = true;     // false: only headers and sizes (fast inspect is not needed yet)
+};
+
+struct DatasetProblem {
+  std::string where;  // the file or folder
+  std::string what;
+  bool fatal = true;
+  std::string line() const { return where + ": " + what; }
+};
+
+struct Dataset {
+  std::string root;
+  DatasetLayout layout = DatasetLayout::kOrr;
+  MountRotation mount;  // the rig's nominal axis flip
+  std::vector<Frame> frames;
+  std::size_t radar_files_found = 0;
+  std::size_t lidar_files_found = 0;
+  std::size_t lidar_scans_unpaired = 0;
+  std::optional<Eigen::Isometry3d> T_radar_lidar_truth;
+  std::string truth_source;
+  double radar_min_range_m = 0.0;  // bins below it are not data (Boreas: 2.5 m)
+  LidarBinLayout lidar_layout = LidarBinLayout::kOrrPlanar;
+  std::vector<DatasetProblem> problems;
+  bool has_fatal_problem() const;
+};
+
+// Detects the layout of a folder; throws InputError naming it when unknown.
+DatasetLayout detect_dataset_layout(const std::string& root);
+
+// Reads everything, collecting per-file faults as problems (never throws for them).
+Dataset read_dataset(const std::string& root, const DatasetOptions& options);
+// As read_dataset, but throws the first fatal problem as an InputError (for calibration).
+Dataset load_dataset(const std::string& root, const DatasetOptions& options);
+
+// Boreas's Navtech: 0.0596 m/bin before 2021-09-21 (UNIX 1632182400), 0.04381 m after.
+double boreas_range_resolution_m(std::int64_t radar_time_us);
+
+// The paper's stationary test: frame k is stationary when sweeps k-2..k+2 all exist, have
+// ego-motion and move slower than speed_mps.
+std::vector<bool> stationary_frames(const std::vector<std::optional<double>>& speed_mps,
+                                    double threshold_mps = 0.05, int window = 5);
+
+}  // namespace liraco

@@ -1,0 +1,21 @@
+#pragma once
+// Per-sweep ego-motion from the datasets' files, keyed by radar file timestamp [us].
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "liraco/data/frame.hpp"
+
+namespace liraco {
+
+using EgoMotionByRadarTime = std::map<std::int64_t, EgoMotion>;
+
+// ORR gt/radar_odometry.csv: the pose of each source sweep in the previous sweep's frame;
+// velocity = translation / (source_timestamp - destination_timestamp).
+EgoMotionByRadarTime load_orr_radar_odometry(const std::string& path);
+
+// Boreas applanix/radar_poses.csv: GPSTime [us] = radar file time, ENU velocities and
+// angular rates (angvel_z about the vehicle's up axis).
+EgoMotionByRadarTime load_boreas_radar_poses(const std::string& path);
+
+}  // namespace liraco

@@ -1,0 +1,26 @@
+#pragma once
+#include <optional>
+
+namespace liraco {
+
+// How radar pixels become weighted occupancy frusta (DESIGN.md, "Radar occupancy grid").
+struct OccupancyOptions {
+  double v_threshold = 50.0;  // intensity > V_th: occupied, weight weak_weight (0-255 scale)
+  double w_threshold = 80.0;  // intensity > W_th: weight strong_weight
+  double weak_weight = 1.0;
+  double strong_weight = 1.5;
+  double vertical_beamwidth_deg = 1.8;    // dB_V
+  double horizontal_beamwidth_deg = 0.9;  // dB_H
+  double max_range_m = 100.0;
+  std::optional<double> min_range_m;  // default: the dataset's (Boreas 2.5 m, ORR 0)
+
+  // Throws std::invalid_argument with one line naming the bad option.
+  void validate() const;
+  float weight_of(unsigned intensity) const {
+    if (intensity > w_threshold) return static_cast<float>(strong_weight);
+    if (intensity > v_threshold) return static_cast<float>(weak_weight);
+    return 0.0f;
+  }
+};
+
+}  // namespace liraco

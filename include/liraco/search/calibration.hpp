@@ -1,0 +1,62 @@
+#pragma once
+// Bounded local refinement of xi with NLopt, and the paper's multi-start (the guess plus N
+// seeded random starts; the best kept). Any subset of the six parameters can be locked.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/geometry/extrinsic.hpp"
+
+namespace liraco {
+
+struct CalibrationOptions {
+  std::string algorithm = "bobyqa";  // bobyqa, sbplx, neldermead, cobyla
+  double bound_deg = 10.0;           // bounds: guess +- these
+  double bound_m = 2.0;
+  double initial_step_deg = 1.0;
+  double initial_step_m = 0.1;
+  double xtol_deg = 1e-3;
+  double xtol_m = 1e-4;
+  int max_evaluations = 1500;  // per start
+  int random_starts = 2;       // besides the guess (the paper: 2)
+  double start_spread_deg = 5.0;  // random starts: uniform within guess +- these
+  double start_spread_m = 1.0;
+  std::uint64_t seed = 1;
+  std::array<bool, 6> locked{};  // true: held at the guess
+
+  // Throws std::invalid_argument with one line naming the bad option.
+  void validate() const;
+};
+
+// Parses "roll,pitch,z" style lists (names: roll pitch yaw x y z, or tx ty tz).
+std::array<bool, 6> parse_locked_parameters(const std::string& text);
+
+struct LocalResult {
+  Xi start{};
+  Xi xi{};
+  double objective_start = 0.0;
+  double objective = 0.0;
+  int evaluations = 0;
+  std::string nlopt_status;
+};
+
+struct CalibrationResult {
+  Xi initial_xi{};
+  Xi xi{};
+  double objective_initial = 0.0;
+  double objective = 0.0;
+  int evaluations = 0;
+  std::size_t best_start = 0;
+  std::vector<LocalResult> starts;
+};
+
+// Maximises the cost's objective from `start` within the box [lower, upper].
+LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+                           const Xi& lower, const Xi& upper, const CalibrationOptions& options);
+
+CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
+                            const CalibrationOptions& options);
+
+}  // namespace liraco

@@ -1,0 +1,164 @@
+// liraco calibrate DATASET: estimate T_radar_lidar from an initial guess.
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+#include "dataset_cli.hpp"
+#include "engine_cli.hpp"
+#include "liraco/app/commands.hpp"
+#include "liraco/io/calib_files.hpp"
+#include "liraco/io/extrinsic_file.hpp"
+#include "liraco/io/file_bytes.hpp"
+#include "liraco/io/input_error.hpp"
+#include "liraco/search/calibration.hpp"
+#include "report_format.hpp"
+
+namespace liraco::app {
+namespace {
+
+struct CalibrateCli {
+  DatasetCli dataset;
+  EngineCli engine;
+  CalibrationOptions calibration;
+  std::string init_file;
+  std::string init_xi;
+  std::string lock;
+  std::string mount;
+  std::string out_dir = "liraco-result";
+};
+
+Xi initial_guess(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount, std::string& source) {
+  if (!cli.init_xi.empty()) {
+    source = "--init-xi";
+    return parse_xi(cli.init_xi);
+  }
+  if (!cli.init_file.empty()) {
+    source = cli.init_file;
+    return xi_from_T(load_extrinsic_file(cli.init_file), mount);
+  }
+  throw InputError(dataset.root, "no initial guess: give --init FILE or --init-xi roll,pitch,yaw,x,y,z");
+}
+
+nlohmann::json error_json(const Xi& xi, const Xi& truth) {
+  nlohmann::json out;
+  for (int i = 0; i < 6; ++i) out[kXiNames[i]] = xi[i] - truth[i];
+  return out;
+}
+
+nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount,
+                           const CalibrationResult& result, const CostFunction& cost, const std::string& init_source,
+                           double seconds) {
+  nlohmann::json out;
+  out["liraco_version"] = LIRACO_VERSION;
+  out["dataset"] = dataset.root;
+  out["layout"] = dataset_layout_name(dataset.layout);
+  out["frames"] = cost.frames().size();
+  out["lidar_points"] = cost.point_count();
+  out["index"] = cost.frames().front().index->name();
+  out["estimate"] = extrinsic_to_json(T_from_xi(result.xi, mount), mount);
+  out["initial_guess"] = extrinsic_to_json(T_from_xi(result.initial_xi, mount), mount);
+  out["initial_guess"]["source"] = init_source;
+  const CostValue at_start = cost.evaluate(T_from_xi(result.initial_xi, mount));
+  const CostValue at_end = cost.evaluate(T_from_xi(result.xi, mount));
+  out["cost"] = {{"objective", cost.options().normalised ? "normalised" : "phi"},
+                 {"initial", {{"phi", at_start.phi}, {"normalised", at_start.normalised()}, {"contained_points", at_start.contained_points}}},
+                 {"estimate", {{"phi", at_end.phi}, {"normalised", at_end.normalised()}, {"contained_points", at_end.contained_points}}}};
+  out["evaluations"] = result.evaluations;
+  out["seconds"] = seconds;
+  out["seed"] = cli.calibration.seed;
+  nlohmann::json starts = nlohmann::json::array();
+  for (const LocalResult& start : result.starts)
+    starts.push_back({{"start_xi", start.start}, {"end_xi", start.xi}, {"objective_start", start.objective_start},
+                      {"objective", start.objective}, {"evaluations", start.evaluations}, {"status", start.nlopt_status}});
+  out["starts"] = starts;
+  out["best_start"] = result.best_start;
+  const CalibrationOptions& c = cli.calibration;
+  nlohmann::json locked = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i)
+    if (c.locked[i]) locked.push_back(kXiNames[i]);
+  out["options"] = {{"engine", cli.engine.to_json()},
+                    {"algorithm", c.algorithm}, {"bound_deg", c.bound_deg}, {"bound_m", c.bound_m},
+                    {"initial_step_deg", c.initial_step_deg}, {"initial_step_m", c.initial_step_m},
+                    {"xtol_deg", c.xtol_deg}, {"xtol_m", c.xtol_m}, {"max_evaluations_per_start", c.max_evaluations},
+                    {"random_starts", c.random_starts}, {"start_spread_deg", c.start_spread_deg},
+                    {"start_spread_m", c.start_spread_m}, {"locked", locked},
+                    {"pairing", cli.dataset.pairing}};
+  if (dataset.T_radar_lidar_truth) {
+    const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, mount);
+    out["ground_truth"] = extrinsic_to_json(*dataset.T_radar_lidar_truth, mount);
+    out["ground_truth"]["source"] = dataset.truth_source;
+    out["error_vs_truth"] = {{"initial", error_json(result.initial_xi, truth)}, {"estimate", error_json(result.xi, truth)}};
+  }
+  return out;
+}
+
+void print_summary(const nlohmann::json& out) {
+  std::cout << "frames " << out["frames"] << ", LiDAR points " << out["lidar_points"] << ", index "
+            << out["index"].get<std::string>() << ", " << out["evaluations"] << " evaluations in " << std::fixed
+            << std::setprecision(1) << out["seconds"].get<double>() << " s\n";
+  std::cout << std::setprecision(6) << "cost (" << out["cost"]["objective"].get<std::string>() << " objective): phi "
+            << out["cost"]["initial"]["phi"].get<double>() << " -> " << out["cost"]["estimate"]["phi"].get<double>()
+            << ", normalised " << out["cost"]["initial"]["normalised"].get<double>() << " -> "
+            << out["cost"]["estimate"]["normalised"].get<double>() << '\n';
+  std::cout << std::setw(10) << "param" << std::setw(12) << "initial" << std::setw(12) << "estimate";
+  const bool truth = out.contains("ground_truth");
+  if (truth) std::cout << std::setw(12) << "truth" << std::setw(12) << "error";
+  std::cout << '\n' << std::setprecision(4);
+  for (const char* name : kXiNames) {
+    std::cout << std::setw(10) << name << std::setw(12) << out["initial_guess"]["xi"][name].get<double>() << std::setw(12)
+              << out["estimate"]["xi"][name].get<double>();
+    if (truth)
+      std::cout << std::setw(12) << out["ground_truth"]["xi"][name].get<double>() << std::setw(12)
+                << out["error_vs_truth"]["estimate"][name].get<double>();
+    std::cout << '\n';
+  }
+  print_extrinsic("estimate T_radar_lidar", out["estimate"]);
+}
+
+}  // namespace
+
+CommandRunner add_calibrate_command(CLI::App& app) {
+  auto cli = std::make_shared<CalibrateCli>();
+  CLI::App* command = app.add_subcommand("calibrate", "estimate T_radar_lidar from an initial guess");
+  cli->dataset.add_to(*command);
+  cli->engine.add_to(*command);
+  CalibrationOptions& c = cli->calibration;
+  auto* init = command->add_option("--init", cli->init_file, "initial guess file (our JSON or a Boreas 4x4 text)");
+  command->add_option("--init-xi", cli->init_xi, "initial guess roll,pitch,yaw [deg],x,y,z [m]")->excludes(init);
+  command->add_option("--lock", cli->lock, "parameters held at the guess, e.g. roll,pitch,z");
+  command->add_option("--mount", cli->mount, "nominal mount rotation (default: the dataset's)");
+  command->add_option("--algorithm", c.algorithm, "bobyqa, sbplx, neldermead or cobyla")->capture_default_str();
+  command->add_option("--bound-deg", c.bound_deg, "angle bounds around the guess [deg]")->capture_default_str();
+  command->add_option("--bound-m", c.bound_m, "translation bounds around the guess [m]")->capture_default_str();
+  command->add_option("--max-evals", c.max_evaluations, "evaluation budget per start")->capture_default_str();
+  command->add_option("--xtol-deg", c.xtol_deg, "angle tolerance [deg]")->capture_default_str();
+  command->add_option("--xtol-m", c.xtol_m, "translation tolerance [m]")->capture_default_str();
+  command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
+  command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
+  command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
+  return [cli]() {
+    cli->calibration.locked = parse_locked_parameters(cli->lock);
+    cli->calibration.validate();
+    cli->engine.resolve();
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
+    std::string init_source;
+    const Xi initial = initial_guess(*cli, dataset, mount, init_source);
+    const auto start = std::chrono::steady_clock::now();
+    const CostFunction cost = build_cost(dataset, cli->engine);
+    const CalibrationResult result = calibrate(cost, mount, initial, cli->calibration);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const nlohmann::json out = result_json(*cli, dataset, mount, result, cost, init_source, seconds);
+    std::filesystem::create_directories(cli->out_dir);
+    const std::string path = (std::filesystem::path(cli->out_dir) / "calibration.json").string();
+    write_file_atomically(path, out.dump(2) + "\n");
+    write_file_atomically((std::filesystem::path(cli->out_dir) / "T_radar_lidar.txt").string(),
+                          format_boreas_transform(T_from_xi(result.xi, mount)));
+    print_summary(out);
+    std::cout << "wrote " << path << '\n';
+    return 0;
+  };
+}
+
+}  // namespace liraco::app

@@ -1,0 +1,41 @@
+#include "dataset_cli.hpp"
+
+#include <cmath>
+
+namespace liraco::app {
+
+void DatasetCli::add_to(CLI::App& command) {
+  command.add_option("dataset", root, "dataset folder (ORR or Boreas layout)")->required();
+  command.add_option("--pairing", pairing, "nearest (one scan per sweep) or overlap (all during it)")
+      ->capture_default_str();
+  command.add_option("--azimuth-reading", azimuth_reading,
+                     "centre (encoder angle is the row centre) or start; default: the dataset's");
+  command.add_option("--radar-resolution", resolution_m, "override the radar range resolution [m/bin]");
+  command.add_option("--radar-range-offset", range_offset_m, "override the radar range offset [m]");
+  command.add_option("--first-frame", first_frame, "skip frames before this index")->capture_default_str();
+  command.add_option("--frames", max_frames, "use at most this many frames (0: all)")->capture_default_str();
+  command.add_flag("--stationary-only", stationary_only, "keep only stationary frames");
+  command.add_flag("--drop-unpaired", drop_unpaired, "skip radar sweeps with no LiDAR scan in time");
+  command.add_option("--orr-lidar", orr_lidar, "ORR LiDAR folder")->capture_default_str();
+}
+
+DatasetOptions DatasetCli::options() const {
+  DatasetOptions options;
+  options.pairing = pairing_from_name(pairing);
+  if (!azimuth_reading.empty()) options.azimuth_reading = azimuth_reading_from_name(azimuth_reading);
+  if (resolution_m != 0.0) {
+    if (!(resolution_m > 0.0)) throw std::invalid_argument("--radar-resolution must be positive");
+    options.radar_resolution_m = resolution_m;
+  }
+  if (!std::isnan(range_offset_m)) options.radar_range_offset_m = range_offset_m;
+  if (first_frame < 0 || max_frames < 0)
+    throw std::invalid_argument("--first-frame and --frames must not be negative");
+  options.first_frame = first_frame;
+  options.max_frames = max_frames;
+  options.stationary_only = stationary_only;
+  options.drop_unpaired = drop_unpaired;
+  options.orr_lidar = orr_lidar;
+  return options;
+}
+
+}  // namespace liraco::app

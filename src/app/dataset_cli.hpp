@@ -1,0 +1,26 @@
+#pragma once
+// Dataset-reading options shared by every command that reads a dataset.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "liraco/io/dataset.hpp"
+
+namespace liraco::app {
+
+struct DatasetCli {
+  std::string root;
+  std::string pairing = "nearest";
+  std::string azimuth_reading;
+  double resolution_m = 0.0;
+  double range_offset_m = std::numeric_limits<double>::quiet_NaN();
+  int first_frame = 0;
+  int max_frames = 0;
+  bool stationary_only = false;
+  bool drop_unpaired = false;
+  std::string orr_lidar = "velodyne_left";
+
+  void add_to(CLI::App& command);
+  DatasetOptions options() const;  // throws std::invalid_argument on bad names
+};
+
+}  // namespace liraco::app

@@ -1,0 +1,54 @@
+#include "engine_cli.hpp"
+
+namespace liraco::app {
+
+void EngineCli::add_to(CLI::App& command) {
+  OccupancyOptions& occ = prepare.occupancy;
+  command.add_option("--v-th", occ.v_threshold, "intensity above which a cell is occupied (0-255)")->capture_default_str();
+  command.add_option("--w-th", occ.w_threshold, "intensity above which a cell weighs strong_weight")->capture_default_str();
+  command.add_option("--weak-weight", occ.weak_weight, "weight of cells in (V_th, W_th]")->capture_default_str();
+  command.add_option("--strong-weight", occ.strong_weight, "weight of cells above W_th")->capture_default_str();
+  command.add_option("--vertical-beamwidth", occ.vertical_beamwidth_deg, "dB_V [deg]")->capture_default_str();
+  command.add_option("--horizontal-beamwidth", occ.horizontal_beamwidth_deg, "dB_H [deg]")->capture_default_str();
+  command.add_option("--max-range", occ.max_range_m, "radar crop [m]")->capture_default_str();
+  command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
+  command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper or box")->capture_default_str();
+  command.add_flag("--normalised", cost.normalised, "divide phi by the restrainer-weighted in-band point count");
+  command.add_flag("--no-ground-removal", no_ground_removal, "keep ground points");
+  command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
+  command.add_option("--threads", cost.num_threads, "OpenMP threads (0: all)")->capture_default_str();
+}
+
+void EngineCli::resolve() {
+  cost.restrainer = restrainer_from_name(restrainer);
+  prepare.index = index_kind_from_name(index);
+  prepare.lidar.ground.enabled = !no_ground_removal;
+  if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
+  if (cost.num_threads < 0) throw std::invalid_argument("--threads must not be negative");
+  prepare.occupancy.validate();
+}
+
+nlohmann::json EngineCli::to_json() const {
+  const OccupancyOptions& occ = prepare.occupancy;
+  return {{"v_threshold", occ.v_threshold},
+          {"w_threshold", occ.w_threshold},
+          {"weak_weight", occ.weak_weight},
+          {"strong_weight", occ.strong_weight},
+          {"vertical_beamwidth_deg", occ.vertical_beamwidth_deg},
+          {"horizontal_beamwidth_deg", occ.horizontal_beamwidth_deg},
+          {"max_range_m", occ.max_range_m},
+          {"min_range_m", occ.min_range_m ? nlohmann::json(*occ.min_range_m) : nlohmann::json("dataset default")},
+          {"restrainer", restrainer},
+          {"normalised", cost.normalised},
+          {"ground_removal", prepare.lidar.ground.enabled},
+          {"lidar_min_range_m", prepare.lidar.min_range_m},
+          {"lidar_max_range_m", prepare.lidar.max_range_m},
+          {"index_requested", index}};
+}
+
+CostFunction build_cost(const Dataset& dataset, EngineCli& engine) {
+  engine.resolve();
+  return CostFunction(prepare_frames(dataset.frames, engine.prepare, dataset.radar_min_range_m), engine.cost);
+}
+
+}  // namespace liraco::app

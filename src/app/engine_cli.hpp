@@ -1,0 +1,29 @@
+#pragma once
+// Occupancy, preprocessing and cost options shared by the commands that evaluate the cost.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/io/dataset.hpp"
+
+namespace liraco::app {
+
+struct EngineCli {
+  PrepareOptions prepare;
+  CostOptions cost;
+  std::string restrainer = "parabolic";
+  std::string index = "auto";
+  double min_range_m = -1.0;
+  bool no_ground_removal = false;
+
+  void add_to(CLI::App& command);
+  // Resolves names; throws std::invalid_argument on bad options.
+  void resolve();
+  nlohmann::json to_json() const;
+};
+
+// Loads the dataset and prepares its frames; prints nothing.
+CostFunction build_cost(const Dataset& dataset, EngineCli& engine);
+
+}  // namespace liraco::app

@@ -1,0 +1,30 @@
+// liraco: targetless LiDAR / scanning-radar extrinsic calibration. Errors become one line on
+// stderr and a non-zero exit.
+#include <iostream>
+#include <map>
+
+#include "liraco/app/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"liraco " LIRACO_VERSION
+               ": targetless 6-DoF LiDAR / 360-degree radar calibration by cylindrical occupancy"};
+  app.require_subcommand(1);
+  std::map<std::string, liraco::app::CommandRunner> runners;
+  runners["inspect"] = liraco::app::add_inspect_command(app);
+  runners["cost"] = liraco::app::add_cost_command(app);
+  runners["calibrate"] = liraco::app::add_calibrate_command(app);
+  //runners["bench"] = liraco::app::add_bench_command(app);
+  //runners["demo"] = liraco::app::add_demo_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  }
+  try {
+    for (CLI::App* command : app.get_subcommands()) return runners.at(command->get_name())();
+  } catch (const std::exception& error) {
+    std::cerr << "liraco: error: " << error.what() << '\n';
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,78 @@
+#include "liraco/geometry/extrinsic.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "liraco/geometry/rotation.hpp"
+
+namespace liraco {
+
+const std::array<const char*, 6> kXiNames = {"roll_deg", "pitch_deg", "yaw_deg",
+                                             "tx_m",     "ty_m",      "tz_m"};
+
+bool xi_param_is_angle(int index) { return index < 3; }
+
+MountRotation mount_from_name(const std::string& name) {
+  MountRotation mount;
+  mount.name = name;
+  if (name == "identity") {
+    mount.R = Eigen::Matrix3d::Identity();
+  } else if (name == "rx180") {
+    mount.R = rot_x(kPi);
+  } else if (name == "rz180") {
+    mount.R = rot_z(kPi);
+  } else {
+    throw std::invalid_argument("unknown mount rotation '" + name +
+                                "' (expected identity, rx180 or rz180)");
+  }
+  return mount;
+}
+
+Eigen::Isometry3d T_from_xi(const Xi& xi, const MountRotation& mount) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = mount.R * rotation_from_rpy(deg_to_rad(xi[0]), deg_to_rad(xi[1]), deg_to_rad(xi[2]));
+  T.translation() = Eigen::Vector3d(xi[3], xi[4], xi[5]);
+  return T;
+}
+
+Xi xi_from_T(const Eigen::Isometry3d& T_radar_lidar, const MountRotation& mount) {
+  const RollPitchYaw rpy = rpy_from_rotation(mount.R.transpose() * T_radar_lidar.linear());
+  const Eigen::Vector3d t = T_radar_lidar.translation();
+  return {rad_to_deg(rpy.roll_rad), rad_to_deg(rpy.pitch_rad), rad_to_deg(rpy.yaw_rad),
+          t.x(), t.y(), t.z()};
+}
+
+Xi parse_xi(const std::string& text) {
+  Xi xi{};
+  std::stringstream stream(text);
+  std::string item;
+  int count = 0;
+  while (std::getline(stream, item, ',')) {
+    if (count >= 6) break;
+    std::size_t used = 0;
+    try {
+      xi[count] = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || !std::isfinite(xi[count]))
+      throw std::invalid_argument("xi '" + text + "': element " + std::to_string(count + 1) +
+                                  " is not a finite number");
+    ++count;
+  }
+  if (count != 6 || std::getline(stream, item, ','))
+    throw std::invalid_argument("xi '" + text +
+                                "' must have 6 comma-separated values: roll,pitch,yaw [deg],x,y,z [m]");
+  return xi;
+}
+
+std::string format_xi(const Xi& xi, int precision) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(precision);
+  for (int i = 0; i < 6; ++i) out << (i ? "," : "") << xi[i];
+  return out.str();
+}
+
+}  // namespace liraco

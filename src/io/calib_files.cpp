@@ -1,0 +1,98 @@
+#include "liraco/io/calib_files.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <vector>
+
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/io/file_bytes.hpp"
+#include "liraco/io/input_error.hpp"
+
+namespace liraco {
+namespace {
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& name) {
+  std::vector<double> values;
+  std::istringstream in(text);
+  std::string token;
+  while (in >> token) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(value))
+      throw InputError(name, "'" + token + "' is not a finite number");
+    values.push_back(value);
+  }
+  return values;
+}
+
+}  // namespace
+
+Eigen::Isometry3d parse_orr_extrinsic(const std::string& text, const std::string& name) {
+  const std::vector<double> v = parse_numbers(text, name);
+  if (v.size() != 6)
+    throw InputError(name, "expected 6 numbers 'x y z roll pitch yaw', found " +
+                               std::to_string(v.size()));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation_from_rpy(v[3], v[4], v[5]);
+  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return T;
+}
+
+Eigen::Isometry3d load_orr_extrinsic(const std::string& path) {
+  return parse_orr_extrinsic(read_file_text(path), path);
+}
+
+std::string format_orr_extrinsic(const Eigen::Isometry3d& T_vehicle_sensor) {
+  const RollPitchYaw rpy = rpy_from_rotation(T_vehicle_sensor.linear());
+  const Eigen::Vector3d t = T_vehicle_sensor.translation();
+  std::ostringstream out;
+  out << std::setprecision(12) << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << rpy.roll_rad
+      << ' ' << rpy.pitch_rad << ' ' << rpy.yaw_rad << '\n';
+  return out.str();
+}
+
+Eigen::Isometry3d parse_boreas_transform(const std::string& text, const std::string& name) {
+  const std::vector<double> v = parse_numbers(text, name);
+  if (v.size() != 16)
+    throw InputError(name, "expected a 4x4 matrix (16 numbers), found " + std::to_string(v.size()));
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 || R.determinant() < 0.0)
+    throw InputError(name, "the 3x3 block is not a rotation");
+  if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw InputError(name, "the last row is not 0 0 0 1");
+  // Re-orthonormalise so printed files with few digits give an exact rotation.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
+
+Eigen::Isometry3d load_boreas_transform(const std::string& path) {
+  return parse_boreas_transform(read_file_text(path), path);
+}
+
+std::string format_boreas_transform(const Eigen::Isometry3d& T) {
+  std::ostringstream out;
+  out << std::setprecision(12);
+  const Eigen::Matrix4d M = T.matrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out << (c ? " " : "") << M(r, c);
+    out << '\n';
+  }
+  return out.str();
+}
+
+void write_boreas_transform(const std::string& path, const Eigen::Isometry3d& T) {
+  write_file_atomically(path, format_boreas_transform(T));
+}
+
+}  // namespace liraco

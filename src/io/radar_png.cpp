@@ -1,0 +1,163 @@
+#include "liraco/io/radar_png.hpp"
+
+#include <png.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/io/file_bytes.hpp"
+#include "liraco/io/input_error.hpp"
+
+namespace liraco {
+namespace {
+
+constexpr std::uint8_t kPngSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+
+std::uint32_t read_be32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+// Checks signature and IHDR by hand: libpng's simplified API would silently convert
+// other bit depths and colour types, which would be a silently wrong sweep.
+void check_png_header(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+  if (bytes.size() < 33 || std::memcmp(bytes.data(), kPngSignature, 8) != 0)
+    throw InputError(name, "not a PNG file");
+  if (read_be32(bytes.data() + 8) != 13 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0)
+    throw InputError(name, "PNG has no IHDR header");
+  const std::uint32_t width = read_be32(bytes.data() + 16);
+  const std::uint32_t height = read_be32(bytes.data() + 20);
+  const int bit_depth = bytes[24];
+  const int colour_type = bytes[25];
+  if (bit_depth != 8 || colour_type != 0)
+    throw InputError(name, "radar PNG must be 8-bit grayscale, found bit depth " +
+                               std::to_string(bit_depth) + ", colour type " +
+                               std::to_string(colour_type));
+  if (width <= static_cast<std::uint32_t>(kOxfordMetaColumns))
+    throw InputError(name, "radar PNG has " + std::to_string(width) +
+                               " columns; the Oxford layout needs at least 12");
+  if (height < 2 || height > 100000 || width > 100000)
+    throw InputError(name, "radar PNG size " + std::to_string(width) + " x " +
+                               std::to_string(height) + " is not a radar sweep");
+}
+
+std::vector<std::uint8_t> decode_gray_pixels(const std::vector<std::uint8_t>& bytes,
+                                             const std::string& name, int& width, int& height) {
+  png_image image;
+  std::memset(&image, 0, sizeof(image));
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
+    throw InputError(name, std::string("cannot decode PNG: ") + image.message);
+  image.format = PNG_FORMAT_GRAY;
+  width = static_cast<int>(image.width);
+  height = static_cast<int>(image.height);
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw InputError(name, "truncated or corrupt PNG: " + message);
+  }
+  return pixels;
+}
+
+std::int64_t read_le64(const std::uint8_t* p) {
+  std::uint64_t value = 0;
+  for (int b = 7; b >= 0; --b) value = (value << 8) | p[b];
+  return static_cast<std::int64_t>(value);
+}
+
+}  // namespace
+
+RadarSweep decode_oxford_radar_png(const std::vector<std::uint8_t>& png_bytes,
+                                   const std::string& name) {
+  check_png_header(png_bytes, name);
+  int width = 0, height = 0;
+  const std::vector<std::uint8_t> pixels = decode_gray_pixels(png_bytes, name, width, height);
+  RadarSweep sweep;
+  sweep.source_path = name;
+  sweep.num_rows = height;
+  sweep.num_bins = width - kOxfordMetaColumns;
+  sweep.row_time_us.resize(height);
+  sweep.encoder_count.resize(height);
+  sweep.encoder_angle_rad.resize(height);
+  sweep.row_flag.resize(height);
+  sweep.row_valid.assign(height, true);
+  sweep.power.resize(static_cast<std::size_t>(height) * sweep.num_bins);
+  for (int row = 0; row < height; ++row) {
+    const std::uint8_t* p = pixels.data() + static_cast<std::size_t>(row) * width;
+    sweep.row_time_us[row] = read_le64(p);
+    sweep.encoder_count[row] = static_cast<std::uint16_t>(p[8] | (p[9] << 8));
+    sweep.row_flag[row] = p[10];
+    if (sweep.encoder_count[row] >= sweep.encoder_size)
+      throw InputError(name, "row " + std::to_string(row) + " has encoder count " +
+                                 std::to_string(sweep.encoder_count[row]) + " >= " +
+                                 std::to_string(sweep.encoder_size));
+    sweep.encoder_angle_rad[row] = sweep.encoder_count[row] * 2.0 * kPi / sweep.encoder_size;
+    std::memcpy(sweep.power.data() + static_cast<std::size_t>(row) * sweep.num_bins,
+                p + kOxfordMetaColumns, static_cast<std::size_t>(sweep.num_bins));
+  }
+  for (int row = 1; row < height; ++row)
+    if (sweep.row_time_us[row] < sweep.row_time_us[row - 1])
+      throw InputError(name, "row timestamps go backwards at row " + std::to_string(row));
+  return sweep;
+}
+
+RadarSweep load_oxford_radar_png(const std::string& path) {
+  RadarSweep sweep = decode_oxford_radar_png(read_file_bytes(path), path);
+  sweep.file_time_us = timestamp_from_file_name(path);
+  return sweep;
+}
+
+bool flag_byte_alternates(const RadarSweep& sweep) {
+  if (sweep.num_rows < 2) return false;
+  for (int row = 0; row < sweep.num_rows; ++row) {
+    const std::uint8_t flag = sweep.row_flag[row];
+    if (flag != 0 && flag != 255) return false;
+    if (row > 0 && flag == sweep.row_flag[row - 1]) return false;
+  }
+  return true;
+}
+
+void apply_flag_meaning(RadarSweep& sweep, RadarFlagMeaning meaning) {
+  for (int row = 0; row < sweep.num_rows; ++row)
+    sweep.row_valid[row] = meaning != RadarFlagMeaning::kValidFlag || sweep.row_flag[row] == 255;
+}
+
+std::vector<std::uint8_t> encode_oxford_radar_png(const RadarSweep& sweep) {
+  const int width = sweep.num_bins + kOxfordMetaColumns;
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * sweep.num_rows);
+  for (int row = 0; row < sweep.num_rows; ++row) {
+    std::uint8_t* p = pixels.data() + static_cast<std::size_t>(row) * width;
+    const auto time = static_cast<std::uint64_t>(sweep.row_time_us[row]);
+    for (int b = 0; b < 8; ++b) p[b] = static_cast<std::uint8_t>(time >> (8 * b));
+    p[8] = static_cast<std::uint8_t>(sweep.encoder_count[row] & 0xff);
+    p[9] = static_cast<std::uint8_t>(sweep.encoder_count[row] >> 8);
+    p[10] = sweep.row_flag[row];
+    std::memcpy(p + kOxfordMetaColumns,
+                sweep.power.data() + static_cast<std::size_t>(row) * sweep.num_bins,
+                static_cast<std::size_t>(sweep.num_bins));
+  }
+  png_image image;
+  std::memset(&image, 0, sizeof(image));
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(sweep.num_rows);
+  image.format = PNG_FORMAT_GRAY;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_get_memory_size(image, size, 0, pixels.data(), 0, nullptr))
+    throw InputError(sweep.source_path, std::string("cannot encode PNG: ") + image.message);
+  std::vector<std::uint8_t> out(size);
+  if (!png_image_write_to_memory(&image, out.data(), &size, 0, pixels.data(), 0, nullptr))
+    throw InputError(sweep.source_path, std::string("cannot encode PNG: ") + image.message);
+  out.resize(size);
+  return out;
+}
+
+void write_oxford_radar_png(const std::string& path, const RadarSweep& sweep) {
+  const std::vector<std::uint8_t> bytes = encode_oxford_radar_png(sweep);
+  write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+}  // namespace liraco

@@ -1,0 +1,178 @@
+#include "liraco/search/calibration.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "liraco/util/seeded_random.hpp"
+
+namespace liraco {
+namespace {
+
+nlopt::algorithm algorithm_from_name(const std::string& name) {
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  if (name == "sbplx") return nlopt::LN_SBPLX;
+  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
+  if (name == "cobyla") return nlopt::LN_COBYLA;
+  throw std::invalid_argument("unknown algorithm '" + name + "' (expected bobyqa, sbplx, neldermead or cobyla)");
+}
+
+const char* status_name(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
+    case nlopt::MAXTIME_REACHED: return "maxtime reached";
+    default: return "failure";
+  }
+}
+
+// The free parameters as NLopt's vector; the locked ones stay at their values in `full`.
+struct FreeParameters {
+  Xi full{};
+  std::vector<int> free;
+  Xi expand(const std::vector<double>& x) const {
+    Xi xi = full;
+    for (std::size_t k = 0; k < free.size(); ++k) xi[free[k]] = x[k];
+    return xi;
+  }
+};
+
+struct Objective {
+  const CostFunction* cost;
+  const MountRotation* mount;
+  FreeParameters parameters;
+  int evaluations = 0;
+  double best = -1e300;
+  std::vector<double> best_x;
+};
+
+double negative_cost(const std::vector<double>& x, std::vector<double>& gradient, void* data) {
+  (void)gradient;  // derivative-free algorithms only
+  auto* objective = static_cast<Objective*>(data);
+  ++objective->evaluations;
+  const double value = objective->cost->objective(T_from_xi(objective->parameters.expand(x), *objective->mount));
+  if (value > objective->best) {
+    objective->best = value;
+    objective->best_x = x;
+  }
+  return -value;
+}
+
+std::vector<double> pick(const Xi& xi, const std::vector<int>& free) {
+  std::vector<double> out;
+  for (int i : free) out.push_back(xi[i]);
+  return out;
+}
+
+}  // namespace
+
+void CalibrationOptions::validate() const {
+  algorithm_from_name(algorithm);
+  if (!(bound_deg > 0.0) || !(bound_m > 0.0)) throw std::invalid_argument("bounds must be positive");
+  if (!(initial_step_deg > 0.0) || !(initial_step_m > 0.0)) throw std::invalid_argument("initial steps must be positive");
+  if (max_evaluations < 1) throw std::invalid_argument("the evaluation budget must be at least 1");
+  if (random_starts < 0) throw std::invalid_argument("the number of random starts must not be negative");
+  if (start_spread_deg > bound_deg || start_spread_m > bound_m)
+    throw std::invalid_argument("random starts must lie inside the bounds (spread <= bound)");
+  if (std::all_of(locked.begin(), locked.end(), [](bool b) { return b; }))
+    throw std::invalid_argument("all six parameters are locked: nothing to calibrate");
+}
+
+std::array<bool, 6> parse_locked_parameters(const std::string& text) {
+  std::array<bool, 6> locked{};
+  std::stringstream stream(text);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    if (name.empty()) continue;
+    const std::vector<std::vector<std::string>> aliases = {{"roll", "rx"}, {"pitch", "ry"}, {"yaw", "rz"},
+                                                           {"x", "tx"},    {"y", "ty"},     {"z", "tz"}};
+    bool found = false;
+    for (int i = 0; i < 6; ++i)
+      if (std::find(aliases[i].begin(), aliases[i].end(), name) != aliases[i].end()) locked[i] = found = true;
+    if (!found) throw std::invalid_argument("--lock: unknown parameter '" + name + "' (roll pitch yaw x y z)");
+  }
+  return locked;
+}
+
+LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+                           const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
+  Objective objective{&cost, &mount, {start, {}}, 0, -1e300, {}};
+  for (int i = 0; i < 6; ++i)
+    if (!options.locked[i]) objective.parameters.free.push_back(i);
+  const std::vector<int>& free = objective.parameters.free;
+  const unsigned n = static_cast<unsigned>(free.size());
+  nlopt::opt optimiser(algorithm_from_name(options.algorithm), n);
+  optimiser.set_lower_bounds(pick(lower, free));
+  optimiser.set_upper_bounds(pick(upper, free));
+  std::vector<double> step, xtol;
+  for (int i : free) {
+    step.push_back(xi_param_is_angle(i) ? options.initial_step_deg : options.initial_step_m);
+    xtol.push_back(xi_param_is_angle(i) ? options.xtol_deg : options.xtol_m);
+  }
+  optimiser.set_initial_step(step);
+  optimiser.set_xtol_abs(xtol);
+  optimiser.set_maxeval(options.max_evaluations);
+  optimiser.set_min_objective(negative_cost, &objective);
+  LocalResult result;
+  result.start = start;
+  result.objective_start = cost.objective(T_from_xi(start, mount));
+  std::vector<double> x = pick(start, free);
+  double minimum = 0.0;
+  try {
+    result.nlopt_status = status_name(optimiser.optimize(x, minimum));
+  } catch (const nlopt::roundoff_limited&) {
+    result.nlopt_status = "roundoff limited";
+  } catch (const nlopt::forced_stop&) {
+    result.nlopt_status = "forced stop";
+  } catch (const std::runtime_error& error) {
+    result.nlopt_status = std::string("failure: ") + error.what();
+  }
+  // NLopt returns its last point; the best one it saw is what we keep.
+  result.xi = objective.best_x.empty() ? start : objective.parameters.expand(objective.best_x);
+  result.objective = std::max(objective.best, result.objective_start);
+  if (result.objective_start >= objective.best) result.xi = start;
+  result.evaluations = objective.evaluations + 1;
+  return result;
+}
+
+CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
+                            const CalibrationOptions& options) {
+  options.validate();
+  Xi lower = initial_xi, upper = initial_xi;
+  for (int i = 0; i < 6; ++i) {
+    const double bound = xi_param_is_angle(i) ? options.bound_deg : options.bound_m;
+    lower[i] -= bound;
+    upper[i] += bound;
+  }
+  std::vector<Xi> starts = {initial_xi};
+  SeededRandom random(options.seed);
+  for (int s = 0; s < options.random_starts; ++s) {
+    Xi start = initial_xi;
+    for (int i = 0; i < 6; ++i) {
+      const double spread = xi_param_is_angle(i) ? options.start_spread_deg : options.start_spread_m;
+      const double offset = random.uniform(-spread, spread);
+      if (!options.locked[i]) start[i] += offset;
+    }
+    starts.push_back(start);
+  }
+  CalibrationResult result;
+  result.initial_xi = initial_xi;
+  for (const Xi& start : starts) {
+    result.starts.push_back(refine_locally(cost, mount, start, lower, upper, options));
+    result.evaluations += result.starts.back().evaluations;
+  }
+  result.objective_initial = result.starts.front().objective_start;
+  for (std::size_t s = 0; s < result.starts.size(); ++s)
+    if (result.starts[s].objective > result.starts[result.best_start].objective) result.best_start = s;
+  result.xi = result.starts[result.best_start].xi;
+  result.objective = result.starts[result.best_start].objective;
+  return result;
+}
+
+}  // namespace liraco
