@@ -4,8 +4,7 @@
 #include <iomanip>
 #include <iostream>
 
-#include "dataset_cli.hpp"
-#include "engine_cli.hpp"
+#include "calibrate_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/extrinsic_file.hpp"
@@ -17,16 +16,6 @@
 namespace liraco::app {
 namespace {
 
-struct CalibrateCli {
-  DatasetCli dataset;
-  EngineCli engine;
-  CalibrationOptions calibration;
-  std::string init_file;
-  std::string init_xi;
-  std::string lock;
-  std::string mount;
-  std::string out_dir = "liraco-result";
-};
 
 Xi initial_guess(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount, std::string& source) {
   if (!cli.init_xi.empty()) {
@@ -118,6 +107,29 @@ void print_summary(const nlohmann::json& out) {
 
 }  // namespace
 
+int run_calibrate(CalibrateCli& cli) {
+    cli.calibration.locked = parse_locked_parameters(cli.lock);
+    cli.calibration.validate();
+    cli.engine.resolve();
+    const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
+    const MountRotation mount = cli.mount.empty() ? dataset.mount : mount_from_name(cli.mount);
+    std::string init_source;
+    const Xi initial = initial_guess(cli, dataset, mount, init_source);
+    const auto start = std::chrono::steady_clock::now();
+    const CostFunction cost = build_cost(dataset, cli.engine);
+    const CalibrationResult result = calibrate(cost, mount, initial, cli.calibration);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds);
+    std::filesystem::create_directories(cli.out_dir);
+    const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
+    write_file_atomically(path, out.dump(2) + "\n");
+    write_file_atomically((std::filesystem::path(cli.out_dir) / "T_radar_lidar.txt").string(),
+                          format_boreas_transform(T_from_xi(result.xi, mount)));
+    print_summary(out);
+    std::cout << "wrote " << path << '\n';
+    return 0;
+}
+
 CommandRunner add_calibrate_command(CLI::App& app) {
   auto cli = std::make_shared<CalibrateCli>();
   CLI::App* command = app.add_subcommand("calibrate", "estimate T_radar_lidar from an initial guess");
@@ -137,28 +149,7 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
   command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
-  return [cli]() {
-    cli->calibration.locked = parse_locked_parameters(cli->lock);
-    cli->calibration.validate();
-    cli->engine.resolve();
-    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
-    const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
-    std::string init_source;
-    const Xi initial = initial_guess(*cli, dataset, mount, init_source);
-    const auto start = std::chrono::steady_clock::now();
-    const CostFunction cost = build_cost(dataset, cli->engine);
-    const CalibrationResult result = calibrate(cost, mount, initial, cli->calibration);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const nlohmann::json out = result_json(*cli, dataset, mount, result, cost, init_source, seconds);
-    std::filesystem::create_directories(cli->out_dir);
-    const std::string path = (std::filesystem::path(cli->out_dir) / "calibration.json").string();
-    write_file_atomically(path, out.dump(2) + "\n");
-    write_file_atomically((std::filesystem::path(cli->out_dir) / "T_radar_lidar.txt").string(),
-                          format_boreas_transform(T_from_xi(result.xi, mount)));
-    print_summary(out);
-    std::cout << "wrote " << path << '\n';
-    return 0;
-  };
+  return [cli]() { return run_calibrate(*cli); };
 }
 
 }  // namespace liraco::app

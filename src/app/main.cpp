@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   runners["cost"] = liraco::app::add_cost_command(app);
   runners["calibrate"] = liraco::app::add_calibrate_command(app);
   //runners["bench"] = liraco::app::add_bench_command(app);
-  //runners["demo"] = liraco::app::add_demo_command(app);
+  runners["demo"] = liraco::app::add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

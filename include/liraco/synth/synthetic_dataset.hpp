@@ -1,0 +1,61 @@
+#pragma once
+// Simulated radar sweeps and LiDAR scans of a BoxScene, written in the real ORR or Boreas
+// on-disk layouts so that the very same loaders read them.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "liraco/data/lidar_scan.hpp"
+#include "liraco/data/radar_sweep.hpp"
+#include "liraco/geometry/extrinsic.hpp"
+#include "liraco/io/dataset.hpp"
+#include "liraco/synth/box_scene.hpp"
+
+namespace liraco {
+
+struct LidarModel {
+  std::string name;
+  std::vector<double> elevations_deg;  // relative to the sensor's horizontal plane, up positive
+  double azimuth_step_deg = 0.2;
+  double rate_hz = 10.0;
+  double range_noise_m = 0.02;
+  double dropout_probability = 0.03;
+  double max_range_m = 120.0;
+  bool z_down = false;  // the sensor frame's z axis points down (ORR)
+};
+LidarModel hdl32e_model();                     // 32 beams, -30.67..+10.67 deg, 20 Hz
+LidarModel alpha_prime_model(int beams = 128); // non-uniform -25..+15 deg, dense near 0, 10 Hz
+
+struct RadarModel {
+  int rows = 400;
+  int bins = 3360;
+  RangeReading range{0.0596, -0.31, 0.0};
+  int first_encoder_count = 7;
+  double rate_hz = 4.0;
+  double max_range_m = 100.0;  // farther bins hold noise only
+  std::uint8_t flag = 0;
+};
+RadarModel cir304h_model();   // Boreas (before 2021-09-21): 0.0596 m, 3360 bins
+RadarModel cts350x_model();   // ORR: 0.0432 m, 3768 bins
+
+LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_world_lidar,
+                              const LidarModel& model, std::int64_t time_us, std::uint64_t seed);
+RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& T_world_radar,
+                                const RadarModel& model, std::int64_t first_row_time_us, std::uint64_t seed);
+
+struct SyntheticDatasetOptions {
+  DatasetLayout layout = DatasetLayout::kBoreas;
+  SceneKind scene = SceneKind::kUrban;
+  int frames = 8;
+  Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
+  double frame_spacing_m = 12.0;
+  int lidar_beams = 0;  // 0: the model's own (HDL-32E for ORR, Alpha-Prime for Boreas)
+  std::uint64_t seed = 1;
+};
+
+// Writes the dataset; stationary frames at distinct places along the route. Returns the
+// ground-truth T_radar_lidar.
+Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options);
+
+}  // namespace liraco

@@ -1,0 +1,25 @@
+#pragma once
+// The calibrate command's settings, shared with the demo that runs the same flow.
+#include <string>
+
+#include "dataset_cli.hpp"
+#include "engine_cli.hpp"
+#include "liraco/search/calibration.hpp"
+
+namespace liraco::app {
+
+struct CalibrateCli {
+  DatasetCli dataset;
+  EngineCli engine;
+  CalibrationOptions calibration;
+  std::string init_file;
+  std::string init_xi;
+  std::string lock;
+  std::string mount;
+  std::string out_dir = "liraco-result";
+};
+
+// Loads, calibrates, writes DIR/calibration.json and DIR/T_radar_lidar.txt, prints a summary.
+int run_calibrate(CalibrateCli& cli);
+
+}  // namespace liraco::app

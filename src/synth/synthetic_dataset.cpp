@@ -1,0 +1,227 @@
+#include "liraco/synth/synthetic_dataset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/io/calib_files.hpp"
+#include "liraco/io/file_bytes.hpp"
+#include "liraco/io/lidar_bin.hpp"
+#include "liraco/io/radar_png.hpp"
+#include "liraco/util/seeded_random.hpp"
+
+namespace fs = std::filesystem;
+
+namespace liraco {
+namespace {
+
+constexpr std::int64_t kBoreasEpochUs = 1606400000LL * 1000000LL;  // 2020-11-26: CIR304-H era
+constexpr std::int64_t kOrrEpochUs = 1547131046LL * 1000000LL;
+
+Eigen::Vector3d beam_direction(double elevation_rad, double azimuth_rad, bool z_down) {
+  const double c = std::cos(elevation_rad);
+  return {c * std::cos(azimuth_rad), c * std::sin(azimuth_rad), (z_down ? -1.0 : 1.0) * std::sin(elevation_rad)};
+}
+
+std::uint8_t radar_power(const RayHit& hit, double beam_weight) {
+  const double power = 40.0 + 215.0 * hit.radar_reflectivity * std::sqrt(hit.cos_incidence) * beam_weight;
+  return static_cast<std::uint8_t>(std::clamp(power, 0.0, 255.0));
+}
+
+void deposit(RadarSweep& sweep, int row, int bin, std::uint8_t power) {
+  if (bin < 0 || bin >= sweep.num_bins) return;
+  std::uint8_t& cell = sweep.power[static_cast<std::size_t>(row) * sweep.num_bins + bin];
+  cell = std::max(cell, power);
+}
+
+}  // namespace
+
+LidarModel hdl32e_model() {
+  LidarModel model;
+  model.name = "HDL-32E";
+  for (int b = 0; b < 32; ++b) model.elevations_deg.push_back(-30.67 + b * (41.34 / 31.0));
+  model.azimuth_step_deg = 0.17;
+  model.rate_hz = 20.0;
+  model.max_range_m = 100.0;
+  model.z_down = true;
+  return model;
+}
+
+LidarModel alpha_prime_model(int beams) {
+  LidarModel model;
+  model.name = "Alpha-Prime";
+  // Dense near the horizon: elevation = 15 * s^3 below and above a warped uniform s.
+  for (int b = 0; b < beams; ++b) {
+    const double s = -1.0 + 2.0 * (b + 0.5) / beams;  // (-1, 1)
+    const double warped = 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
+    model.elevations_deg.push_back(warped >= 0.0 ? 15.0 * warped : 25.0 * warped);
+  }
+  model.azimuth_step_deg = 0.2;
+  model.rate_hz = 10.0;
+  return model;
+}
+
+RadarModel cir304h_model() { return RadarModel{}; }
+
+RadarModel cts350x_model() {
+  RadarModel model;
+  model.bins = 3768;
+  model.range = {0.0432, 0.0, 0.5};
+  model.first_encoder_count = 13;
+  model.flag = 255;
+  return model;
+}
+
+LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_world_lidar,
+                              const LidarModel& model, std::int64_t time_us, std::uint64_t seed) {
+  const int columns = static_cast<int>(std::lround(360.0 / model.azimuth_step_deg));
+  const int beams = static_cast<int>(model.elevations_deg.size());
+  std::vector<LidarScan> per_column(columns);
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < columns; ++c) {
+    SeededRandom random(seed * 1000003ULL + static_cast<std::uint64_t>(c));
+    const double azimuth = deg_to_rad(c * model.azimuth_step_deg) - kPi;
+    LidarScan& out = per_column[c];
+    for (int b = 0; b < beams; ++b) {
+      const Eigen::Vector3d d_lidar = beam_direction(deg_to_rad(model.elevations_deg[b]), azimuth, model.z_down);
+      RayHit hit;
+      if (!cast_ray(scene, T_world_lidar.translation(), T_world_lidar.linear() * d_lidar, model.max_range_m, hit))
+        continue;
+      if (random.uniform01() < model.dropout_probability * (1.0 + hit.range_m / model.max_range_m)) continue;
+      const double range = hit.range_m + model.range_noise_m * random.normal();
+      out.x_m.push_back(static_cast<float>(range * d_lidar.x()));
+      out.y_m.push_back(static_cast<float>(range * d_lidar.y()));
+      out.z_m.push_back(static_cast<float>(range * d_lidar.z()));
+      out.intensity.push_back(static_cast<float>(100.0 * hit.lidar_reflectivity * hit.cos_incidence));
+      out.ring.push_back(static_cast<std::uint16_t>(b));
+      out.point_time_s.push_back(static_cast<float>((azimuth + kPi) / (2.0 * kPi * model.rate_hz) - 0.5 / model.rate_hz));
+    }
+  }
+  LidarScan scan;
+  scan.time_us = time_us;
+  for (const LidarScan& column : per_column) {
+    scan.x_m.insert(scan.x_m.end(), column.x_m.begin(), column.x_m.end());
+    scan.y_m.insert(scan.y_m.end(), column.y_m.begin(), column.y_m.end());
+    scan.z_m.insert(scan.z_m.end(), column.z_m.begin(), column.z_m.end());
+    scan.intensity.insert(scan.intensity.end(), column.intensity.begin(), column.intensity.end());
+    scan.ring.insert(scan.ring.end(), column.ring.begin(), column.ring.end());
+    scan.point_time_s.insert(scan.point_time_s.end(), column.point_time_s.begin(), column.point_time_s.end());
+  }
+  return scan;
+}
+
+RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& T_world_radar,
+                                const RadarModel& model, std::int64_t first_row_time_us, std::uint64_t seed) {
+  RadarSweep sweep;
+  sweep.num_rows = model.rows;
+  sweep.num_bins = model.bins;
+  sweep.range = model.range;
+  sweep.power.resize(static_cast<std::size_t>(model.rows) * model.bins);
+  SeededRandom noise(seed);
+  for (auto& p : sweep.power) p = static_cast<std::uint8_t>(noise.below(36));  // noise floor below V_th
+  const int step = sweep.encoder_size / model.rows;
+  const double row_period_us = 1e6 / (model.rate_hz * model.rows);
+  for (int row = 0; row < model.rows; ++row) {
+    const int count = (model.first_encoder_count + row * step) % sweep.encoder_size;
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(count));
+    sweep.encoder_angle_rad.push_back(count * 2.0 * kPi / sweep.encoder_size);
+    sweep.row_time_us.push_back(first_row_time_us + static_cast<std::int64_t>(std::llround(row * row_period_us)));
+    sweep.row_flag.push_back(model.flag);
+    sweep.row_valid.push_back(true);
+    for (double da : {-0.3, 0.0, 0.3}) {
+      for (double el : {-0.75, -0.25, 0.25, 0.75}) {
+        const double weight = (da == 0.0 ? 1.0 : 0.8) * (std::abs(el) < 0.5 ? 1.0 : 0.8);
+        const Eigen::Vector3d d = beam_direction(deg_to_rad(el), sweep.encoder_angle_rad[row] + deg_to_rad(da), false);
+        RayHit hit;
+        if (!cast_ray(scene, T_world_radar.translation(), T_world_radar.linear() * d, model.max_range_m, hit)) continue;
+        const int bin = static_cast<int>(std::lround((hit.range_m - model.range.offset_m) / model.range.resolution_m -
+                                                     model.range.bin_centre_fraction));
+        const std::uint8_t power = radar_power(hit, weight);
+        deposit(sweep, row, bin, power);
+        deposit(sweep, row, bin - 1, static_cast<std::uint8_t>(power * 0.7));
+        deposit(sweep, row, bin + 1, static_cast<std::uint8_t>(power * 0.7));
+      }
+    }
+  }
+  return sweep;
+}
+
+namespace {
+
+struct FramePose {
+  Eigen::Isometry3d T_world_radar;
+  std::int64_t first_row_time_us;
+};
+
+std::vector<FramePose> frame_poses(const SyntheticDatasetOptions& options, std::int64_t epoch_us) {
+  SeededRandom random(options.seed ^ 0x5eedULL);
+  std::vector<FramePose> poses;
+  Eigen::Isometry3d T_vehicle_radar = Eigen::Isometry3d::Identity();
+  T_vehicle_radar.linear() = rot_x(kPi);  // x forward, y right, z down
+  T_vehicle_radar.translation() = Eigen::Vector3d(0.0, 0.0, 1.9);
+  for (int k = 0; k < options.frames; ++k) {
+    Eigen::Isometry3d T_world_vehicle = Eigen::Isometry3d::Identity();
+    T_world_vehicle.linear() = rot_z(deg_to_rad(random.uniform(-4.0, 4.0)));
+    T_world_vehicle.translation() = Eigen::Vector3d(k * options.frame_spacing_m, random.uniform(-0.8, 0.8), 0.0);
+    poses.push_back({T_world_vehicle * T_vehicle_radar, epoch_us + static_cast<std::int64_t>(k) * 10'000'000LL});
+  }
+  return poses;
+}
+
+void write_text(const fs::path& path, const std::string& text) { write_file_atomically(path.string(), text); }
+
+}  // namespace
+
+Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options) {
+  const bool orr = options.layout == DatasetLayout::kOrr;
+  const MountRotation mount = mount_from_name(orr ? "rz180" : "rx180");
+  const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
+  const BoxScene scene = make_box_scene(options.scene, options.frames * options.frame_spacing_m, options.seed);
+  LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128);
+  if (orr && options.lidar_beams > 0) lidar.elevations_deg.resize(std::min<std::size_t>(lidar.elevations_deg.size(), options.lidar_beams));
+  const RadarModel radar = orr ? cts350x_model() : cir304h_model();
+  const fs::path root(out_dir);
+  const fs::path radar_dir = root / "radar", lidar_dir = root / (orr ? "velodyne_left" : "lidar");
+  fs::create_directories(radar_dir);
+  fs::create_directories(lidar_dir);
+  std::ostringstream radar_stamps, lidar_stamps, motion;
+  motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
+                 : "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n");
+  const std::vector<FramePose> poses = frame_poses(options, orr ? kOrrEpochUs : kBoreasEpochUs);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const FramePose& pose = poses[k];
+    RadarSweep sweep = simulate_radar_sweep(scene, pose.T_world_radar, radar, pose.first_row_time_us, options.seed + 17 * k);
+    const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
+    const std::int64_t radar_name_us = orr ? sweep.row_time_us.front() : middle_us;
+    write_oxford_radar_png((radar_dir / (std::to_string(radar_name_us) + ".png")).string(), sweep);
+    const LidarScan scan = simulate_lidar_scan(scene, pose.T_world_radar * T_radar_lidar, lidar, middle_us, options.seed + 31 * k);
+    write_lidar_bin((lidar_dir / (std::to_string(middle_us) + ".bin")).string(), scan,
+                    orr ? LidarBinLayout::kOrrPlanar : LidarBinLayout::kBoreas6);
+    radar_stamps << radar_name_us << " 1\n";
+    lidar_stamps << middle_us << " 1\n";
+    if (orr)
+      motion << middle_us << ',' << middle_us - 250000 << ",0,0,0,0,0,0," << radar_name_us << ',' << radar_name_us - 250000 << '\n';
+    else
+      motion << radar_name_us << ",0,0,0,0,0,0,0,0,0,0,0,0\n";
+  }
+  if (orr) {
+    fs::create_directories(root / "extrinsics");
+    fs::create_directories(root / "gt");
+    write_text(root / "radar.timestamps", radar_stamps.str());
+    write_text(root / "velodyne_left.timestamps", lidar_stamps.str());
+    write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
+    write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
+    write_text(root / "gt" / "radar_odometry.csv", motion.str());
+  } else {
+    fs::create_directories(root / "calib");
+    fs::create_directories(root / "applanix");
+    write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
+    write_text(root / "applanix" / "radar_poses.csv", motion.str());
+  }
+  return T_radar_lidar;
+}
+
+}  // namespace liraco
