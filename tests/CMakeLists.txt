@@ -1,1 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(LIRACO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real sensor data (read-only, optional)")
+
+function(liraco_test name)
+  add_executable(${name} ${name}.cpp test_support.cpp)
+  target_compile_options(${name} PRIVATE ${LIRACO_WARNINGS})
+  target_compile_definitions(${name} PRIVATE LIRACO_SHARED_DATA="${LIRACO_SHARED_DATA}")
+  target_link_libraries(${name} PRIVATE liraco_core GTest::gtest_main)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+liraco_test(test_geometry)
+liraco_test(test_io)
+liraco_test(test_dataset)
+liraco_test(test_index)
+liraco_test(test_cost)
+liraco_test(test_calibration)
+
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:liraco>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_round_trip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_round_trip.sh $<TARGET_FILE:liraco>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Debian's python3 has numpy (python3-numpy); a python3 earlier on PATH may not.
+find_program(LIRACO_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT LIRACO_PYTHON)
+  find_program(LIRACO_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME reference_cost_orr COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference_cost.py
+         $<TARGET_FILE:liraco> ${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference_cost_orr PROPERTIES SKIP_RETURN_CODE 77)
+
+add_subdirectory(fuzz)

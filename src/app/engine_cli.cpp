@@ -1,5 +1,7 @@
 #include "engine_cli.hpp"
 
+#include <cmath>
+
 namespace liraco::app {
 
 void EngineCli::add_to(CLI::App& command) {
@@ -14,6 +16,8 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
   command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper or box")->capture_default_str();
   command.add_flag("--normalised", cost.normalised, "divide phi by the restrainer-weighted in-band point count");
+  command.add_option("--lidar-min-range", prepare.lidar.min_range_m, "drop LiDAR points nearer than this [m]")->capture_default_str();
+  command.add_option("--lidar-max-range", prepare.lidar.max_range_m, "drop LiDAR points farther than this [m]");
   command.add_flag("--no-ground-removal", no_ground_removal, "keep ground points");
   command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
   command.add_option("--threads", cost.num_threads, "OpenMP threads (0: all)")->capture_default_str();
@@ -24,6 +28,8 @@ void EngineCli::resolve() {
   prepare.index = index_kind_from_name(index);
   prepare.lidar.ground.enabled = !no_ground_removal;
   if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
+  if (!(prepare.lidar.min_range_m >= 0.0) || !(prepare.lidar.max_range_m > prepare.lidar.min_range_m))
+    throw std::invalid_argument("--lidar-min-range must be >= 0 and below --lidar-max-range");
   if (cost.num_threads < 0) throw std::invalid_argument("--threads must not be negative");
   prepare.occupancy.validate();
 }
@@ -42,7 +48,7 @@ nlohmann::json EngineCli::to_json() const {
           {"normalised", cost.normalised},
           {"ground_removal", prepare.lidar.ground.enabled},
           {"lidar_min_range_m", prepare.lidar.min_range_m},
-          {"lidar_max_range_m", prepare.lidar.max_range_m},
+          {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
           {"index_requested", index}};
 }
 

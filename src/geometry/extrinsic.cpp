@@ -49,7 +49,10 @@ Xi parse_xi(const std::string& text) {
   std::string item;
   int count = 0;
   while (std::getline(stream, item, ',')) {
-    if (count >= 6) break;
+    if (count >= 6) {
+      count = 7;
+      break;
+    }
     std::size_t used = 0;
     try {
       xi[count] = std::stod(item, &used);
@@ -61,7 +64,7 @@ Xi parse_xi(const std::string& text) {
                                   " is not a finite number");
     ++count;
   }
-  if (count != 6 || std::getline(stream, item, ','))
+  if (count != 6)
     throw std::invalid_argument("xi '" + text +
                                 "' must have 6 comma-separated values: roll,pitch,yaw [deg],x,y,z [m]");
   return xi;

@@ -13,7 +13,8 @@ struct QueryState {
   const std::vector<FrustumRun>* runs;
   double x, y, z;
   const BandSample* sample;
-  int regular_row;  // -2: not yet computed
+  bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold the point
+  int regular_row;      // -2: not yet computed
   Containment best;
 };
 
@@ -74,7 +75,7 @@ RTCBounds sector_bounds(const OccupancyGrid& grid, const FrustumRun& run) {
 }  // namespace
 
 EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins)
-    : grid_(grid), runs_(make_runs(grid, max_run_bins)) {
+    : grid_(grid), runs_(make_runs(grid, max_run_bins)), exclusive_rows_(polar_index_applies(grid)) {
   device_ = rtcNewDevice("threads=1");
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(device_, report_embree_error, nullptr);
@@ -110,7 +111,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   if (bin < run.bin_begin || bin >= run.bin_end) return false;
   const OccupancyGrid& grid = *state->grid;
   bool inside = false;
-  if (grid.regular_azimuths) {
+  if (state->exclusive_rows) {
     if (state->regular_row == -2) state->regular_row = regular_row_of(grid, state->x, state->y);
     inside = state->regular_row == run.row;
   } else {
@@ -123,7 +124,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
 }
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
-  QueryState state{&grid_, &runs_, x, y, z, &sample, -2, {}};
+  QueryState state{&grid_, &runs_, x, y, z, &sample, exclusive_rows_, -2, {}};
   RTCPointQuery query{};
   query.x = static_cast<float>(x);
   query.y = static_cast<float>(y);

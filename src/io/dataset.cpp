@@ -59,7 +59,7 @@ void set_radar_reading(RadarSweep& sweep, DatasetLayout layout, const DatasetOpt
     sweep.range = {0.0432, 0.0, 0.5};
     apply_flag_meaning(sweep, RadarFlagMeaning::kValidFlag);
   } else {
-    sweep.range = {boreas_range_resolution_m(sweep.file_time_us), -0.31, 0.0};
+    sweep.range = {boreas_range_resolution_m(sweep.row_time_us.front()), -0.31, 0.0};
     apply_flag_meaning(sweep, flag_byte_alternates(sweep) ? RadarFlagMeaning::kChirpDirection
                                                           : RadarFlagMeaning::kUnused);
   }

@@ -121,6 +121,7 @@ bool flag_byte_alternates(const RadarSweep& sweep) {
 }
 
 void apply_flag_meaning(RadarSweep& sweep, RadarFlagMeaning meaning) {
+  sweep.row_valid.assign(static_cast<std::size_t>(sweep.num_rows), true);
   for (int row = 0; row < sweep.num_rows; ++row)
     sweep.row_valid[row] = meaning != RadarFlagMeaning::kValidFlag || sweep.row_flag[row] == 255;
 }

@@ -100,44 +100,64 @@ std::array<bool, 6> parse_locked_parameters(const std::string& text) {
   return locked;
 }
 
+namespace {
+
+// One NLopt run from `x` (free parameters); returns the status. `objective` keeps the best.
+std::string run_nlopt(Objective& objective, std::vector<double>& x, const Xi& lower, const Xi& upper,
+                      const CalibrationOptions& options, double step_scale, int budget) {
+  const std::vector<int>& free = objective.parameters.free;
+  nlopt::opt optimiser(algorithm_from_name(options.algorithm), static_cast<unsigned>(free.size()));
+  optimiser.set_lower_bounds(pick(lower, free));
+  optimiser.set_upper_bounds(pick(upper, free));
+  std::vector<double> step, xtol;
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    const bool angle = xi_param_is_angle(free[k]);
+    const double room = std::max(std::min(x[k] - lower[free[k]], upper[free[k]] - x[k]), 1e-9);
+    step.push_back(std::min(step_scale * (angle ? options.initial_step_deg : options.initial_step_m), room));
+    xtol.push_back(angle ? options.xtol_deg : options.xtol_m);
+  }
+  optimiser.set_initial_step(step);
+  optimiser.set_xtol_abs(xtol);
+  optimiser.set_maxeval(budget);
+  optimiser.set_min_objective(negative_cost, &objective);
+  double minimum = 0.0;
+  try {
+    return status_name(optimiser.optimize(x, minimum));
+  } catch (const nlopt::roundoff_limited&) {
+    return "roundoff limited";
+  } catch (const nlopt::forced_stop&) {
+    return "forced stop";
+  } catch (const std::runtime_error& error) {
+    return std::string("failure: ") + error.what();
+  }
+}
+
+}  // namespace
+
 LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
                            const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
   Objective objective{&cost, &mount, {start, {}}, 0, -1e300, {}};
   for (int i = 0; i < 6; ++i)
     if (!options.locked[i]) objective.parameters.free.push_back(i);
-  const std::vector<int>& free = objective.parameters.free;
-  const unsigned n = static_cast<unsigned>(free.size());
-  nlopt::opt optimiser(algorithm_from_name(options.algorithm), n);
-  optimiser.set_lower_bounds(pick(lower, free));
-  optimiser.set_upper_bounds(pick(upper, free));
-  std::vector<double> step, xtol;
-  for (int i : free) {
-    step.push_back(xi_param_is_angle(i) ? options.initial_step_deg : options.initial_step_m);
-    xtol.push_back(xi_param_is_angle(i) ? options.xtol_deg : options.xtol_m);
-  }
-  optimiser.set_initial_step(step);
-  optimiser.set_xtol_abs(xtol);
-  optimiser.set_maxeval(options.max_evaluations);
-  optimiser.set_min_objective(negative_cost, &objective);
   LocalResult result;
   result.start = start;
-  result.objective_start = cost.objective(T_from_xi(start, mount));
-  std::vector<double> x = pick(start, free);
-  double minimum = 0.0;
-  try {
-    result.nlopt_status = status_name(optimiser.optimize(x, minimum));
-  } catch (const nlopt::roundoff_limited&) {
-    result.nlopt_status = "roundoff limited";
-  } catch (const nlopt::forced_stop&) {
-    result.nlopt_status = "forced stop";
-  } catch (const std::runtime_error& error) {
-    result.nlopt_status = std::string("failure: ") + error.what();
+  std::vector<double> dummy;
+  result.objective_start = -negative_cost(pick(start, objective.parameters.free), dummy, &objective);
+  // The cost is piecewise constant at small scales, so one run can stall on a plateau: rerun
+  // from the best point with halving initial steps while it still improves.
+  double step_scale = 1.0;
+  for (int round = 0; round < options.refinement_rounds; ++round) {
+    const int budget = options.max_evaluations - objective.evaluations;
+    if (budget < 2 * static_cast<int>(objective.parameters.free.size()) + 2) break;
+    const double before = objective.best;
+    std::vector<double> x = objective.best_x;
+    result.nlopt_status = run_nlopt(objective, x, lower, upper, options, step_scale, budget);
+    if (round > 0 && objective.best <= before) break;
+    step_scale *= 0.5;
   }
-  // NLopt returns its last point; the best one it saw is what we keep.
-  result.xi = objective.best_x.empty() ? start : objective.parameters.expand(objective.best_x);
-  result.objective = std::max(objective.best, result.objective_start);
-  if (result.objective_start >= objective.best) result.xi = start;
-  result.evaluations = objective.evaluations + 1;
+  result.xi = objective.parameters.expand(objective.best_x);
+  result.objective = objective.best;
+  result.evaluations = objective.evaluations;
   return result;
 }
 

@@ -171,6 +171,17 @@ std::vector<FramePose> frame_poses(const SyntheticDatasetOptions& options, std::
   return poses;
 }
 
+// `count` beams spread evenly over the model's, the top one always kept.
+std::vector<double> every_nth_beam(const std::vector<double>& elevations_deg, int count) {
+  if (count >= static_cast<int>(elevations_deg.size())) return elevations_deg;
+  std::vector<double> kept;
+  const double stride = static_cast<double>(elevations_deg.size()) / count;
+  for (int k = 0; k < count; ++k)
+    kept.push_back(elevations_deg[elevations_deg.size() - 1 - static_cast<std::size_t>(k * stride)]);
+  std::reverse(kept.begin(), kept.end());
+  return kept;
+}
+
 void write_text(const fs::path& path, const std::string& text) { write_file_atomically(path.string(), text); }
 
 }  // namespace
@@ -181,7 +192,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
   const BoxScene scene = make_box_scene(options.scene, options.frames * options.frame_spacing_m, options.seed);
   LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128);
-  if (orr && options.lidar_beams > 0) lidar.elevations_deg.resize(std::min<std::size_t>(lidar.elevations_deg.size(), options.lidar_beams));
+  if (orr && options.lidar_beams > 0) lidar.elevations_deg = every_nth_beam(lidar.elevations_deg, options.lidar_beams);
   const RadarModel radar = orr ? cts350x_model() : cir304h_model();
   const fs::path root(out_dir);
   const fs::path radar_dir = root / "radar", lidar_dir = root / (orr ? "velodyne_left" : "lidar");

@@ -1,6 +1,7 @@
 #pragma once
 // A frame made ready for cost evaluation: the sweep's occupancy and index, and the LiDAR
 // points (LiDAR frame) after preprocessing.
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -12,8 +13,8 @@
 namespace liraco {
 
 struct LidarPreprocessOptions {
-  double min_range_m = 2.0;    // drops the vehicle's own body
-  double max_range_m = 120.0;  // beyond the radar crop plus the lever arm
+  double min_range_m = 0.0;  // e.g. 2 m drops the vehicle's own body
+  double max_range_m = std::numeric_limits<double>::infinity();
   GroundRemovalOptions ground;
 };
 

@@ -13,8 +13,8 @@ enum class Restrainer {
 Restrainer restrainer_from_name(const std::string& name);  // throws std::invalid_argument
 const char* restrainer_name(Restrainer restrainer);
 
-// The paper's H diverges at the faces; each distance is floored at this share of h, which caps
-// H at 1 / (2 g^4 h^2) = 80000 / h^2 (the centre value is 8 / h^2).
+// The paper's H diverges at the faces; each distance is floored at g = this share of h, which
+// caps H at 1 / (2 g^2 (1-g)^2 h^2), about 220 / h^2 (the centre value is 8 / h^2).
 constexpr double kPaperRestrainerGuard = 0.05;
 
 // half_height = h / 2 = r tan(dB_V / 2); |z| <= half_height is assumed.

@@ -33,6 +33,7 @@ class EmbreeIndex final : public ContainmentIndex {
 
   const OccupancyGrid& grid_;
   std::vector<FrustumRun> runs_;
+  bool exclusive_rows_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
 };

@@ -20,6 +20,7 @@ struct CalibrationOptions {
   double xtol_deg = 1e-3;
   double xtol_m = 1e-4;
   int max_evaluations = 1500;  // per start
+  int refinement_rounds = 4;   // reruns from the incumbent with halved initial steps
   int random_starts = 2;       // besides the guess (the paper: 2)
   double start_spread_deg = 5.0;  // random starts: uniform within guess +- these
   double start_spread_m = 1.0;

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Bad input and bad options: each gives exactly one line on stderr and a non-zero exit.
+set -u
+liraco="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+expect_one_line_error() {  # description, expected fragment, command...
+  local description="$1" fragment="$2"
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local code=$? lines
+  lines=$(wc -l <"$tmp/err")
+  if [ "$code" -eq 0 ] || [ "$lines" -ne 1 ] || ! grep -q -- "$fragment" "$tmp/err"; then
+    echo "FAIL: $description (exit $code, $lines stderr lines):"; cat "$tmp/err"
+    failures=$((failures + 1))
+  else
+    echo "ok: $description: $(cat "$tmp/err")"
+  fi
+}
+
+"$liraco" demo --out "$tmp/demo" --frames 3 --lidar-beams 8 --starts 0 >/dev/null 2>&1 || { echo "FAIL: demo"; exit 1; }
+data="$tmp/demo/data"
+mkdir -p "$tmp/unknown/images"
+
+expect_one_line_error "missing folder" "not a folder" "$liraco" inspect "$tmp/nope"
+expect_one_line_error "unknown layout" "unknown dataset layout" "$liraco" inspect "$tmp/unknown"
+expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data" --v-th 90 --w-th 80
+expect_one_line_error "bad xi" "must have 6" "$liraco" cost "$data" --xi 1,2,3
+expect_one_line_error "unknown restrainer" "unknown restrainer" "$liraco" cost "$data" --restrainer cubic
+expect_one_line_error "unknown index" "unknown index" "$liraco" cost "$data" --index kd
+expect_one_line_error "unknown algorithm" "unknown algorithm" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --algorithm newton --out "$tmp/r"
+expect_one_line_error "bounds exclude the random starts" "inside the bounds" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-m 0.5 --out "$tmp/r"
+expect_one_line_error "zero bounds" "bounds must be positive" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-deg 0 --out "$tmp/r"
+expect_one_line_error "everything locked" "nothing to calibrate" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --lock roll,pitch,yaw,x,y,z --out "$tmp/r"
+expect_one_line_error "radar empty after cropping" "no radar bins left" "$liraco" cost "$data" --min-range 0.99 --max-range 1.0
+expect_one_line_error "LiDAR empty after cropping" "no LiDAR points left" "$liraco" cost "$data" --lidar-max-range 0.5
+expect_one_line_error "unknown pairing" "unknown pairing" "$liraco" inspect "$data" --pairing all
+
+cp -r "$data" "$tmp/nocalib" && rm "$tmp/nocalib/calib/T_radar_lidar.txt"
+expect_one_line_error "missing calibration, no guess" "no initial guess" "$liraco" calibrate "$tmp/nocalib" --out "$tmp/r"
+cp -r "$data" "$tmp/truncated" && f=$(ls "$tmp/truncated/lidar/"*.bin | head -1) && truncate -s -3 "$f"
+expect_one_line_error "truncated LiDAR scan" "not a whole number" "$liraco" cost "$tmp/truncated"
+cp -r "$data" "$tmp/badpng" && f=$(ls "$tmp/badpng/radar/"*.png | head -1) && head -c 300 "$f" >"$f.cut" && mv "$f.cut" "$f"
+expect_one_line_error "truncated radar PNG" "PNG" "$liraco" cost "$tmp/badpng"
+[ ! -e "$tmp/r/calibration.json" ] || { echo "FAIL: a failed run left a result file"; failures=$((failures + 1)); }
+
+echo "$failures failures"
+[ "$failures" -eq 0 ]

@@ -1,0 +1,186 @@
+// The cost: restrainer formulas, a brute-force per-point reference, thread invariance, an
+// analytic corner that peaks at the truth, and ground removal on the real ORR sample.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/index/polar_index.hpp"
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/io/dataset.hpp"
+#include "liraco/util/seeded_random.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+
+namespace {
+
+const Xi kTruth{0.4, -0.3, -2.0, 0.05, -0.04, 0.2};
+
+std::vector<PreparedFrame> synthetic_frames(IndexKind kind, bool ground_removal = true) {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 16, 7, kTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  PrepareOptions options;
+  options.index = kind;
+  options.lidar.ground.enabled = ground_removal;
+  return prepare_frames(dataset.frames, options, dataset.radar_min_range_m);
+}
+
+// An L-shaped corner in the radar frame: walls x = 12 m (|y| < 6) and y = 9 m (0 < x < 12).
+bool hits_corner(double azimuth_rad, double& range_m) {
+  const double c = std::cos(azimuth_rad), s = std::sin(azimuth_rad);
+  double best = 1e9;
+  if (c > 1e-9) {
+    const double t = 12.0 / c;
+    if (std::abs(t * s) < 6.0) best = std::min(best, t);
+  }
+  if (s > 1e-9) {
+    const double t = 9.0 / s;
+    if (t * c > 0.0 && t * c < 12.0) best = std::min(best, t);
+  }
+  range_m = best;
+  return best < 1e8;
+}
+
+PreparedFrame corner_frame() {
+  RadarSweep sweep;
+  sweep.num_rows = 400;
+  sweep.num_bins = 400;
+  sweep.range = {0.1, 0.0, 0.5};
+  sweep.power.assign(400 * 400, 0);
+  for (int r = 0; r < 400; ++r) {
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(r * 14));
+    sweep.encoder_angle_rad.push_back(r * 14 * 2 * kPi / 5600);
+    sweep.row_time_us.push_back(r);
+    sweep.row_flag.push_back(255);
+    sweep.row_valid.push_back(true);
+    for (double da : {-0.4, -0.2, 0.0, 0.2, 0.4}) {  // the wall across the row's 0.9 deg
+      double range = 0;
+      if (!hits_corner(sweep.encoder_angle_rad[r] + deg_to_rad(da), range)) continue;
+      const int bin = static_cast<int>(std::floor(range / 0.1));
+      if (bin < 400) sweep.power[static_cast<std::size_t>(r) * 400 + bin] = 200;
+    }
+  }
+  PreparedFrame frame;
+  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(sweep, OccupancyOptions{}, 0.0));
+  frame.index = std::make_shared<PolarIndex>(*grid);
+  frame.grid = grid;
+  SeededRandom random(2);
+  for (int i = 0; i < 40000; ++i) {  // LiDAR points on the walls, heights in [-0.6, 0.6] m
+    const double z = random.uniform(-0.6, 0.6);
+    const bool first = random.uniform01() < 0.5;
+    const double x = first ? 12.0 : random.uniform(0.5, 12.0);
+    const double y = first ? random.uniform(-6.0, 6.0) : 9.0;
+    frame.x_m.push_back(static_cast<float>(x));
+    frame.y_m.push_back(static_cast<float>(y));
+    frame.z_m.push_back(static_cast<float>(z));
+  }
+  return frame;
+}
+
+}  // namespace
+
+TEST(Restrainer, FormulasAsInTheDesign) {
+  const double half = 0.25, h = 0.5;
+  EXPECT_DOUBLE_EQ(restrainer_value(Restrainer::kParabolic, 0.0, half), 1.0);
+  EXPECT_NEAR(restrainer_value(Restrainer::kParabolic, half, half), 0.0, 1e-15);
+  EXPECT_NEAR(restrainer_value(Restrainer::kParabolic, 0.1, half), 4 * (half - 0.1) * (0.1 + half) / (h * h), 1e-12);
+  EXPECT_DOUBLE_EQ(restrainer_value(Restrainer::kBox, 0.2, half), 1.0);
+  // As printed: h^2 / (2 d_u^2 d_l^2); 8 / h^2 at the centre.
+  EXPECT_NEAR(restrainer_value(Restrainer::kPaper, 0.0, half), 8.0 / (h * h), 1e-12);
+  const double z = 0.07, du = half - z, dl = z + half;
+  EXPECT_NEAR(restrainer_value(Restrainer::kPaper, z, half), h * h / (2 * du * du * dl * dl), 1e-9);
+  // The guard caps the divergence at the faces.
+  const double g = kPaperRestrainerGuard * h, cap_du = g, cap_dl = h;
+  EXPECT_NEAR(restrainer_value(Restrainer::kPaper, half, half), h * h / (2 * cap_du * cap_du * cap_dl * cap_dl), 1e-6);
+  EXPECT_TRUE(std::isfinite(restrainer_value(Restrainer::kPaper, -half, half)));
+  EXPECT_EQ(restrainer_from_name("paper"), Restrainer::kPaper);
+  EXPECT_THROW(restrainer_from_name("cubic"), std::invalid_argument);
+}
+
+TEST(Cost, MatchesABruteForcePerPointSum) {
+  const std::vector<PreparedFrame> frames = synthetic_frames(IndexKind::kAuto);
+  const Eigen::Isometry3d T = T_from_xi(kTruth, mount_from_name("rx180"));
+  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
+    const CostValue value = CostFunction(frames, {restrainer, false, 0}).evaluate(T);
+    double phi = 0.0, band = 0.0;
+    std::int64_t contained = 0;
+    for (const PreparedFrame& frame : frames) {
+      const OccupancyGrid& grid = *frame.grid;
+      for (std::size_t i = 0; i < frame.size(); ++i) {
+        const Eigen::Vector3d p = T * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+        const double r = std::hypot(p.x(), p.y()), half = r * grid.tan_half_vertical;
+        if (std::abs(p.z()) > half || r < grid.min_range_edge_m() || r >= grid.max_range_edge_m()) continue;
+        const double du = half - p.z(), dl = p.z() + half, hh = 2 * half;
+        const double H = restrainer == Restrainer::kBox ? 1.0
+                         : restrainer == Restrainer::kParabolic
+                             ? 4 * du * dl / (hh * hh)
+                             : hh * hh / (2 * std::pow(std::max(du, 0.05 * hh), 2) * std::pow(std::max(dl, 0.05 * hh), 2));
+        band += H;
+        const Containment c = test::reference_locate(grid, p.x(), p.y(), p.z());
+        if (c.weight == 0.0f) continue;
+        phi += H * c.weight;
+        ++contained;
+      }
+    }
+    EXPECT_GT(contained, 1000);
+    EXPECT_NEAR(value.phi, phi, 1e-9 * phi) << restrainer_name(restrainer);
+    EXPECT_NEAR(value.band_weight, band, 1e-9 * band);
+    EXPECT_EQ(value.contained_points, contained);
+    EXPECT_DOUBLE_EQ(value.normalised(), value.phi / value.band_weight);
+  }
+}
+
+TEST(Cost, IdenticalForOneAndTwoThreads) {
+  const std::vector<PreparedFrame> frames = synthetic_frames(IndexKind::kEmbree);
+  SeededRandom random(4);
+  for (int trial = 0; trial < 5; ++trial) {
+    Xi xi = kTruth;
+    for (double& v : xi) v += random.uniform(-0.5, 0.5);
+    const Eigen::Isometry3d T = T_from_xi(xi, mount_from_name("rx180"));
+    const CostValue one = CostFunction(frames, {Restrainer::kParabolic, false, 1}).evaluate(T);
+    const CostValue two = CostFunction(frames, {Restrainer::kParabolic, false, 2}).evaluate(T);
+    EXPECT_EQ(one.phi, two.phi);  // bitwise: fixed-order reduction
+    EXPECT_EQ(one.band_weight, two.band_weight);
+    EXPECT_EQ(one.contained_points, two.contained_points);
+  }
+}
+
+TEST(Cost, AnalyticCornerPeaksAtTheTruth) {
+  const CostFunction cost({corner_frame()}, {Restrainer::kParabolic, false, 0});
+  const MountRotation identity = mount_from_name("identity");
+  const double at_truth = cost.objective(T_from_xi({0, 0, 0, 0, 0, 0}, identity));
+  EXPECT_GT(at_truth, 100.0);
+  for (int k : {2, 3, 4}) {  // yaw, x, y are fixed by two walls
+    for (double delta : {-0.6, -0.3, -0.15, 0.15, 0.3, 0.6}) {
+      Xi xi{};
+      xi[k] = delta;
+      EXPECT_LT(cost.objective(T_from_xi(xi, identity)), at_truth) << kXiNames[k] << " " << delta;
+    }
+  }
+}
+
+TEST(Cost, GroundRemovalOnTheRealOrrSample) {
+  LIRACO_REQUIRE_SHARED(dir, "orr-2019-01-10-14-36-48");
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  auto cost_with = [&](bool ground_removal) {
+    PrepareOptions options;
+    options.lidar.ground.enabled = ground_removal;
+    return CostFunction(prepare_frames(dataset.frames, options, dataset.radar_min_range_m), {});
+  };
+  const CostFunction kept = cost_with(false), removed = cost_with(true);
+  const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, dataset.mount);
+  auto at_tz = [&](const CostFunction& cost, double tz) {
+    Xi xi = truth;
+    xi[5] = tz;
+    return cost.objective(T_from_xi(xi, dataset.mount));
+  };
+  const double truth_kept = at_tz(kept, truth[5]), truth_removed = at_tz(removed, truth[5]);
+  // With the ground kept, lifting it into the radar band beats the truth ...
+  double best_lifted = 0.0;
+  for (double tz = -2.0; tz <= -1.0; tz += 0.1) best_lifted = std::max(best_lifted, at_tz(kept, tz));
+  EXPECT_GT(best_lifted, truth_kept);
+  // ... and with it removed, the ground-lift positions fall far below the truth.
+  for (double tz : {-1.6, -1.8, -2.0}) EXPECT_LT(at_tz(removed, tz), 0.5 * truth_removed) << "t_z " << tz;
+  EXPECT_NEAR(truth_removed, truth_kept, 0.01 * truth_kept);  // the ground is not in the band at the truth
+}

@@ -1,0 +1,157 @@
+// The dataset reader: layout detection, pairing, ego-motion, truth, stationary frames, faults.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/io/dataset.hpp"
+#include "liraco/io/input_error.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+namespace fs = std::filesystem;
+
+namespace {
+
+const Xi kBoreasTruth{0.4, -0.3, -2.0, 0.05, -0.04, 0.2};
+const Xi kOrrTruth{-0.3, 0.45, 0.45, 0.1, -0.46, 0.28};
+
+std::string copy_dataset(const std::string& source, const std::string& label) {
+  const std::string dir = test::scratch_dir(label);
+  fs::copy(source, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  return dir;
+}
+
+const DatasetProblem* find_problem(const Dataset& dataset, const std::string& fragment) {
+  for (const auto& problem : dataset.problems)
+    if (problem.line().find(fragment) != std::string::npos) return &problem;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Dataset, StationaryNeedsFiveSlowSweepsAroundTheFrame) {
+  std::vector<std::optional<double>> speeds = {0.0, 0.01, 0.02, 0.0, 0.01, 0.04, 0.2, 0.0, std::nullopt, 0.0};
+  const std::vector<bool> stationary = stationary_frames(speeds);
+  const std::vector<bool> expected = {false, false, true, true, false, false, false, false, false, false};
+  EXPECT_EQ(stationary, expected);
+}
+
+TEST(Dataset, RealOrrSample) {
+  LIRACO_REQUIRE_SHARED(dir, "orr-2019-01-10-14-36-48");
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  EXPECT_EQ(dataset.layout, DatasetLayout::kOrr);
+  EXPECT_EQ(dataset.radar_files_found, 5u);
+  EXPECT_EQ(dataset.lidar_files_found, 28u);
+  ASSERT_EQ(dataset.frames.size(), 5u);
+  for (const Frame& frame : dataset.frames) {
+    EXPECT_EQ(frame.radar.num_rows, 400);
+    EXPECT_EQ(frame.radar.num_bins, 3768);
+    EXPECT_DOUBLE_EQ(frame.radar.range.resolution_m, 0.0432);
+    ASSERT_EQ(frame.lidar_scans.size(), 1u);
+    EXPECT_NEAR(static_cast<double>(frame.lidar_scans[0].size()), 21000.0, 600.0);
+    ASSERT_TRUE(frame.ego_motion.has_value());
+    EXPECT_GT(frame.ego_motion->speed_mps, 7.0);
+    EXPECT_LT(frame.ego_motion->speed_mps, 10.0);
+    EXPECT_FALSE(frame.stationary);
+  }
+  ASSERT_TRUE(dataset.T_radar_lidar_truth.has_value());
+  EXPECT_NEAR(dataset.T_radar_lidar_truth->translation().y(), -0.461, 1e-3);
+}
+
+TEST(Dataset, RealOrrOverlapPairingTakesEveryScanDuringTheSweep) {
+  LIRACO_REQUIRE_SHARED(dir, "orr-2019-01-10-14-36-48");
+  DatasetOptions options;
+  options.pairing = Pairing::kOverlap;
+  const Dataset dataset = load_dataset(dir, options);
+  for (const Frame& frame : dataset.frames) {
+    EXPECT_GE(frame.lidar_scans.size(), 4u);  // 20 Hz during a 0.25 s sweep
+    EXPECT_LE(frame.lidar_scans.size(), 6u);
+    for (const LidarScan& scan : frame.lidar_scans) {
+      EXPECT_GE(scan.time_s(), frame.radar.first_row_time_s());
+      EXPECT_LE(scan.time_s(), frame.radar.last_row_time_s());
+    }
+  }
+}
+
+TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 6, 16, 3, kBoreasTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  EXPECT_EQ(dataset.layout, DatasetLayout::kBoreas);
+  EXPECT_EQ(dataset.mount.name, "rx180");
+  ASSERT_EQ(dataset.frames.size(), 6u);
+  EXPECT_DOUBLE_EQ(dataset.frames[0].radar.range.resolution_m, 0.0596);
+  EXPECT_DOUBLE_EQ(dataset.frames[0].radar.range.offset_m, -0.31);
+  EXPECT_EQ(dataset.frames[0].radar.num_bins, 3360);
+  EXPECT_FALSE(dataset.frames[0].lidar_scans[0].point_time_s.empty());
+  const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, dataset.mount);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(truth[k], kBoreasTruth[k], 1e-9);
+  // Zero speed everywhere: the frames with two neighbours each side are stationary.
+  EXPECT_FALSE(dataset.frames[1].stationary);
+  EXPECT_TRUE(dataset.frames[2].stationary);
+  EXPECT_TRUE(dataset.frames[3].stationary);
+  DatasetOptions stationary;
+  stationary.stationary_only = true;
+  EXPECT_EQ(load_dataset(dir, stationary).frames.size(), 2u);
+}
+
+TEST(Dataset, SimulatedOrrLayoutReadsBack) {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kOrr, 3, 8, 4, kOrrTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  EXPECT_EQ(dataset.layout, DatasetLayout::kOrr);
+  ASSERT_EQ(dataset.frames.size(), 3u);
+  EXPECT_EQ(dataset.frames[0].radar.file_time_us, dataset.frames[0].radar.row_time_us.front());
+  const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, dataset.mount);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(truth[k], kOrrTruth[k], 1e-6);
+}
+
+TEST(Dataset, UnknownLayoutIsOneLineNamingTheFolder) {
+  const std::string dir = test::scratch_dir("unknown");
+  fs::create_directories(dir + "/images");
+  try {
+    read_dataset(dir, DatasetOptions{});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), dir);
+    EXPECT_NE(std::string(error.what()).find("unknown dataset layout"), std::string::npos);
+  }
+  EXPECT_THROW(read_dataset(dir + "/missing", DatasetOptions{}), InputError);
+}
+
+TEST(Dataset, FaultsInsideTheFolderAreReportedPerFile) {
+  const std::string source = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 8, 5, kBoreasTruth);
+  const std::string dir = copy_dataset(source, "faults");
+  std::vector<fs::path> radar, lidar;
+  for (const auto& entry : fs::directory_iterator(dir + "/radar")) radar.push_back(entry.path());
+  for (const auto& entry : fs::directory_iterator(dir + "/lidar")) lidar.push_back(entry.path());
+  std::sort(radar.begin(), radar.end());
+  std::sort(lidar.begin(), lidar.end());
+  std::ofstream(radar[0], std::ios::binary | std::ios::trunc) << "not a png";  // corrupt sweep
+  fs::resize_file(lidar[1], fs::file_size(lidar[1]) - 5);                      // truncated scan
+  fs::remove(dir + "/calib/T_radar_lidar.txt");                                // missing calibration
+  const Dataset dataset = read_dataset(dir, DatasetOptions{});
+  ASSERT_NE(find_problem(dataset, radar[0].string() + ": not a PNG"), nullptr);
+  ASSERT_NE(find_problem(dataset, lidar[1].string() + ": size"), nullptr);
+  const DatasetProblem* calib = find_problem(dataset, "T_radar_lidar.txt: missing calibration");
+  ASSERT_NE(calib, nullptr);
+  EXPECT_FALSE(calib->fatal);
+  EXPECT_FALSE(dataset.T_radar_lidar_truth.has_value());
+  EXPECT_TRUE(dataset.has_fatal_problem());
+  EXPECT_THROW(load_dataset(dir, DatasetOptions{}), InputError);
+}
+
+TEST(Dataset, SweepWithoutLidarInTimeIsAFault) {
+  const std::string source = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 8, 6, kBoreasTruth);
+  const std::string dir = copy_dataset(source, "unpaired");
+  std::vector<fs::path> lidar;
+  for (const auto& entry : fs::directory_iterator(dir + "/lidar")) lidar.push_back(entry.path());
+  std::sort(lidar.begin(), lidar.end());
+  fs::remove(lidar[2]);
+  const Dataset dataset = read_dataset(dir, DatasetOptions{});
+  ASSERT_NE(find_problem(dataset, "no LiDAR scan in time"), nullptr);
+  EXPECT_THROW(load_dataset(dir, DatasetOptions{}), InputError);
+  DatasetOptions drop;
+  drop.drop_unpaired = true;
+  EXPECT_EQ(load_dataset(dir, drop).frames.size(), 2u);
+}

@@ -1,0 +1,187 @@
+// Both containment indexes against a brute-force reference and each other: random sweeps,
+// points and poses, plus points on cell edges, at the azimuth wrap-around and the range limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/index/embree_index.hpp"
+#include "liraco/index/polar_index.hpp"
+#include "liraco/util/seeded_random.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+
+namespace {
+
+RadarSweep random_sweep(std::uint64_t seed, int rows, int bins, double resolution_m, bool irregular) {
+  SeededRandom random(seed);
+  RadarSweep sweep;
+  sweep.num_rows = rows;
+  sweep.num_bins = bins;
+  sweep.range = {resolution_m, random.uniform(-0.4, 0.0), random.uniform01() < 0.5 ? 0.5 : 0.0};
+  const int step = 5600 / rows;
+  const int first = static_cast<int>(random.below(static_cast<std::uint64_t>(step)));
+  for (int r = 0; r < rows; ++r) {
+    int count = first + r * step;
+    if (irregular && r > rows / 2) count = std::min(5599, count + step / 3);  // a glitch in the encoder
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(count));
+    sweep.encoder_angle_rad.push_back(count * 2.0 * kPi / 5600);
+    sweep.row_time_us.push_back(1000000 + 625 * r);
+    sweep.row_flag.push_back(255);
+    sweep.row_valid.push_back(r % 50 != 7);
+  }
+  for (int i = 0; i < rows * bins; ++i) {
+    const double u = random.uniform01();
+    sweep.power.push_back(static_cast<std::uint8_t>(u < 0.9 ? random.below(50) : 50 + random.below(206)));
+  }
+  return sweep;
+}
+
+Containment locate(const ContainmentIndex& index, const OccupancyGrid& grid, double x, double y, double z) {
+  const BandSample sample = band_sample(grid, x, y, z);
+  return sample.in_band ? index.locate(x, y, z, sample) : Containment{};
+}
+
+struct Point {
+  double x, y, z;
+};
+
+std::vector<Point> random_points(std::uint64_t seed, const OccupancyGrid& grid, int n) {
+  SeededRandom random(seed);
+  std::vector<Point> points;
+  for (int i = 0; i < n; ++i) {
+    const double r = random.uniform(0.0, grid.max_range_edge_m() + 3.0);
+    const double a = random.uniform(-kPi, kPi);
+    const double z = random.uniform(-1.2, 1.2) * r * grid.tan_half_vertical;
+    points.push_back({r * std::cos(a), r * std::sin(a), z});
+  }
+  return points;
+}
+
+// Points exactly on range edges, azimuth edges, the wrap-around and the band faces.
+std::vector<Point> edge_points(const OccupancyGrid& grid) {
+  std::vector<Point> points;
+  for (const OccupiedCell& cell : grid.cells) {
+    if (points.size() > 6000) break;
+    const double lower_r = grid.bin_lower_m(cell.bin), upper_r = grid.bin_upper_m(cell.bin);
+    const double lower_a = grid.row_centre_rad[cell.row] - grid.half_horizontal_rad;
+    for (double r : {lower_r, upper_r, 0.5 * (lower_r + upper_r)})
+      for (double a : {lower_a, lower_a + 2 * grid.half_horizontal_rad, grid.row_centre_rad[cell.row]})
+        for (double zf : {0.0, 1.0, -1.0, 0.999999})
+          points.push_back({r * std::cos(a), r * std::sin(a), zf * r * grid.tan_half_vertical});
+  }
+  for (double a : {kPi, -kPi, std::nextafter(kPi, 0.0), 0.0})
+    for (double r : {grid.min_range_edge_m(), grid.max_range_edge_m(), std::nextafter(grid.max_range_edge_m(), 0.0), 20.0})
+      points.push_back({r * std::cos(a), r * std::sin(a), 0.0});
+  return points;
+}
+
+struct SweepCase {
+  const char* name;
+  int rows, bins;
+  double resolution_m, beamwidth_deg;
+  bool irregular;
+};
+
+class IndexAgreement : public ::testing::TestWithParam<SweepCase> {};
+
+}  // namespace
+
+TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
+  const SweepCase c = GetParam();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    OccupancyOptions options;
+    options.horizontal_beamwidth_deg = c.beamwidth_deg;
+    options.max_range_m = c.bins * c.resolution_m * 0.9;
+    options.min_range_m = 2.0;
+    const OccupancyGrid grid = build_occupancy_grid(random_sweep(seed, c.rows, c.bins, c.resolution_m, c.irregular), options, 0.0);
+    std::vector<std::unique_ptr<ContainmentIndex>> indexes;
+    indexes.push_back(std::make_unique<EmbreeIndex>(grid));
+    if (polar_index_applies(grid)) indexes.push_back(std::make_unique<PolarIndex>(grid));
+    EXPECT_EQ(polar_index_applies(grid), !c.irregular && c.beamwidth_deg <= 360.0 / c.rows + 1e-9);
+    int contained = 0;
+    for (const Point& p : random_points(seed * 7, grid, 20000)) {
+      const Containment expected = test::reference_locate(grid, p.x, p.y, p.z);
+      contained += expected.weight > 0 ? 1 : 0;
+      for (const auto& index : indexes) {
+        const Containment got = locate(*index, grid, p.x, p.y, p.z);
+        ASSERT_EQ(got.weight, expected.weight) << index->name() << " at " << p.x << "," << p.y << "," << p.z;
+        if (expected.weight > 0 && c.beamwidth_deg <= 360.0 / c.rows) {
+          ASSERT_EQ(got.row, expected.row);
+        }
+        if (expected.weight > 0) {
+          ASSERT_EQ(got.bin, expected.bin);
+        }
+      }
+    }
+    EXPECT_GT(contained, 100) << "the test must exercise containment";
+  }
+}
+
+TEST_P(IndexAgreement, PolarAndEmbreeAgreeOnEdges) {
+  const SweepCase c = GetParam();
+  OccupancyOptions options;
+  options.horizontal_beamwidth_deg = c.beamwidth_deg;
+  options.max_range_m = c.bins * c.resolution_m * 0.9;
+  const OccupancyGrid grid = build_occupancy_grid(random_sweep(11, c.rows, c.bins, c.resolution_m, c.irregular), options, 0.0);
+  if (!polar_index_applies(grid)) GTEST_SKIP() << "the polar index does not apply to this sweep";
+  const PolarIndex polar(grid);
+  const EmbreeIndex embree(grid);
+  int inside = 0;
+  for (const Point& p : edge_points(grid)) {
+    const Containment a = locate(polar, grid, p.x, p.y, p.z), b = locate(embree, grid, p.x, p.y, p.z);
+    ASSERT_EQ(a.weight, b.weight);
+    ASSERT_EQ(a.row, b.row);
+    ASSERT_EQ(a.bin, b.bin);
+    inside += a.weight > 0 ? 1 : 0;
+  }
+  EXPECT_GT(inside, 100);
+}
+
+TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
+  const SweepCase c = GetParam();
+  OccupancyOptions options;
+  options.horizontal_beamwidth_deg = c.beamwidth_deg;
+  options.max_range_m = c.bins * c.resolution_m * 0.9;
+  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(random_sweep(21, c.rows, c.bins, c.resolution_m, c.irregular), options, 0.0));
+  if (!polar_index_applies(*grid)) GTEST_SKIP() << "the polar index does not apply to this sweep";
+  PreparedFrame polar_frame, embree_frame;
+  polar_frame.grid = embree_frame.grid = grid;
+  polar_frame.index = std::make_shared<PolarIndex>(*grid);
+  embree_frame.index = std::make_shared<EmbreeIndex>(*grid);
+  for (const Point& p : random_points(5, *grid, 30000)) {
+    for (PreparedFrame* f : {&polar_frame, &embree_frame}) {
+      f->x_m.push_back(static_cast<float>(p.x));
+      f->y_m.push_back(static_cast<float>(p.y));
+      f->z_m.push_back(static_cast<float>(p.z));
+    }
+  }
+  SeededRandom random(9);
+  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
+    const CostFunction polar_cost({polar_frame}, {restrainer, false, 2});
+    const CostFunction embree_cost({embree_frame}, {restrainer, false, 2});
+    for (int trial = 0; trial < 5; ++trial) {
+      const Xi xi{random.uniform(-2, 2), random.uniform(-2, 2), random.uniform(-5, 5),
+                  random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-0.3, 0.3)};
+      const Eigen::Isometry3d T = T_from_xi(xi, mount_from_name("identity"));
+      const CostValue a = polar_cost.evaluate(T), b = embree_cost.evaluate(T);
+      EXPECT_EQ(a.phi, b.phi);
+      EXPECT_EQ(a.contained_points, b.contained_points);
+      EXPECT_GT(a.contained_points, 0);
+      const auto set_a = locate_points(polar_frame, T), set_b = locate_points(embree_frame, T);
+      for (std::size_t i = 0; i < set_a.size(); ++i) {
+        ASSERT_EQ(set_a[i].row, set_b[i].row);
+        ASSERT_EQ(set_a[i].bin, set_b[i].bin);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sweeps, IndexAgreement,
+                         ::testing::Values(SweepCase{"navtech", 400, 400, 0.25, 0.9, false},
+                                           SweepCase{"narrow_beam", 400, 300, 0.3, 0.6, false},
+                                           SweepCase{"wide_beam", 400, 300, 0.3, 1.3, false},
+                                           SweepCase{"irregular", 400, 300, 0.3, 0.9, true},
+                                           SweepCase{"coarse", 100, 120, 0.8, 3.6, false}),
+                         [](const ::testing::TestParamInfo<SweepCase>& sweep) { return std::string(sweep.param.name); });

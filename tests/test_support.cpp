@@ -1,0 +1,68 @@
+#include "test_support.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+namespace fs = std::filesystem;
+
+namespace liraco::test {
+
+std::string shared_data(const std::string& name) {
+  const fs::path path = fs::path(LIRACO_SHARED_DATA) / name;
+  std::error_code error;
+  return fs::exists(path, error) ? path.string() : std::string();
+}
+
+std::string scratch_dir(const std::string& label) {
+  static std::atomic<int> counter{0};
+  const fs::path path = fs::temp_directory_path() /
+                        ("liraco-test-" + std::to_string(getpid()) + "-" + label + "-" + std::to_string(counter++));
+  fs::remove_all(path);
+  fs::create_directories(path);
+  return path.string();
+}
+
+std::string small_synthetic_dataset(DatasetLayout layout, int frames, int lidar_beams, std::uint64_t seed,
+                                    const Xi& truth_xi) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> cache;
+  const std::string key = std::string(dataset_layout_name(layout)) + std::to_string(frames) + "-" +
+                          std::to_string(lidar_beams) + "-" + std::to_string(seed) + format_xi(truth_xi);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  const std::string dir = scratch_dir("synthetic");
+  SyntheticDatasetOptions options;
+  options.layout = layout;
+  options.frames = frames;
+  options.lidar_beams = lidar_beams;
+  options.seed = seed;
+  options.truth_xi = truth_xi;
+  write_synthetic_dataset(dir, options);
+  cache[key] = dir;
+  return dir;
+}
+
+Containment reference_locate(const OccupancyGrid& grid, double x, double y, double z) {
+  constexpr long double kTwoPi = 2.0L * 3.141592653589793238462643383279502884L;
+  Containment best;
+  const long double r = std::sqrt(static_cast<long double>(x) * x + static_cast<long double>(y) * y);
+  const long double azimuth = std::atan2(static_cast<long double>(y), static_cast<long double>(x));
+  if (std::abs(static_cast<long double>(z)) > r * grid.tan_half_vertical) return best;
+  for (const OccupiedCell& cell : grid.cells) {
+    const long double centre = grid.range.range_of_bin_m(cell.bin);
+    if (r < centre - grid.range.resolution_m / 2 || r >= centre + grid.range.resolution_m / 2) continue;
+    long double past = azimuth - (grid.row_centre_rad[cell.row] - grid.half_horizontal_rad);
+    while (past < 0) past += kTwoPi;
+    while (past >= kTwoPi) past -= kTwoPi;
+    if (past >= 2 * grid.half_horizontal_rad) continue;
+    if (cell.weight > best.weight) best = {cell.weight, cell.row, cell.bin};
+  }
+  return best;
+}
+
+}  // namespace liraco::test

@@ -1,0 +1,28 @@
+#pragma once
+// Helpers shared by the tests: where the real data is, scratch folders, small simulated sets.
+#include <string>
+
+#include "liraco/index/containment_index.hpp"
+#include "liraco/io/dataset.hpp"
+#include "liraco/synth/synthetic_dataset.hpp"
+
+namespace liraco::test {
+
+// ../shared/data/<name>, or "" when absent (the caller then skips with a message).
+std::string shared_data(const std::string& name);
+#define LIRACO_REQUIRE_SHARED(var, name)                                                   \
+  const std::string var = ::liraco::test::shared_data(name);                              \
+  if (var.empty()) GTEST_SKIP() << "../shared/data/" << name << " is absent: real-data test skipped"
+
+// A fresh empty folder under the system temp dir, unique per call.
+std::string scratch_dir(const std::string& label);
+
+// A small simulated dataset (few LiDAR beams, few frames), written once per process per key.
+std::string small_synthetic_dataset(DatasetLayout layout, int frames, int lidar_beams, std::uint64_t seed,
+                                    const Xi& truth_xi);
+
+// Independent reference: every occupied frustum tested on its own, in long double; the
+// largest weight of the frusta that hold the point.
+Containment reference_locate(const OccupancyGrid& grid, double x, double y, double z);
+
+}  // namespace liraco::test
