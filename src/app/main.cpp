@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   runners["inspect"] = liraco::app::add_inspect_command(app);
   runners["cost"] = liraco::app::add_cost_command(app);
   runners["calibrate"] = liraco::app::add_calibrate_command(app);
-  //runners["bench"] = liraco::app::add_bench_command(app);
+  runners["bench"] = liraco::app::add_bench_command(app);
   runners["demo"] = liraco::app::add_demo_command(app);
   try {
     app.parse(argc, argv);

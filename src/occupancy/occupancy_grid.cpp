@@ -29,6 +29,8 @@ OccupancyGrid build_occupancy_grid(const RadarSweep& sweep, const OccupancyOptio
   grid.range = sweep.range;
   grid.regular_azimuths = sweep.has_regular_azimuths();
   grid.azimuth_spacing_rad = sweep.azimuth_spacing_rad();
+  grid.inverse_azimuth_spacing = 1.0 / grid.azimuth_spacing_rad;
+  grid.inverse_resolution = 1.0 / grid.range.resolution_m;
   grid.half_horizontal_rad = 0.5 * deg_to_rad(options.horizontal_beamwidth_deg);
   grid.tan_half_vertical = std::tan(0.5 * deg_to_rad(options.vertical_beamwidth_deg));
   grid.row_centre_rad.resize(sweep.num_rows);
@@ -37,14 +39,15 @@ OccupancyGrid build_occupancy_grid(const RadarSweep& sweep, const OccupancyOptio
   set_bin_limits(grid, options.min_range_m.value_or(dataset_min_range_m), options.max_range_m, sweep.num_bins);
   if (grid.max_bin < grid.min_bin)
     throw InputError(sweep.source_path, "no radar bins left inside the range limits");
-  grid.weight.assign(static_cast<std::size_t>(grid.num_rows) * grid.num_bins, 0.0f);
+  grid.weight_code.assign(static_cast<std::size_t>(grid.num_rows) * grid.num_bins, 0);
+  grid.weight_of_code = {0.0f, static_cast<float>(options.weak_weight), static_cast<float>(options.strong_weight)};
   for (int row = 0; row < grid.num_rows; ++row) {
     if (!sweep.row_valid[row]) continue;
     for (int bin = grid.min_bin; bin <= grid.max_bin; ++bin) {
-      const float weight = options.weight_of(sweep.power_at(row, bin));
-      if (weight == 0.0f) continue;
-      grid.weight[static_cast<std::size_t>(row) * grid.num_bins + bin] = weight;
-      grid.cells.push_back({row, bin, weight});
+      const std::uint8_t code = options.weight_code_of(sweep.power_at(row, bin));
+      if (code == 0) continue;
+      grid.weight_code[static_cast<std::size_t>(row) * grid.num_bins + bin] = code;
+      grid.cells.push_back({row, bin, grid.weight_of_code[code]});
     }
   }
   return grid;

@@ -193,6 +193,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const BoxScene scene = make_box_scene(options.scene, options.frames * options.frame_spacing_m, options.seed);
   LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128);
   if (orr && options.lidar_beams > 0) lidar.elevations_deg = every_nth_beam(lidar.elevations_deg, options.lidar_beams);
+  if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
   const RadarModel radar = orr ? cts350x_model() : cir304h_model();
   const fs::path root(out_dir);
   const fs::path radar_dir = root / "radar", lidar_dir = root / (orr ? "velodyne_left" : "lidar");

@@ -4,6 +4,7 @@
 // Cell (row i, bin j) covers range [r_j - dr/2, r_j + dr/2) with r_j the bin's range, azimuth
 // [c_i - dB_H/2, c_i + dB_H/2) with c_i the row's centre azimuth, and |z| <= h(r)/2 with
 // h(r) = 2 r tan(dB_V/2) evaluated at the point's own range.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -26,16 +27,21 @@ struct OccupancyGrid {
   RangeReading range;
   bool regular_azimuths = false;
   double azimuth_spacing_rad = 0.0;
+  double inverse_azimuth_spacing = 0.0;  // 1 / azimuth_spacing_rad
+  double inverse_resolution = 0.0;       // 1 / range.resolution_m
   double first_row_lower_rad = 0.0;  // c_0 - dB_H/2
   double half_horizontal_rad = 0.0;  // dB_H / 2
   double tan_half_vertical = 0.0;    // tan(dB_V / 2)
   std::vector<double> row_centre_rad;
-  std::vector<float> weight;  // num_rows x num_bins, 0 = not occupied
+  // num_rows x num_bins codes into weight_of_code: 0 empty, 1 weak, 2 strong. One byte per
+  // cell keeps the grid a quarter the size of floats, which matters for cache misses.
+  std::vector<std::uint8_t> weight_code;
+  std::array<float, 3> weight_of_code{0.0f, 1.0f, 1.5f};
   std::vector<OccupiedCell> cells;
 
   float weight_at(int row, int bin) const {
-    return weight[static_cast<std::size_t>(row) * static_cast<std::size_t>(num_bins) +
-                  static_cast<std::size_t>(bin)];
+    return weight_of_code[weight_code[static_cast<std::size_t>(row) * static_cast<std::size_t>(num_bins) +
+                                      static_cast<std::size_t>(bin)]];
   }
   double bin_lower_m(int bin) const { return range.range_of_bin_m(bin) - 0.5 * range.resolution_m; }
   double bin_upper_m(int bin) const { return range.range_of_bin_m(bin) + 0.5 * range.resolution_m; }

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <optional>
 
 namespace liraco {
@@ -16,10 +17,11 @@ struct OccupancyOptions {
 
   // Throws std::invalid_argument with one line naming the bad option.
   void validate() const;
-  float weight_of(unsigned intensity) const {
-    if (intensity > w_threshold) return static_cast<float>(strong_weight);
-    if (intensity > v_threshold) return static_cast<float>(weak_weight);
-    return 0.0f;
+  // 2: above W_th (strong_weight), 1: above V_th (weak_weight), 0: not occupied.
+  std::uint8_t weight_code_of(unsigned intensity) const {
+    if (intensity > w_threshold) return 2;
+    if (intensity > v_threshold) return 1;
+    return 0;
   }
 };
 

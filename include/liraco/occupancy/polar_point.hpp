@@ -1,6 +1,7 @@
 #pragma once
 // Where a radar-frame point falls in a sweep's polar grid. Every containment index uses these
 // same functions, so they agree exactly on cell edges.
+#include <algorithm>
 #include <cmath>
 
 #include "liraco/geometry/rotation.hpp"
@@ -21,7 +22,7 @@ inline BandSample band_sample(const OccupancyGrid& grid, double x, double y, dou
   const double tan2 = grid.tan_half_vertical * grid.tan_half_vertical;
   if (z * z > r2 * tan2) return sample;
   const double r = std::sqrt(r2);
-  const double u = (r - grid.range.offset_m) / grid.range.resolution_m - grid.range.bin_centre_fraction + 0.5;
+  const double u = (r - grid.range.offset_m) * grid.inverse_resolution - grid.range.bin_centre_fraction + 0.5;
   const double bin = std::floor(u);
   if (bin < grid.min_bin || bin > grid.max_bin) return sample;
   sample.in_band = true;
@@ -31,21 +32,55 @@ inline BandSample band_sample(const OccupancyGrid& grid, double x, double y, dou
   return sample;
 }
 
-// Offset of an azimuth past a lower edge, wrapped into [0, 2 pi).
+// Offset of an azimuth in [-pi, pi] past a lower edge in [-2 pi, 4 pi), wrapped into [0, 2 pi).
 inline double azimuth_past_rad(double azimuth_rad, double lower_rad) {
-  double offset = std::fmod(azimuth_rad - lower_rad, 2.0 * kPi);
-  if (offset < 0.0) offset += 2.0 * kPi;
+  double offset = azimuth_rad - lower_rad;
+  while (offset < 0.0) offset += 2.0 * kPi;
+  while (offset >= 2.0 * kPi) offset -= 2.0 * kPi;
   return offset;
 }
 
+// atan2 to within 2e-10 rad (an odd polynomial after octant reduction), several times faster
+// than libm's; callers fall back to std::atan2 wherever the error could matter.
+inline double fast_atan2(double y, double x) {
+  constexpr double kTanPiOver8 = 0.41421356237309503;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double hi = std::max(ax, ay), lo = std::min(ax, ay);
+  if (hi == 0.0) return 0.0;
+  double t = lo / hi, base = 0.0;
+  if (t > kTanPiOver8) {
+    t = (t - 1.0) / (t + 1.0);
+    base = 0.25 * kPi;
+  }
+  const double t2 = t * t;
+  const double poly = 0.999999997018029 + t2 * (-0.3333327800937291 + t2 * (0.19997219935624572 +
+                      t2 * (-0.14226554653997997 + t2 * (0.10493657261468249 + t2 * -0.05864112797732752))));
+  double angle = base + t * poly;
+  if (ay > ax) angle = 0.5 * kPi - angle;
+  if (x < 0.0) angle = kPi - angle;
+  return y < 0.0 ? -angle : angle;
+}
+
 // Row of a regular grid whose azimuth interval holds the point; -1 in a gap between rows
-// (dB_H narrower than the row spacing).
-inline int regular_row_of(const OccupancyGrid& grid, double x, double y) {
-  const double u = azimuth_past_rad(std::atan2(y, x), grid.first_row_lower_rad) / grid.azimuth_spacing_rad;
+// (dB_H narrower than the row spacing). Exact: the fast angle decides only where it is at
+// least 1e-8 rad from every edge, std::atan2 decides the rest.
+inline int regular_row_from_angle(const OccupancyGrid& grid, double azimuth_rad) {
+  const double u = azimuth_past_rad(azimuth_rad, grid.first_row_lower_rad) * grid.inverse_azimuth_spacing;
   int row = static_cast<int>(u);
   if (row >= grid.num_rows) row = 0;  // 2 pi rounding
   const double past_lower_rad = (u - row) * grid.azimuth_spacing_rad;
   return past_lower_rad < 2.0 * grid.half_horizontal_rad ? row : -1;
+}
+
+inline int regular_row_of(const OccupancyGrid& grid, double x, double y) {
+  constexpr double kSafeRad = 1e-8;
+  const double approx = fast_atan2(y, x);
+  const double past = azimuth_past_rad(approx, grid.first_row_lower_rad);
+  const double within = past - static_cast<double>(static_cast<int>(past * grid.inverse_azimuth_spacing)) * grid.azimuth_spacing_rad;
+  const bool near_edge = within < kSafeRad || within > grid.azimuth_spacing_rad - kSafeRad ||
+                         std::abs(within - 2.0 * grid.half_horizontal_rad) < kSafeRad ||
+                         past > 2.0 * kPi - kSafeRad;
+  return regular_row_from_angle(grid, near_edge ? std::atan2(y, x) : approx);
 }
 
 // Exact test against one frustum's azimuth interval, for grids that are not regular.

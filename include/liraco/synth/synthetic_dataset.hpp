@@ -51,6 +51,7 @@ struct SyntheticDatasetOptions {
   Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
   double frame_spacing_m = 12.0;
   int lidar_beams = 0;  // 0: the model's own (HDL-32E for ORR, Alpha-Prime for Boreas)
+  double lidar_azimuth_step_deg = 0.0;  // 0: the model's own
   std::uint64_t seed = 1;
 };
 

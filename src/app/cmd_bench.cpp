@@ -1,0 +1,131 @@
+// liraco bench: cost evaluations per second and ns per LiDAR point, for both containment
+// indexes and 1 / 2 threads, on a dataset and on a Boreas-sized simulated workload.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "liraco/app/commands.hpp"
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/synth/synthetic_dataset.hpp"
+#include "liraco/util/seeded_random.hpp"
+
+namespace liraco::app {
+namespace {
+
+struct BenchCli {
+  std::vector<std::string> datasets;
+  bool boreas_sized = true;
+  int boreas_frames = 28;
+  double seconds = 2.0;
+  std::string work_dir = "build/bench-data";
+  bool json = false;
+};
+
+struct Workload {
+  std::string name;
+  Dataset dataset;
+};
+
+double peak_rss_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+Workload boreas_sized_workload(const BenchCli& cli) {
+  const std::string dir = (std::filesystem::path(cli.work_dir) / ("boreas-sized-v2-" + std::to_string(cli.boreas_frames))).string();
+  if (!std::filesystem::exists(dir + "/calib/T_radar_lidar.txt")) {
+    std::cerr << "simulating the Boreas-sized workload (" << cli.boreas_frames << " frames, 128 beams) into " << dir << '\n';
+    std::filesystem::remove_all(dir);
+    SyntheticDatasetOptions options;
+    options.frames = cli.boreas_frames;
+    options.frame_spacing_m = 6.0;
+    options.lidar_azimuth_step_deg = 0.15;  // ~220k points per scan, as the Alpha-Prime gives
+    write_synthetic_dataset(dir, options);
+  }
+  return {"boreas-sized (simulated, " + std::to_string(cli.boreas_frames) + " frames)", load_dataset(dir, DatasetOptions{})};
+}
+
+nlohmann::json bench_one(const Workload& workload, IndexKind kind, int threads, double seconds) {
+  PrepareOptions prepare;
+  prepare.index = kind;
+  const auto build_start = std::chrono::steady_clock::now();
+  const CostFunction cost(prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m),
+                          {Restrainer::kParabolic, false, threads});
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+  const Xi centre = workload.dataset.T_radar_lidar_truth ? xi_from_T(*workload.dataset.T_radar_lidar_truth, workload.dataset.mount) : Xi{};
+  SeededRandom random(7);
+  int evaluations = 0;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  double elapsed = 0.0;
+  while (elapsed < seconds || evaluations < 3) {
+    Xi xi = centre;
+    for (int k = 0; k < 6; ++k) xi[k] += random.uniform(-1.0, 1.0) * (xi_param_is_angle(k) ? 2.0 : 0.3);
+    checksum += cost.evaluate(T_from_xi(xi, workload.dataset.mount)).phi;
+    ++evaluations;
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  const double per_eval_s = elapsed / evaluations;
+  const double ns_per_point = per_eval_s * 1e9 / static_cast<double>(cost.point_count());
+  return {{"workload", workload.name},
+          {"index", cost.frames().front().index->name()},
+          {"threads", threads},
+          {"frames", cost.frames().size()},
+          {"points", cost.point_count()},
+          {"evaluations_per_s", 1.0 / per_eval_s},
+          {"ns_per_point", ns_per_point},
+          {"ns_per_point_per_core", ns_per_point * threads},
+          {"index_build_s", build_s},
+          {"checksum", checksum}};
+}
+
+void print_row(const nlohmann::json& row) {
+  std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(8)
+            << row["index"].get<std::string>() << std::right << std::setw(4) << row["threads"].get<int>() << std::setw(10)
+            << row["points"].get<std::size_t>() << std::fixed << std::setprecision(1) << std::setw(12)
+            << row["evaluations_per_s"].get<double>() << std::setprecision(2) << std::setw(10)
+            << row["ns_per_point"].get<double>() << std::setw(12) << row["ns_per_point_per_core"].get<double>()
+            << std::setw(10) << row["index_build_s"].get<double>() << '\n';
+}
+
+}  // namespace
+
+CommandRunner add_bench_command(CLI::App& app) {
+  auto cli = std::make_shared<BenchCli>();
+  CLI::App* command = app.add_subcommand("bench", "cost evaluations per second for both indexes and 1 / 2 threads");
+  command->add_option("datasets", cli->datasets, "datasets to benchmark besides the Boreas-sized workload");
+  command->add_flag("!--no-boreas-sized", cli->boreas_sized, "skip the simulated Boreas-sized workload");
+  command->add_option("--boreas-frames", cli->boreas_frames, "frames of the Boreas-sized workload")->capture_default_str();
+  command->add_option("--seconds", cli->seconds, "time per measurement")->capture_default_str();
+  command->add_option("--work-dir", cli->work_dir, "where the simulated workload is cached")->capture_default_str();
+  command->add_flag("--json", cli->json, "print JSON");
+  return [cli]() {
+    std::vector<Workload> workloads;
+    for (const std::string& root : cli->datasets) workloads.push_back({root, load_dataset(root, DatasetOptions{})});
+    if (cli->boreas_sized) workloads.push_back(boreas_sized_workload(*cli));
+    nlohmann::json rows = nlohmann::json::array();
+    if (!cli->json)
+      std::cout << std::left << std::setw(40) << "workload" << std::setw(8) << "index" << std::right << std::setw(4) << "thr"
+                << std::setw(10) << "points" << std::setw(12) << "evals/s" << std::setw(10) << "ns/pt" << std::setw(12)
+                << "ns/pt/core" << std::setw(10) << "build s" << '\n';
+    for (const Workload& workload : workloads)
+      for (IndexKind kind : {IndexKind::kPolar, IndexKind::kEmbree})
+        for (int threads : {1, 2}) {
+          rows.push_back(bench_one(workload, kind, threads, cli->seconds));
+          if (!cli->json) print_row(rows.back());
+        }
+    const double peak = peak_rss_mib();
+    if (cli->json)
+      std::cout << nlohmann::json{{"rows", rows}, {"peak_rss_mib", peak}}.dump(2) << '\n';
+    else
+      std::cout << "peak resident memory: " << std::setprecision(0) << peak << " MiB\n";
+    return 0;
+  };
+}
+
+}  // namespace liraco::app
