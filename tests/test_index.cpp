@@ -78,6 +78,7 @@ std::vector<Point> edge_points(const OccupancyGrid& grid) {
 }
 
 struct SweepCase {
+  friend void PrintTo(const SweepCase& c, std::ostream* out) { *out << c.name; }
   const char* name;
   int rows, bins;
   double resolution_m, beamwidth_deg;
@@ -185,3 +186,35 @@ INSTANTIATE_TEST_SUITE_P(Sweeps, IndexAgreement,
                                            SweepCase{"irregular", 400, 300, 0.3, 0.9, true},
                                            SweepCase{"coarse", 100, 120, 0.8, 3.6, false}),
                          [](const ::testing::TestParamInfo<SweepCase>& sweep) { return std::string(sweep.param.name); });
+
+TEST(PolarPoint, FastAtan2IsWithinItsBound) {
+  SeededRandom random(17);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = random.uniform(-100, 100), y = random.uniform(-100, 100);
+    worst = std::max(worst, std::abs(fast_atan2(y, x) - std::atan2(y, x)));
+  }
+  for (double a : {0.0, kPi / 4, kPi / 2, kPi, -kPi / 2, -3 * kPi / 4})
+    worst = std::max(worst, std::abs(fast_atan2(std::sin(a), std::cos(a)) - std::atan2(std::sin(a), std::cos(a))));
+  EXPECT_LT(worst, 2e-10);
+  EXPECT_EQ(fast_atan2(0.0, 0.0), std::atan2(0.0, 0.0));
+}
+
+TEST(PolarPoint, FastRowLookupEqualsTheExactOne) {
+  for (double beamwidth_deg : {0.9, 0.6}) {
+    OccupancyOptions options;
+    options.horizontal_beamwidth_deg = beamwidth_deg;
+    const OccupancyGrid grid = build_occupancy_grid(random_sweep(3, 400, 100, 0.5, false), options, 0.0);
+    SeededRandom random(23);
+    for (int i = 0; i < 300000; ++i) {
+      double a = random.uniform(-kPi, kPi);
+      if (i % 3 == 0) {  // on and within a few ulps of row edges
+        const int row = static_cast<int>(random.below(400));
+        const double edge = grid.row_centre_rad[row] - grid.half_horizontal_rad + (i % 2) * 2 * grid.half_horizontal_rad;
+        a = wrap_angle_rad(edge) + static_cast<double>(static_cast<int>(random.below(9)) - 4) * 1e-15;
+      }
+      const double r = random.uniform(1.0, 50.0), x = r * std::cos(a), y = r * std::sin(a);
+      ASSERT_EQ(regular_row_of(grid, x, y), regular_row_from_angle(grid, std::atan2(y, x))) << "azimuth " << a;
+    }
+  }
+}
