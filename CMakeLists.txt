@@ -24,6 +24,10 @@ find_package(CLI11 REQUIRED)
 
 # Warnings are errors on our own code only; third-party headers come in as SYSTEM.
 set(LIRACO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+# No fused multiply-add contraction: the AVX2 clones and the scalar code must round alike,
+# so both indexes (and the numpy reference) see the same numbers. No errno from libm and no
+# FP traps: both only let the compiler vectorise and if-convert; no result changes.
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-trapping-math)
 if(LIRACO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -44,9 +44,154 @@ PrefilterTransform prefilter_transform(const Eigen::Matrix3d& R, const Eigen::Ve
   return T;
 }
 
-template <typename Index>
-CostValue accumulate(const PreparedFrame& frame, const Index& index, std::size_t begin, std::size_t end,
-                     const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Restrainer restrainer) {
+// Band, bin, restrainer and fast row of up to kChunkPoints prefilter survivors, over
+// contiguous arrays so the compiler can vectorise it. Every operation is the one the scalar
+// functions of polar_point.hpp and restrainer.hpp perform, in the same order (and no FMA
+// contraction), so the results are bit-identical to theirs.
+struct SurvivorBatch {
+  double x[kChunkPoints], y[kChunkPoints], z[kChunkPoints];
+  double restrainer[kChunkPoints];
+  std::int32_t bin[kChunkPoints];  // -1: outside the band or the range limits
+  std::int32_t row[kChunkPoints];  // -1: between rows; -2: near a row edge, decide exactly
+};
+
+struct BatchConstants {
+  double tan_half, tan2, offset_m, inverse_resolution, centre_fraction, min_bin, max_bin;
+  double first_row_lower_rad, inverse_spacing, spacing_rad, beam_width_rad;
+  double num_rows;
+  int restrainer;
+};
+
+template <int kRestrainer>
+__attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std::size_t n, const BatchConstants& c) {
+  constexpr double kTwoPi = 2.0 * kPi, kTanPiOver8 = 0.41421356237309503, kSafeRad = 1e-8;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = b.x[k], y = b.y[k], z = b.z[k];
+    const double r2 = x * x + y * y;
+    const double r = std::sqrt(r2);
+    const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
+    const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
+    const double half = r * c.tan_half;
+    double h = 1.0;
+    if constexpr (kRestrainer == 0) {
+      const double s = z / half;
+      h = 1.0 - s * s;
+    } else if constexpr (kRestrainer == 1) {
+      const double full = 2.0 * half, floor_m = kPaperRestrainerGuard * full;
+      const double du0 = half - z, dl0 = z + half;
+      const double du = du0 < floor_m ? floor_m : du0, dl = dl0 < floor_m ? floor_m : dl0;
+      h = full * full / (2.0 * du * du * dl * dl);
+    }
+    b.restrainer[k] = h;
+    b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
+    // fast_atan2 of polar_point.hpp, branch-free
+    const double ax = std::abs(x), ay = std::abs(y);
+    const bool y_major = ay > ax;
+    const double hi = y_major ? ay : ax, lo = y_major ? ax : ay;
+    const double t0 = lo / (hi > 0.0 ? hi : 1.0);
+    const bool big = t0 > kTanPiOver8;
+    const double t = big ? (t0 - 1.0) / (t0 + 1.0) : t0;
+    const double t2 = t * t;
+    const double poly = 0.999999997018029 + t2 * (-0.3333327800937291 + t2 * (0.19997219935624572 +
+                        t2 * (-0.14226554653997997 + t2 * (0.10493657261468249 + t2 * -0.05864112797732752))));
+    double angle = (big ? 0.25 * kPi : 0.0) + t * poly;
+    angle = y_major ? 0.5 * kPi - angle : angle;
+    angle = x < 0.0 ? kPi - angle : angle;
+    angle = y < 0.0 ? -angle : angle;
+    double past = angle - c.first_row_lower_rad;
+    past = past < 0.0 ? past + kTwoPi : past;
+    past = past < 0.0 ? past + kTwoPi : past;
+    past = past >= kTwoPi ? past - kTwoPi : past;
+    const double u = past * c.inverse_spacing;
+    const double row_real = std::floor(u);
+    const double within = past - row_real * c.spacing_rad;
+    const bool near_edge = (within < kSafeRad) | (within > c.spacing_rad - kSafeRad) |
+                           (std::abs(within - c.beam_width_rad) < kSafeRad) | (past > kTwoPi - kSafeRad) |
+                           (hi == 0.0);
+    const double row_clamped = row_real >= c.num_rows ? 0.0 : row_real;
+    const double past_lower = (u - row_clamped) * c.spacing_rad;
+    const double row = near_edge ? -2.0 : past_lower < c.beam_width_rad ? row_clamped : -1.0;
+    b.row[k] = static_cast<std::int32_t>(row);
+  }
+}
+
+__attribute__((target_clones("avx2", "default"))) void process_survivors(SurvivorBatch& b, std::size_t n,
+                                                                        const BatchConstants& c) {
+  if (c.restrainer == 0)
+    survivors_loop<0>(b, n, c);
+  else if (c.restrainer == 1)
+    survivors_loop<1>(b, n, c);
+  else
+    survivors_loop<2>(b, n, c);
+}
+
+BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer) {
+  return {grid.tan_half_vertical,
+          grid.tan_half_vertical * grid.tan_half_vertical,
+          grid.range.offset_m,
+          grid.inverse_resolution,
+          grid.range.bin_centre_fraction,
+          static_cast<double>(grid.min_bin),
+          static_cast<double>(grid.max_bin),
+          grid.first_row_lower_rad,
+          grid.inverse_azimuth_spacing,
+          grid.azimuth_spacing_rad,
+          2.0 * grid.half_horizontal_rad,
+          static_cast<double>(grid.num_rows),
+          restrainer == Restrainer::kParabolic ? 0 : restrainer == Restrainer::kPaper ? 1 : 2};
+}
+
+// Gathers the prefilter survivors of one chunk, transformed exactly (double, as the scalar
+// path does), into the batch; returns how many.
+std::size_t gather_survivors(const PreparedFrame& frame, std::size_t chunk, std::size_t n,
+                             const std::uint8_t* maybe_in_band, const Eigen::Matrix3d& R,
+                             const Eigen::Vector3d& t, SurvivorBatch& batch) {
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!maybe_in_band[j]) continue;
+    const std::size_t i = chunk + j;
+    const double px = frame.x_m[i], py = frame.y_m[i], pz = frame.z_m[i];
+    batch.x[count] = R(0, 0) * px + R(0, 1) * py + R(0, 2) * pz + t.x();
+    batch.y[count] = R(1, 0) * px + R(1, 1) * py + R(1, 2) * pz + t.y();
+    batch.z[count] = R(2, 0) * px + R(2, 1) * py + R(2, 2) * pz + t.z();
+    ++count;
+  }
+  return count;
+}
+
+CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::size_t end,
+                           const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Restrainer restrainer) {
+  const OccupancyGrid& grid = *frame.grid;
+  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
+  const BatchConstants constants = batch_constants(grid, restrainer);
+  CostValue sum;
+  std::uint8_t maybe_in_band[kChunkPoints];
+  SurvivorBatch batch;
+  for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
+    const std::size_t n = std::min(kChunkPoints, end - chunk);
+    prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
+    const std::size_t survivors = gather_survivors(frame, chunk, n, maybe_in_band, R, t, batch);
+    process_survivors(batch, survivors, constants);
+    for (std::size_t k = 0; k < survivors; ++k) {
+      if (batch.bin[k] < 0) continue;
+      const double h = batch.restrainer[k];
+      sum.band_weight += h;
+      ++sum.band_points;
+      const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
+      if (row < 0) continue;
+      const float weight = grid.weight_at(row, batch.bin[k]);
+      if (weight == 0.0f) continue;
+      sum.phi += h * weight;
+      ++sum.contained_points;
+    }
+  }
+  return sum;
+}
+
+// Any index, one point at a time: the reference path the polar batch must match.
+CostValue accumulate_any(const PreparedFrame& frame, const ContainmentIndex& index, std::size_t begin,
+                         std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                         Restrainer restrainer) {
   const OccupancyGrid& grid = *frame.grid;
   const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
   CostValue sum;
@@ -99,9 +244,9 @@ std::size_t CostFunction::point_count() const {
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
-  if (const auto* polar = dynamic_cast<const PolarIndex*>(frame.index.get()))
-    return accumulate(frame, *polar, block.begin, block.end, R, t, options_.restrainer);
-  return accumulate(frame, *frame.index, block.begin, block.end, R, t, options_.restrainer);
+  if (dynamic_cast<const PolarIndex*>(frame.index.get()) != nullptr)
+    return accumulate_polar(frame, block.begin, block.end, R, t, options_.restrainer);
+  return accumulate_any(frame, *frame.index, block.begin, block.end, R, t, options_.restrainer);
 }
 
 CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
