@@ -5,7 +5,8 @@ set(LIRACO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real s
 
 function(liraco_test name)
   add_executable(${name} ${name}.cpp test_support.cpp)
-  target_compile_options(${name} PRIVATE ${LIRACO_WARNINGS})
+  # GCC 12 reports false array-bounds errors inside Eigen's SSE code for small dynamic vectors.
+  target_compile_options(${name} PRIVATE ${LIRACO_WARNINGS} -Wno-array-bounds)
   target_compile_definitions(${name} PRIVATE LIRACO_SHARED_DATA="${LIRACO_SHARED_DATA}")
   target_link_libraries(${name} PRIVATE liraco_core GTest::gtest_main)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
@@ -17,6 +18,7 @@ liraco_test(test_dataset)
 liraco_test(test_index)
 liraco_test(test_cost)
 liraco_test(test_calibration)
+liraco_test(test_search)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:liraco>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
@@ -31,5 +33,7 @@ add_test(NAME reference_cost_orr COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE
          $<TARGET_FILE:liraco> ${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reference_cost_orr PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli_landscape COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_landscape.sh $<TARGET_FILE:liraco> ${LIRACO_PYTHON}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(fuzz)

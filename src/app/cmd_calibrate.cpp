@@ -1,5 +1,6 @@
 // liraco calibrate DATASET: estimate T_radar_lidar from an initial guess.
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/input_error.hpp"
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/uncertainty.hpp"
 #include "report_format.hpp"
 
 namespace liraco::app {
@@ -35,9 +37,31 @@ nlohmann::json error_json(const Xi& xi, const Xi& truth) {
   return out;
 }
 
+nlohmann::json uncertainty_json(const Uncertainty& u) {
+  nlohmann::json out;
+  out["method"] = "quadratic least-squares fit on a central composite design around the estimate; "
+                  "sigma = sqrt(2 roughness [(-H)^-1]_ii), roughness = the fit's residual RMS";
+  out["roughness"] = u.roughness;
+  nlohmann::json per = nlohmann::json::object();
+  for (std::size_t k = 0; k < u.parameters.size(); ++k)
+    per[kXiNames[u.parameters[k]]] = {{"sigma", std::isfinite(u.sigma[k]) ? nlohmann::json(u.sigma[k]) : nlohmann::json("unbounded")},
+                                      {"poorly_constrained", static_cast<bool>(u.poorly_constrained[k])}};
+  out["parameters"] = per;
+  nlohmann::json directions = nlohmann::json::array();
+  for (int e = 0; e < u.eigenvalues.size(); ++e) {
+    nlohmann::json vector = nlohmann::json::object();
+    for (std::size_t k = 0; k < u.parameters.size(); ++k) vector[kXiNames[u.parameters[k]]] = u.eigenvectors(static_cast<int>(k), e);
+    directions.push_back({{"curvature", u.eigenvalues(e)},
+                          {"sigma", std::isfinite(u.eigen_sigma[static_cast<std::size_t>(e)]) ? nlohmann::json(u.eigen_sigma[static_cast<std::size_t>(e)]) : nlohmann::json("unbounded")},
+                          {"direction", vector}});
+  }
+  out["directions_weakest_first"] = directions;
+  return out;
+}
+
 nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount,
                            const CalibrationResult& result, const CostFunction& cost, const std::string& init_source,
-                           double seconds) {
+                           double seconds, const Uncertainty& uncertainty) {
   nlohmann::json out;
   out["liraco_version"] = LIRACO_VERSION;
   out["dataset"] = dataset.root;
@@ -62,6 +86,7 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
                       {"objective", start.objective}, {"evaluations", start.evaluations}, {"status", start.nlopt_status}});
   out["starts"] = starts;
   out["best_start"] = result.best_start;
+  out["uncertainty"] = uncertainty_json(uncertainty);
   const CalibrationOptions& c = cli.calibration;
   nlohmann::json locked = nlohmann::json::array();
   for (int i = 0; i < 6; ++i)
@@ -90,18 +115,33 @@ void print_summary(const nlohmann::json& out) {
             << out["cost"]["initial"]["phi"].get<double>() << " -> " << out["cost"]["estimate"]["phi"].get<double>()
             << ", normalised " << out["cost"]["initial"]["normalised"].get<double>() << " -> "
             << out["cost"]["estimate"]["normalised"].get<double>() << '\n';
-  std::cout << std::setw(10) << "param" << std::setw(12) << "initial" << std::setw(12) << "estimate";
+  std::cout << std::setw(10) << "param" << std::setw(12) << "initial" << std::setw(12) << "estimate" << std::setw(12)
+            << "~sigma";
   const bool truth = out.contains("ground_truth");
   if (truth) std::cout << std::setw(12) << "truth" << std::setw(12) << "error";
   std::cout << '\n' << std::setprecision(4);
+  const auto& per = out["uncertainty"]["parameters"];
+  bool any_poor = false;
   for (const char* name : kXiNames) {
     std::cout << std::setw(10) << name << std::setw(12) << out["initial_guess"]["xi"][name].get<double>() << std::setw(12)
               << out["estimate"]["xi"][name].get<double>();
+    if (!per.contains(name)) {
+      std::cout << std::setw(12) << "locked";
+    } else if (per[name]["sigma"].is_number()) {
+      std::cout << std::setw(12) << per[name]["sigma"].get<double>();
+    } else {
+      std::cout << std::setw(12) << "unbounded";
+    }
     if (truth)
       std::cout << std::setw(12) << out["ground_truth"]["xi"][name].get<double>() << std::setw(12)
                 << out["error_vs_truth"]["estimate"][name].get<double>();
-    std::cout << '\n';
+    const bool poor = per.contains(name) && per[name]["poorly_constrained"].get<bool>();
+    any_poor = any_poor || poor;
+    std::cout << (poor ? "  POORLY CONSTRAINED" : "") << '\n';
   }
+  if (any_poor)
+    std::cout << "warning: the parameters marked POORLY CONSTRAINED are not determined by this data (the cost is "
+                 "flat along them); do not use them as estimates: lock them (--lock) at CAD values, or add data.\n";
   print_extrinsic("estimate T_radar_lidar", out["estimate"]);
 }
 
@@ -118,8 +158,12 @@ int run_calibrate(CalibrateCli& cli) {
     const auto start = std::chrono::steady_clock::now();
     const CostFunction cost = build_cost(dataset, cli.engine);
     const CalibrationResult result = calibrate(cost, mount, initial, cli.calibration);
+    std::vector<int> free_parameters;
+    for (int i = 0; i < 6; ++i)
+      if (!cli.calibration.locked[i]) free_parameters.push_back(i);
+    const Uncertainty uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds);
+    const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty);
     std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
     write_file_atomically(path, out.dump(2) + "\n");

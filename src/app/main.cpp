@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   runners["calibrate"] = liraco::app::add_calibrate_command(app);
   runners["bench"] = liraco::app::add_bench_command(app);
   runners["demo"] = liraco::app::add_demo_command(app);
+  runners["landscape"] = liraco::app::add_landscape_command(app);
+  runners["convexity"] = liraco::app::add_convexity_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -15,6 +15,7 @@ class Progress {
  public:
   Progress(std::string label, std::size_t total);
   void update(std::size_t done);
+  void set_total(std::size_t total) { total_ = total; }
   void finish();
 
  private:

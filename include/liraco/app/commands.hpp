@@ -12,5 +12,7 @@ CommandRunner add_cost_command(CLI::App& app);
 CommandRunner add_calibrate_command(CLI::App& app);
 CommandRunner add_bench_command(CLI::App& app);
 CommandRunner add_demo_command(CLI::App& app);
+CommandRunner add_landscape_command(CLI::App& app);
+CommandRunner add_convexity_command(CLI::App& app);
 
 }  // namespace liraco::app

@@ -1,0 +1,67 @@
+#pragma once
+// Cost landscapes: 1-D curves, 2-D slices and N-D grids of the cost around a centre xi,
+// written to HDF5 (docs/hdf5-schema.md). Resumable: rows are written in order into
+// OUT.partial with progress in OUT.progress; a rerun with the same arguments continues from
+// the last completed row, and OUT appears only when every row is done.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/geometry/extrinsic.hpp"
+
+namespace liraco {
+
+struct LandscapeAxis {
+  int parameter = 0;             // index into xi
+  std::vector<double> offsets;   // relative to the centre, in xi units
+};
+
+struct LandscapeSweep {
+  std::string group;  // "curves", "slices" or "grids"
+  std::vector<LandscapeAxis> axes;
+  std::string name() const;  // e.g. "yaw_deg" or "roll_deg__pitch_deg"
+  std::size_t samples() const;
+};
+
+struct LandscapeSpec {
+  Xi centre{};
+  MountRotation mount;
+  std::vector<LandscapeSweep> sweeps;
+};
+
+// Offsets -range..range in `step` (both ends included).
+std::vector<double> symmetric_offsets(double range, double step);
+// The paper's six curves: +-range_deg in step_deg for angles, +-range_m in step_m for translations.
+void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double step_deg,
+                double range_m, double step_m);
+void add_slices(LandscapeSpec& spec, const std::vector<std::pair<int, int>>& pairs, double range_deg,
+                double range_m, int steps);
+void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps);
+// "roll,yaw,x" -> indices; "all" -> 0..5. Throws std::invalid_argument.
+std::vector<int> parse_parameter_list(const std::string& text);
+// "roll:pitch,yaw:x" or "all" (the 15 pairs).
+std::vector<std::pair<int, int>> parse_parameter_pairs(const std::string& text);
+
+// Attributes written on the root group; `describe()` (for the resume check) covers all of them.
+struct LandscapeMetadata {
+  std::vector<std::pair<std::string, std::string>> text;
+  std::vector<std::pair<std::string, double>> numbers;
+};
+
+struct LandscapeRunInfo {
+  std::size_t rows_total = 0;
+  std::size_t rows_resumed = 0;  // rows found done from an earlier, interrupted run
+  std::size_t evaluations = 0;   // in this run
+  double seconds = 0.0;
+};
+
+using LandscapeProgress = std::function<void(std::size_t rows_done, std::size_t rows_total)>;
+
+// Writes OUT; throws InputError on HDF5 faults. `stop_after_rows` (tests) ends early, leaving
+// a resumable partial file, when > 0.
+LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
+                               const std::string& out_path, const LandscapeProgress& progress = {},
+                               std::size_t stop_after_rows = 0);
+
+}  // namespace liraco

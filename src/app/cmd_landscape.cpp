@@ -1,0 +1,105 @@
+// liraco landscape DATASET --center ...: cost curves, slices and grids into HDF5.
+#include <iostream>
+
+#include "dataset_cli.hpp"
+#include "engine_cli.hpp"
+#include "liraco/app/commands.hpp"
+#include "liraco/search/landscape.hpp"
+#include "report_format.hpp"
+#include "xi_source.hpp"
+
+namespace liraco::app {
+namespace {
+
+struct LandscapeCli {
+  DatasetCli dataset;
+  EngineCli engine;
+  std::string centre = "truth";
+  std::string mount;
+  std::string out = "landscape.h5";
+  std::string curves = "all";
+  double curve_range_deg = 5.0, curve_step_deg = 0.1, curve_range_m = 2.0, curve_step_m = 0.05;
+  std::string slices = "none";
+  double slice_range_deg = 5.0, slice_range_m = 1.0;
+  int slice_steps = 41;
+  std::string grid = "none";
+  double grid_range_deg = 2.0, grid_range_m = 0.5;
+  int grid_steps = 9;
+};
+
+LandscapeMetadata metadata_of(const LandscapeCli& cli, const Dataset& dataset, const CostFunction& cost) {
+  const OccupancyOptions& occ = cli.engine.prepare.occupancy;
+  LandscapeMetadata m;
+  m.text = {{"liraco_version", LIRACO_VERSION},
+            {"dataset", dataset.root},
+            {"layout", dataset_layout_name(dataset.layout)},
+            {"pairing", cli.dataset.pairing},
+            {"restrainer", cli.engine.restrainer},
+            {"objective", cli.engine.cost.normalised ? "normalised" : "phi"},
+            {"index", cost.frames().front().index->name()},
+            {"ground_removal", cli.engine.prepare.lidar.ground.enabled ? "on" : "off"},
+            {"centre_source", cli.centre}};
+  m.numbers = {{"v_threshold", occ.v_threshold},
+               {"w_threshold", occ.w_threshold},
+               {"weak_weight", occ.weak_weight},
+               {"strong_weight", occ.strong_weight},
+               {"vertical_beamwidth_deg", occ.vertical_beamwidth_deg},
+               {"horizontal_beamwidth_deg", occ.horizontal_beamwidth_deg},
+               {"max_range_m", occ.max_range_m},
+               {"ground_removal_seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)},
+               {"seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)},
+               {"frames", static_cast<double>(cost.frames().size())},
+               {"lidar_points", static_cast<double>(cost.point_count())}};
+  return m;
+}
+
+}  // namespace
+
+CommandRunner add_landscape_command(CLI::App& app) {
+  auto cli = std::make_shared<LandscapeCli>();
+  CLI::App* command = app.add_subcommand("landscape", "map the cost around a centre into HDF5 (curves, slices, grids)");
+  cli->dataset.add_to(*command);
+  cli->engine.add_to(*command);
+  command->add_option("--center,--centre", cli->centre, "truth, a result/extrinsic FILE, FILE:initial, or xi")->capture_default_str();
+  command->add_option("--mount", cli->mount, "nominal mount rotation (default: the dataset's)");
+  command->add_option("--out", cli->out, "HDF5 file to write")->capture_default_str();
+  command->add_option("--curves", cli->curves, "1-D curves: all, none or a list (roll,pitch,yaw,x,y,z)")->capture_default_str();
+  command->add_option("--curve-range-deg", cli->curve_range_deg)->capture_default_str();
+  command->add_option("--curve-step-deg", cli->curve_step_deg)->capture_default_str();
+  command->add_option("--curve-range-m", cli->curve_range_m)->capture_default_str();
+  command->add_option("--curve-step-m", cli->curve_step_m)->capture_default_str();
+  command->add_option("--slices", cli->slices, "2-D slices: all (15 pairs), none, or roll:pitch,yaw:x")->capture_default_str();
+  command->add_option("--slice-range-deg", cli->slice_range_deg)->capture_default_str();
+  command->add_option("--slice-range-m", cli->slice_range_m)->capture_default_str();
+  command->add_option("--slice-steps", cli->slice_steps, "samples per slice axis")->capture_default_str();
+  command->add_option("--grid", cli->grid, "N-D grid over these parameters (e.g. yaw,x,y)")->capture_default_str();
+  command->add_option("--grid-range-deg", cli->grid_range_deg)->capture_default_str();
+  command->add_option("--grid-range-m", cli->grid_range_m)->capture_default_str();
+  command->add_option("--grid-steps", cli->grid_steps, "samples per grid axis")->capture_default_str();
+  return [cli]() {
+    cli->engine.resolve();
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
+    LandscapeSpec spec;
+    spec.centre = resolve_xi(cli->centre, dataset, mount);
+    spec.mount = mount;
+    add_curves(spec, parse_parameter_list(cli->curves), cli->curve_range_deg, cli->curve_step_deg, cli->curve_range_m,
+               cli->curve_step_m);
+    add_slices(spec, parse_parameter_pairs(cli->slices), cli->slice_range_deg, cli->slice_range_m, cli->slice_steps);
+    add_grid(spec, parse_parameter_list(cli->grid), cli->grid_range_deg, cli->grid_range_m, cli->grid_steps);
+    const CostFunction cost = build_cost(dataset, cli->engine);
+    Progress progress("landscape rows", 0);
+    const LandscapeRunInfo info = run_landscape(cost, spec, metadata_of(*cli, dataset, cost), cli->out,
+                                                [&progress](std::size_t done, std::size_t total) {
+                                                  progress.set_total(total);
+                                                  progress.update(done);
+                                                });
+    progress.finish();
+    std::cout << "wrote " << cli->out << ": " << spec.sweeps.size() << " sweeps, " << info.rows_total << " rows ("
+              << info.rows_resumed << " resumed), " << info.evaluations << " evaluations in " << info.seconds
+              << " s (index " << cost.frames().front().index->name() << ")\n";
+    return 0;
+  };
+}
+
+}  // namespace liraco::app

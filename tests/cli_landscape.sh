@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# landscape -> h5py schema check -> convexity; and a sweep killed with SIGKILL midway, rerun,
+# ends identical to an uninterrupted one (but for /timing).
+set -eu
+liraco="$1"
+python="$2"
+here="$(cd "$(dirname "$0")" && pwd)"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$liraco" demo --out "$tmp/demo" --frames 3 --lidar-beams 16 --starts 0 >/dev/null
+data="$tmp/demo/data"
+args=(landscape "$data" --centre truth --curves all --curve-range-deg 1 --curve-range-m 0.3 --curve-step-m 0.02
+      --slices yaw:x,roll:pitch --slice-steps 15 --grid yaw,x,y --grid-steps 11)
+"$liraco" "${args[@]}" --out "$tmp/whole.h5" >/dev/null
+"$python" "$here/check_landscape_schema.py" "$tmp/whole.h5"
+"$liraco" convexity "$tmp/whole.h5" --json >"$tmp/convexity.json"
+"$python" - "$tmp/convexity.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+assert set(c["curves"]) == {"roll_deg", "pitch_deg", "yaw_deg", "tx_m", "ty_m", "tz_m"}, c["curves"].keys()
+assert c["curves"]["ty_m"]["local_maxima"] >= 1 and "hessian_at_centre" in c
+assert set(c["slices"]) == {"yaw_deg__tx_m", "roll_deg__pitch_deg"}
+PY
+# Kill midway: wait until some rows are checkpointed, then SIGKILL.
+"$liraco" "${args[@]}" --out "$tmp/killed.h5" >/dev/null &
+pid=$!
+for _ in $(seq 1 200); do
+  if [ -f "$tmp/killed.h5.progress" ] && grep -q '"/slices/yaw_deg__tx_m":[1-9]' "$tmp/killed.h5.progress"; then break; fi
+  sleep 0.02
+done
+kill -9 "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+[ ! -e "$tmp/killed.h5" ] || { echo "FAIL: the killed run left its final file"; exit 1; }
+"$liraco" "${args[@]}" --out "$tmp/killed.h5" | tee "$tmp/rerun.log"
+grep -q "([1-9][0-9]* resumed)" "$tmp/rerun.log"
+"$python" - "$tmp/whole.h5" "$tmp/killed.h5" <<'PY'
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+def walk(g, prefix=""):
+    for k, v in g.items():
+        if isinstance(v, h5py.Group):
+            yield from walk(v, prefix + k + "/")
+        else:
+            yield prefix + k
+names = sorted(walk(a))
+assert names == sorted(walk(b)), "different datasets"
+for n in names:
+    assert np.array_equal(a[n][...], b[n][...]), n
+assert dict((k, str(v)) for k, v in a.attrs.items()) == dict((k, str(v)) for k, v in b.attrs.items())
+print("resumed file matches the uninterrupted one:", len(names), "datasets")
+PY
+echo "ok: landscape, schema, convexity, kill and resume"

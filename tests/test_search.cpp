@@ -1,0 +1,175 @@
+// Landscapes, their analysis and the curvature-based uncertainty: analytic cases, a round trip
+// through HDF5 on simulated data with truth, and an interrupted sweep resumed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "liraco/io/hdf5_file.hpp"
+#include "liraco/search/landscape.hpp"
+#include "liraco/search/landscape_analysis.hpp"
+#include "liraco/search/uncertainty.hpp"
+#include "liraco/util/seeded_random.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+
+namespace {
+
+const Xi kTruth{0.3, -0.2, -2.0, 0.05, -0.04, 0.2};
+
+CostFunction small_cost() {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 4, 32, 12, kTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  return CostFunction(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m), {});
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+LandscapeSpec small_spec() {
+  LandscapeSpec spec;
+  spec.centre = kTruth;
+  spec.mount = mount_from_name("rx180");
+  add_curves(spec, {2, 3, 4}, 1.0, 0.1, 0.3, 0.02);
+  add_slices(spec, {{2, 3}}, 1.0, 0.3, 7);
+  add_grid(spec, {2, 3, 4}, 0.5, 0.1, 3);
+  return spec;
+}
+
+const LandscapeMetadata kMetadata{{{"dataset", "small"}, {"restrainer", "parabolic"}}, {{"seed", 12.0}}};
+
+}  // namespace
+
+TEST(Uncertainty, RecoversAnAnalyticHessian) {
+  Eigen::MatrixXd A(3, 3);
+  A << 4.0, 1.0, 0.0, 1.0, 2.0, 0.5, 0.0, 0.5, 0.25;  // positive definite
+  std::vector<Eigen::VectorXd> offsets;
+  std::vector<double> values;
+  SeededRandom random(1);
+  for (int s = 0; s < 200; ++s) {
+    Eigen::VectorXd d(3);
+    for (int k = 0; k < 3; ++k) d(k) = random.uniform(-1.0, 1.0);
+    offsets.push_back(d);
+    values.push_back(10.0 - 0.5 * d.dot(A * d) + 0.001 * random.normal());
+  }
+  const Uncertainty u = fit_uncertainty({2, 3, 5}, offsets, values);
+  EXPECT_LT((u.hessian + A).norm(), 0.01);
+  EXPECT_NEAR(u.peak, 10.0, 0.001);
+  EXPECT_NEAR(u.roughness, 0.001, 0.0003);
+  const Eigen::MatrixXd covariance = A.inverse();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(u.sigma[k], std::sqrt(2.0 * u.roughness * covariance(k, k)), 1e-3);
+  EXPECT_LE(u.eigenvalues(0), u.eigenvalues(2));  // weakest first
+}
+
+TEST(Uncertainty, AFlatDirectionIsUnconstrained) {
+  std::vector<Eigen::VectorXd> offsets;
+  std::vector<double> values;
+  SeededRandom random(2);
+  for (int s = 0; s < 100; ++s) {
+    Eigen::VectorXd d(2);
+    d << random.uniform(-1, 1), random.uniform(-1, 1);
+    offsets.push_back(d);
+    values.push_back(5.0 - 3.0 * d(0) * d(0) + 0.01 * random.normal());  // nothing depends on d(1)
+  }
+  const Uncertainty u = fit_uncertainty({2, 5}, offsets, values);
+  EXPECT_FALSE(u.poorly_constrained[0]);
+  EXPECT_TRUE(u.poorly_constrained[1]);
+  EXPECT_GT(u.sigma[1], 10.0 * u.sigma[0]);
+}
+
+TEST(LandscapeAnalysis, CurvesCountMaximaAndMeasureTheBasin) {
+  std::vector<double> axis, one_peak, two_peaks;
+  for (int i = -50; i <= 50; ++i) {
+    const double x = 0.1 * i;
+    axis.push_back(x);
+    one_peak.push_back(100.0 - 4.0 * (x - 1.0) * (x - 1.0));
+    two_peaks.push_back(std::exp(-(x + 2) * (x + 2)) + 0.6 * std::exp(-4 * (x - 2) * (x - 2)));
+  }
+  const CurveAnalysis a = analyse_curve(axis, one_peak);
+  EXPECT_NEAR(axis[a.peak_index], 1.0, 1e-9);
+  EXPECT_EQ(a.local_maxima, 1);
+  EXPECT_NEAR(a.basin_width, 10.0, 1e-9);
+  EXPECT_NEAR(a.sharpness, 8.0 / 100.0, 1e-9);  // -f''/f
+  const CurveAnalysis b = analyse_curve(axis, two_peaks);
+  EXPECT_EQ(b.local_maxima, 2);
+  EXPECT_NEAR(axis[b.peak_index], -2.0, 1e-9);
+  double valley = 0.0, lowest = 1e9;  // the basin ends at the valley between the peaks
+  for (std::size_t i = 0; i < axis.size(); ++i)
+    if (axis[i] > -2.0 && axis[i] < 2.0 && two_peaks[i] < lowest) lowest = two_peaks[i], valley = axis[i];
+  EXPECT_NEAR(b.basin_width, valley - axis.front(), 1e-9);
+}
+
+TEST(LandscapeAnalysis, SlicesCountMaximaAndTheirBasins) {
+  std::vector<double> axis;
+  for (int i = 0; i < 41; ++i) axis.push_back(-2.0 + 0.1 * i);
+  std::vector<double> values;
+  for (double u : axis)
+    for (double v : axis)
+      values.push_back(std::exp(-((u + 1) * (u + 1) + v * v)) + 0.5 * std::exp(-4 * ((u - 1.2) * (u - 1.2) + (v - 1) * (v - 1))));
+  const SliceAnalysis a = analyse_slice(axis, axis, values);
+  EXPECT_EQ(a.local_maxima, 2);
+  EXPECT_NEAR(axis[a.peak_row], -1.0, 1e-9);
+  EXPECT_NEAR(axis[a.peak_column], 0.0, 1e-9);
+  EXPECT_GT(a.basin_fraction, 0.5);
+  EXPECT_LT(a.basin_fraction, 0.95);
+}
+
+TEST(Landscape, CurvesPeakAtTheTruthAndReadBack) {
+  const CostFunction cost = small_cost();
+  const std::string dir = test::scratch_dir("landscape");
+  const LandscapeSpec spec = small_spec();
+  const LandscapeRunInfo info = run_landscape(cost, spec, kMetadata, dir + "/l.h5");
+  EXPECT_EQ(info.rows_resumed, 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/l.h5.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/l.h5.progress"));
+  const Hdf5File file = Hdf5File::open_read_only(dir + "/l.h5");
+  EXPECT_EQ(file.children("/curves"), (std::vector<std::string>{"tx_m", "ty_m", "yaw_deg"}));
+  EXPECT_EQ(file.dims("/slices/yaw_deg__tx_m/phi"), (std::vector<hsize_t>{7, 7}));
+  EXPECT_EQ(file.dims("/grids/yaw_deg__tx_m__ty_m/contained_points"), (std::vector<hsize_t>{3, 3, 3}));
+  EXPECT_EQ(file.string_attribute("/", "restrainer"), "parabolic");
+  EXPECT_EQ(file.string_attribute("/curves/yaw_deg/axis0", "unit"), "deg");
+  for (const auto& [name, parameter, step] : {std::tuple{"yaw_deg", 2, 0.1}, {"tx_m", 3, 0.02}, {"ty_m", 4, 0.02}}) {
+    const auto axis = file.read_doubles(std::string("/curves/") + name + "/axis0");
+    const auto phi = file.read_doubles(std::string("/curves/") + name + "/phi");
+    const std::size_t peak = static_cast<std::size_t>(std::max_element(phi.begin(), phi.end()) - phi.begin());
+    EXPECT_LE(std::abs(axis[peak] - kTruth[parameter]), step + 1e-9) << name;
+  }
+  // The slice's centre sample is the cost at the centre.
+  const auto slice = file.read_doubles("/slices/yaw_deg__tx_m/phi");
+  EXPECT_DOUBLE_EQ(slice[3 * 7 + 3], cost.evaluate(T_from_xi(kTruth, spec.mount)).phi);
+}
+
+TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
+  const CostFunction cost = small_cost();
+  const std::string dir = test::scratch_dir("resume");
+  const LandscapeSpec spec = small_spec();
+  run_landscape(cost, spec, kMetadata, dir + "/whole.h5");
+  const LandscapeRunInfo first = run_landscape(cost, spec, kMetadata, dir + "/resumed.h5", {}, 6);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/resumed.h5"));  // never half-written under its name
+  EXPECT_TRUE(std::filesystem::exists(dir + "/resumed.h5.partial"));
+  const LandscapeRunInfo second = run_landscape(cost, spec, kMetadata, dir + "/resumed.h5");
+  EXPECT_EQ(second.rows_resumed, 6u);
+  EXPECT_LT(second.evaluations, first.rows_total * 11);
+  const Hdf5File whole = Hdf5File::open_read_only(dir + "/whole.h5"), resumed = Hdf5File::open_read_only(dir + "/resumed.h5");
+  for (const std::string group : {"curves", "slices", "grids"})
+    for (const std::string& name : whole.children("/" + group))
+      for (const std::string dataset : {"phi", "normalised", "contained_points", "axis0"}) {
+        const std::string path = "/" + group + "/" + name + "/" + dataset;
+        EXPECT_EQ(whole.read_doubles(path), resumed.read_doubles(path)) << path;
+      }
+  // Byte for byte the same file but for the three /timing values (8 bytes each).
+  const std::string a = file_bytes(dir + "/whole.h5"), b = file_bytes(dir + "/resumed.h5");
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i] ? 1 : 0;
+  EXPECT_LE(differing, 24u);
+  // Changed arguments do not resume a stale partial file.
+  LandscapeSpec other = spec;
+  other.centre[2] += 0.5;
+  run_landscape(cost, other, kMetadata, dir + "/other.h5", {}, 2);
+  EXPECT_EQ(run_landscape(cost, spec, kMetadata, dir + "/other.h5").rows_resumed, 0u);
+}
