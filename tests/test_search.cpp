@@ -9,6 +9,7 @@
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/landscape.hpp"
 #include "liraco/search/landscape_analysis.hpp"
+#include "liraco/search/trials.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
@@ -172,4 +173,32 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
   other.centre[2] += 0.5;
   run_landscape(cost, other, kMetadata, dir + "/other.h5", {}, 2);
   EXPECT_EQ(run_landscape(cost, spec, kMetadata, dir + "/other.h5").rows_resumed, 0u);
+}
+
+TEST(Trials, SeededGuessesStatisticsAndSuccess) {
+  const CostFunction cost = small_cost();
+  TrialsOptions options;
+  options.trials = 3;
+  options.spread_deg = 1.0;
+  options.spread_m = 0.2;
+  options.calibration.random_starts = 0;
+  options.calibration.max_evaluations = 200;
+  options.calibration.locked = parse_locked_parameters("roll,pitch,z");
+  const MountRotation mount = mount_from_name("rx180");
+  const TrialsResult a = run_trials(cost, mount, kTruth, options), b = run_trials(cost, mount, kTruth, options);
+  ASSERT_EQ(a.ends.size(), 3u);
+  EXPECT_EQ(a.starts, b.starts);  // seeded
+  EXPECT_EQ(a.ends, b.ends);
+  for (int k = 0; k < 6; ++k) {
+    double mean = 0.0;
+    for (const Xi& end : a.ends) mean += (end[k] - kTruth[k]) / 3.0;
+    EXPECT_NEAR(a.mean_error[k], mean, 1e-12);
+  }
+  for (std::size_t t = 0; t < 3; ++t) {
+    EXPECT_EQ(a.starts[t][0], kTruth[0]);  // locked parameters stay at the reference
+    EXPECT_GE(a.objective_end[t], a.objective_start[t]);
+    EXPECT_NEAR(a.ends[t][2], kTruth[2], 0.15);
+  }
+  options.seed = 2;
+  EXPECT_NE(run_trials(cost, mount, kTruth, options).starts, a.starts);
 }

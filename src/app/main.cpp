@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   runners["demo"] = liraco::app::add_demo_command(app);
   runners["landscape"] = liraco::app::add_landscape_command(app);
   runners["convexity"] = liraco::app::add_convexity_command(app);
+  runners["trials"] = liraco::app::add_trials_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,0 +1,36 @@
+#pragma once
+// Robustness trials (the paper's experiment): N seeded random initial guesses around a
+// reference xi, each calibrated; every start, end, cost and evaluation count is kept.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "liraco/search/calibration.hpp"
+
+namespace liraco {
+
+struct TrialsOptions {
+  int trials = 100;
+  double spread_deg = 5.0;  // initial guesses uniform within reference +- these
+  double spread_m = 1.0;
+  std::uint64_t seed = 1;
+  CalibrationOptions calibration;  // its random starts take seeds derived from `seed`
+  // Success: |error| within these, per parameter (yaw 0.1 deg, roll/pitch 0.3 deg, x/y 3 cm, z 5 cm).
+  std::array<double, 6> success_tolerance{0.3, 0.3, 0.1, 0.03, 0.03, 0.05};
+};
+
+struct TrialsResult {
+  std::vector<Xi> starts, ends;
+  std::vector<double> objective_start, objective_end;
+  std::vector<int> evaluations;
+  std::vector<bool> success;  // against the reference, free parameters only
+  std::array<double, 6> mean_error{}, std_error{};
+  int successes() const;
+};
+
+TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
+                        const TrialsOptions& options, const std::function<void(int, int)>& progress = {});
+
+}  // namespace liraco
