@@ -32,9 +32,33 @@ void add_street_furniture(BoxScene& scene, double x0, double x1, double side, Se
     const double y = side * random.uniform(4.5, 6.0);
     add_box(scene, {x, y - 0.12, 0.0}, {x + 0.24, y + 0.12, random.uniform(3.0, 7.0)}, 0.6, 1.0);
   }
-  for (double x = x0; x < x1; x += random.uniform(7.0, 20.0)) {  // parked cars
+  for (double x = x0; x < x1; x += random.uniform(7.0, 20.0)) {  // parked cars, vans and trucks
     const double y = side * random.uniform(3.0, 3.8);
-    add_box(scene, {x, y - 0.9, 0.15}, {x + 4.4, y + 0.9, 1.5}, 0.8, 1.0);
+    const double kind = random.uniform01();
+    const double height = kind < 0.5 ? random.uniform(1.4, 1.6) : kind < 0.85 ? random.uniform(1.9, 2.6) : random.uniform(2.8, 3.4);
+    const double length = kind < 0.5 ? 4.4 : kind < 0.85 ? 5.5 : 8.0;
+    add_box(scene, {x, y - 0.95, 0.15}, {x + length, y + 0.95, height}, 0.8, 1.0);
+    x += length;
+  }
+}
+
+// Structure whose top or bottom edge lies near the radar's height (~2 m): hedges, fences and
+// tree canopies. Full-height walls look the same under any small tilt; these edges are what
+// make roll and pitch observable.
+void add_edges_near_radar_height(BoxScene& scene, double x0, double x1, double side, SeededRandom& random) {
+  for (double x = x0; x < x1; x += random.uniform(10.0, 30.0)) {  // hedges and fences along the pavement
+    const double y = side * random.uniform(6.0, 7.0);
+    const double length = random.uniform(4.0, 15.0);
+    const bool hedge = random.uniform01() < 0.5;
+    add_box(scene, {x, y - (hedge ? 0.5 : 0.05), 0.0}, {x + length, y + (hedge ? 0.5 : 0.05), random.uniform(1.5, 2.6)},
+            hedge ? 0.4 : 0.6, hedge ? 0.35 : 0.9);
+    x += length;
+  }
+  for (double x = x0; x < x1; x += random.uniform(8.0, 20.0)) {  // trees: trunk and a raised canopy
+    const double y = side * random.uniform(4.8, 5.8);
+    add_box(scene, {x - 0.15, y - 0.15, 0.0}, {x + 0.15, y + 0.15, 3.0}, 0.5, 0.5);
+    const double radius = random.uniform(1.2, 2.5), bottom = random.uniform(2.0, 3.2);
+    add_box(scene, {x - radius, y - radius, bottom}, {x + radius, y + radius, bottom + random.uniform(2.0, 4.0)}, 0.35, 0.3);
   }
 }
 
@@ -54,6 +78,7 @@ BoxScene make_box_scene(SceneKind kind, double route_length_m, std::uint64_t see
     for (double side : {-1.0, 1.0}) {
       add_facades(scene, x0, x1, side, random);
       add_street_furniture(scene, x0, x1, side, random);
+      add_edges_near_radar_height(scene, x0, x1, side, random);
     }
     return scene;
   }
