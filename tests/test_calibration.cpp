@@ -113,3 +113,16 @@ TEST(Calibration, ImprovesOnTheRealOrrSampleFromAPerturbedTruth) {
   EXPECT_GT(result.objective, result.objective_initial);
   EXPECT_NEAR(result.xi[2], truth[2], 1.5);  // yaw is well constrained even while driving
 }
+
+TEST(Calibration, AStartOnABoundIsRefinedNotRefused) {
+  const CostFunction cost = synthetic_cost();
+  const Xi start = perturbed(kTruth, {0.5, 0.5, 1.0, 0.1, 0.1, 0.05});
+  Xi lower = start, upper = start;
+  for (int k = 0; k < 6; ++k) lower[k] -= xi_param_is_angle(k) ? 5.0 : 1.0;  // start on every upper bound
+  CalibrationOptions options;
+  options.max_evaluations = 200;
+  const LocalResult result = refine_locally(cost, mount_from_name("rx180"), start, lower, upper, options);
+  EXPECT_EQ(result.nlopt_status.find("failure"), std::string::npos) << result.nlopt_status;
+  EXPECT_GE(result.objective, result.objective_start);
+  for (int k = 0; k < 6; ++k) EXPECT_LE(result.xi[k], upper[k]);
+}

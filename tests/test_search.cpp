@@ -8,7 +8,9 @@
 
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/landscape.hpp"
+#include "liraco/search/global_search.hpp"
 #include "liraco/search/landscape_analysis.hpp"
+#include "liraco/search/occupancy_pyramid.hpp"
 #include "liraco/search/trials.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/util/seeded_random.hpp"
@@ -201,4 +203,50 @@ TEST(Trials, SeededGuessesStatisticsAndSuccess) {
   }
   options.seed = 2;
   EXPECT_NE(run_trials(cost, mount, kTruth, options).starts, a.starts);
+}
+
+TEST(OccupancyPyramid, CoarseCellsCoverTheFineOnesWithTheLargestWeight) {
+  const CostFunction cost = small_cost();
+  const PreparedFrame& frame = cost.frames().front();
+  const OccupancyGrid& fine = *frame.grid;
+  for (int factor : {2, 4, 8}) {
+    const OccupancyGrid coarse = coarsen_grid(fine, factor);
+    EXPECT_EQ(coarse.num_rows, fine.num_rows / factor);
+    EXPECT_NEAR(coarse.range.resolution_m, fine.range.resolution_m * factor, 1e-12);
+    SeededRandom random(static_cast<std::uint64_t>(factor));
+    int contained = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double r = random.uniform(3.0, 90.0), a = random.uniform(-kPi, kPi);
+      const double x = r * std::cos(a), y = r * std::sin(a), z = random.uniform(-1.0, 1.0) * r * fine.tan_half_vertical;
+      const BandSample s = band_sample(fine, x, y, z);
+      if (!s.in_band) continue;
+      const int row = regular_row_of(fine, x, y);
+      if (row < 0 || fine.weight_at(row, s.bin) == 0.0f) continue;
+      ++contained;
+      const BandSample cs = band_sample(coarse, x, y, z);
+      ASSERT_TRUE(cs.in_band);
+      ASSERT_EQ(cs.bin, s.bin / factor) << "factor " << factor << " r " << r;
+      const int coarse_row = regular_row_of(coarse, x, y);
+      ASSERT_EQ(coarse_row, row / factor);
+      ASSERT_GE(coarse.weight_at(coarse_row, cs.bin), fine.weight_at(row, s.bin));
+    }
+    EXPECT_GT(contained, 50);
+  }
+  EXPECT_THROW(coarsen_grid(fine, 3), std::invalid_argument);
+}
+
+TEST(GlobalSearch, FindsTheTrueBasinFromTheWorstCornerOfTheBox) {
+  const CostFunction cost = small_cost();
+  const MountRotation mount = mount_from_name("rx180");
+  Xi corner = kTruth;
+  for (int k = 0; k < 6; ++k) corner[k] += xi_param_is_angle(k) ? 9.5 : 1.9;
+  GlobalSearchOptions options;
+  options.refinement.max_evaluations = 300;
+  const GlobalSearchResult result = global_search(cost, mount, corner, options);
+  EXPECT_NEAR(result.xi[2], kTruth[2], 0.3);
+  EXPECT_NEAR(result.xi[3], kTruth[3], 0.1);
+  EXPECT_NEAR(result.xi[4], kTruth[4], 0.1);
+  EXPECT_GE(result.optima.size(), 2u);  // it reports the other local optima too
+  for (std::size_t k = 1; k < result.optima.size(); ++k) EXPECT_LE(result.optima[k].objective, result.optima[0].objective);
+  EXPECT_EQ(result.coarse_evaluations, 15625);
 }

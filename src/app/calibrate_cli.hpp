@@ -5,6 +5,7 @@
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/global_search.hpp"
 
 namespace liraco::app {
 
@@ -17,6 +18,8 @@ struct CalibrateCli {
   std::string lock;
   std::string mount;
   std::string out_dir = "liraco-result";
+  bool global = false;
+  GlobalSearchOptions global_options;
 };
 
 // Loads, calibrates, writes DIR/calibration.json and DIR/T_radar_lidar.txt, prints a summary.

@@ -145,6 +145,46 @@ void print_summary(const nlohmann::json& out) {
   print_extrinsic("estimate T_radar_lidar", out["estimate"]);
 }
 
+// The multi-resolution global search, in the shape of a multi-start result: one start per
+// distinct optimum (from its coarse grid candidate), the best kept.
+CalibrationResult global_calibration(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
+                                     const CalibrateCli& cli, nlohmann::json& report) {
+  GlobalSearchOptions options = cli.global_options;
+  options.locked = cli.calibration.locked;
+  options.refinement = cli.calibration;
+  options.bound_deg = cli.calibration.bound_deg;
+  options.bound_m = cli.calibration.bound_m;
+  const GlobalSearchResult search = global_search(cost, mount, initial, options);
+  CalibrationResult result;
+  result.initial_xi = initial;
+  result.objective_initial = cost.objective(T_from_xi(initial, mount));
+  result.xi = search.xi;
+  result.objective = search.objective;
+  result.evaluations = search.coarse_evaluations + search.middle_evaluations + search.fine_evaluations;
+  nlohmann::json optima = nlohmann::json::array();
+  for (const LocalOptimum& optimum : search.optima) {
+    LocalResult start;
+    start.start = optimum.coarse_start;
+    start.xi = optimum.xi;
+    start.objective = optimum.objective;
+    start.nlopt_status = "global search";
+    result.starts.push_back(start);
+    optima.push_back({{"xi", optimum.xi}, {"objective", optimum.objective},
+                      {"candidates_converged", optimum.candidates_converged}, {"coarse_start_xi", optimum.coarse_start}});
+  }
+  report = {{"optima_best_first", optima},
+            {"coarse_evaluations", search.coarse_evaluations},
+            {"middle_evaluations", search.middle_evaluations},
+            {"fine_evaluations", search.fine_evaluations},
+            {"grid_steps", options.grid_steps},
+            {"candidates", options.candidates},
+            {"coarse_factor", options.coarse_factor},
+            {"coarse_point_stride", options.coarse_point_stride},
+            {"middle_factor", options.middle_factor},
+            {"middle_point_stride", options.middle_point_stride}};
+  return result;
+}
+
 }  // namespace
 
 int run_calibrate(CalibrateCli& cli) {
@@ -157,7 +197,9 @@ int run_calibrate(CalibrateCli& cli) {
     const Xi initial = initial_guess(cli, dataset, mount, init_source);
     const auto start = std::chrono::steady_clock::now();
     const CostFunction cost = build_cost(dataset, cli.engine);
-    const CalibrationResult result = calibrate(cost, mount, initial, cli.calibration);
+    nlohmann::json global_json;
+    const CalibrationResult result = cli.global ? global_calibration(cost, mount, initial, cli, global_json)
+                                                : calibrate(cost, mount, initial, cli.calibration);
     std::vector<int> free_parameters;
     for (int i = 0; i < 6; ++i)
       if (!cli.calibration.locked[i]) free_parameters.push_back(i);
@@ -166,7 +208,9 @@ int run_calibrate(CalibrateCli& cli) {
     const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty);
     std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
-    write_file_atomically(path, out.dump(2) + "\n");
+    nlohmann::json written = out;
+    if (cli.global) written["global_search"] = global_json;
+    write_file_atomically(path, written.dump(2) + "\n");
     write_file_atomically((std::filesystem::path(cli.out_dir) / "T_radar_lidar.txt").string(),
                           format_boreas_transform(T_from_xi(result.xi, mount)));
     print_summary(out);
@@ -193,6 +237,11 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
   command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
+  command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
+  command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
+      ->capture_default_str();
+  command->add_option("--candidates", cli->global_options.candidates, "global: distinct coarse maxima refined")
+      ->capture_default_str();
   return [cli]() { return run_calibrate(*cli); };
 }
 

@@ -112,8 +112,10 @@ std::string run_nlopt(Objective& objective, std::vector<double>& x, const Xi& lo
   std::vector<double> step, xtol;
   for (std::size_t k = 0; k < free.size(); ++k) {
     const bool angle = xi_param_is_angle(free[k]);
-    const double room = std::max(std::min(x[k] - lower[free[k]], upper[free[k]] - x[k]), 1e-9);
-    step.push_back(std::min(step_scale * (angle ? options.initial_step_deg : options.initial_step_m), room));
+    // NLopt wants the start inside the bounds and steps no wider than half the box.
+    x[k] = std::clamp(x[k], lower[free[k]], upper[free[k]]);
+    const double half_width = 0.5 * (upper[free[k]] - lower[free[k]]);
+    step.push_back(std::min(step_scale * (angle ? options.initial_step_deg : options.initial_step_m), half_width));
     xtol.push_back(angle ? options.xtol_deg : options.xtol_m);
   }
   optimiser.set_initial_step(step);
@@ -127,7 +129,7 @@ std::string run_nlopt(Objective& objective, std::vector<double>& x, const Xi& lo
     return "roundoff limited";
   } catch (const nlopt::forced_stop&) {
     return "forced stop";
-  } catch (const std::runtime_error& error) {
+  } catch (const std::exception& error) {  // NLopt's invalid_argument and runtime_error alike
     return std::string("failure: ") + error.what();
   }
 }

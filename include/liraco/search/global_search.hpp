@@ -1,0 +1,43 @@
+#pragma once
+// Multi-resolution global search over a box around a centre xi: an exhaustive grid on the
+// coarsest pyramid level, the best K distinct grid maxima (non-maximum suppression), NLopt
+// refinement of each on a middle level, then at full resolution. Reports the global best and
+// every distinct local optimum found.
+#include <vector>
+
+#include "liraco/search/calibration.hpp"
+
+namespace liraco {
+
+struct GlobalSearchOptions {
+  double bound_deg = 10.0;  // the box: centre +- these
+  double bound_m = 2.0;
+  int grid_steps = 5;       // per free parameter on the coarse grid
+  int candidates = 6;       // kept after non-maximum suppression
+  int coarse_factor = 8;    // radar cells merged f x f
+  int coarse_point_stride = 16;
+  int middle_factor = 2;
+  int middle_point_stride = 4;
+  int middle_evaluations = 250;
+  std::array<bool, 6> locked{};
+  CalibrationOptions refinement;  // the full-resolution refinement (its bounds apply around each candidate)
+};
+
+struct LocalOptimum {
+  Xi xi{};
+  double objective = 0.0;
+  int candidates_converged = 0;  // how many coarse candidates ended here: its basin on the grid
+  Xi coarse_start{};
+};
+
+struct GlobalSearchResult {
+  Xi xi{};
+  double objective = 0.0;
+  std::vector<LocalOptimum> optima;  // distinct, best first
+  int coarse_evaluations = 0, middle_evaluations = 0, fine_evaluations = 0;
+};
+
+GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& mount, const Xi& centre,
+                                 const GlobalSearchOptions& options);
+
+}  // namespace liraco
