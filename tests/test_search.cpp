@@ -250,3 +250,23 @@ TEST(GlobalSearch, FindsTheTrueBasinFromTheWorstCornerOfTheBox) {
   for (std::size_t k = 1; k < result.optima.size(); ++k) EXPECT_LE(result.optima[k].objective, result.optima[0].objective);
   EXPECT_EQ(result.coarse_evaluations, 15625);
 }
+
+TEST(Trials, TheNoiseExperimentMovesTheTruthWithTheCloud) {
+  const CostFunction cost = small_cost();
+  TrialsOptions options;
+  options.trials = 2;
+  options.spread_deg = 1.0;
+  options.spread_m = 0.2;
+  options.calibration.random_starts = 0;
+  options.calibration.max_evaluations = 250;
+  options.calibration.locked = parse_locked_parameters("roll,pitch,z");
+  const MountRotation mount = mount_from_name("rx180");
+  const TrialsResult r = run_noise_trials(cost, mount, kTruth, options);
+  ASSERT_EQ(r.truths.size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(r.starts[t], kTruth);      // every calibration starts at the reference
+    EXPECT_NE(r.truths[t], kTruth);      // but the cloud, and so the truth, moved
+    EXPECT_NEAR(r.ends[t][2], r.truths[t][2], 0.15);
+    EXPECT_NEAR(r.ends[t][3], r.truths[t][3], 0.05);
+  }
+}

@@ -1,6 +1,7 @@
 // liraco trials DATASET: N seeded random initial guesses, each calibrated; HDF5 and the
 // paper's table (mean (std) error per parameter) with the success rate.
 #include <filesystem>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 
@@ -23,48 +24,95 @@ struct TrialsCli {
   std::string lock;
   std::string mount;
   std::string out = "trials.h5";
+  std::string experiment = "guesses";
+  std::string thresholds = "30:60,50:80,70:100";
 };
 
-void write_trials(const std::string& path, const TrialsCli& cli, const Dataset& dataset, const Xi& reference,
-                  const TrialsResult& r) {
-  const std::string partial = path + ".partial";
-  {
-    Hdf5File file = Hdf5File::create(partial);
-    const std::size_t n = r.starts.size();
-    auto write_matrix = [&](const std::string& name, const std::vector<Xi>& rows) {
-      file.create_double_dataset(name, {n, 6});
-      for (std::size_t i = 0; i < n; ++i) file.write_double_row(name, i, std::vector<double>(rows[i].begin(), rows[i].end()));
-    };
-    auto write_vector = [&](const std::string& name, const std::vector<double>& values) {
-      file.create_double_dataset(name, {n});
-      file.write_double_row(name, 0, values);
-    };
-    write_matrix("/start_xi", r.starts);
-    write_matrix("/end_xi", r.ends);
-    write_vector("/objective_start", r.objective_start);
-    write_vector("/objective_end", r.objective_end);
-    write_vector("/evaluations", std::vector<double>(r.evaluations.begin(), r.evaluations.end()));
-    std::vector<double> success;
-    for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
-    write_vector("/success", success);
-    file.set_attribute("/", "reference_xi", std::vector<double>(reference.begin(), reference.end()));
-    file.set_attribute("/", "reference_source", cli.reference);
-    file.set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
-    file.set_attribute("/", "mount", dataset.mount.name);
-    file.set_attribute("/", "dataset", dataset.root);
-    file.set_attribute("/", "liraco_version", std::string(LIRACO_VERSION));
-    file.set_attribute("/", "seed", static_cast<std::int64_t>(cli.trials.seed));
-    file.set_attribute("/", "spread_deg", cli.trials.spread_deg);
-    file.set_attribute("/", "spread_m", cli.trials.spread_m);
-    file.set_attribute("/", "algorithm", cli.trials.calibration.algorithm);
-    file.set_attribute("/", "random_starts", static_cast<std::int64_t>(cli.trials.calibration.random_starts));
-    file.set_attribute("/", "restrainer", cli.engine.restrainer);
-    file.set_attribute("/", "objective", std::string(cli.engine.cost.normalised ? "normalised" : "phi"));
-    file.set_attribute("/", "success_tolerance",
-                       std::vector<double>(cli.trials.success_tolerance.begin(), cli.trials.success_tolerance.end()));
-    file.set_attribute("/", "locked", cli.lock.empty() ? std::string("none") : cli.lock);
+// "30:60,50:80" -> {(30, 60), (50, 80)}.
+std::vector<std::pair<double, double>> parse_threshold_pairs(const std::string& text) {
+  std::vector<std::pair<double, double>> pairs;
+  std::stringstream stream(text);
+  std::string pair;
+  while (std::getline(stream, pair, ',')) {
+    const auto colon = pair.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(pair);
+      pairs.push_back({std::stod(pair.substr(0, colon)), std::stod(pair.substr(colon + 1))});
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--thresholds: '" + pair + "' must be V_th:W_th");
+    }
   }
-  std::filesystem::rename(partial, path);
+  if (pairs.empty()) throw std::invalid_argument("--thresholds: give at least one V_th:W_th pair");
+  return pairs;
+}
+
+void write_result(Hdf5File& file, const std::string& group, const TrialsResult& r) {
+  const std::size_t n = r.starts.size();
+  auto write_matrix = [&](const std::string& name, const std::vector<Xi>& rows) {
+    file.create_double_dataset(group + name, {n, 6});
+    for (std::size_t i = 0; i < n; ++i) file.write_double_row(group + name, i, std::vector<double>(rows[i].begin(), rows[i].end()));
+  };
+  auto write_vector = [&](const std::string& name, const std::vector<double>& values) {
+    file.create_double_dataset(group + name, {n});
+    file.write_double_row(group + name, 0, values);
+  };
+  write_matrix("/start_xi", r.starts);
+  write_matrix("/end_xi", r.ends);
+  write_matrix("/truth_xi", r.truths);
+  write_vector("/objective_start", r.objective_start);
+  write_vector("/objective_end", r.objective_end);
+  write_vector("/evaluations", std::vector<double>(r.evaluations.begin(), r.evaluations.end()));
+  std::vector<double> success;
+  for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
+  write_vector("/success", success);
+  const std::string object = group.empty() ? "/" : group;
+  file.set_attribute(object, "mean_error", std::vector<double>(r.mean_error.begin(), r.mean_error.end()));
+  file.set_attribute(object, "std_error", std::vector<double>(r.std_error.begin(), r.std_error.end()));
+  file.set_attribute(object, "successes", static_cast<std::int64_t>(r.successes()));
+}
+
+void write_settings(Hdf5File& file, const TrialsCli& cli, const Dataset& dataset, const Xi& reference) {
+  file.set_attribute("/", "experiment", cli.experiment);
+  file.set_attribute("/", "reference_xi", std::vector<double>(reference.begin(), reference.end()));
+  file.set_attribute("/", "reference_source", cli.reference);
+  file.set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
+  file.set_attribute("/", "mount", dataset.mount.name);
+  file.set_attribute("/", "dataset", dataset.root);
+  file.set_attribute("/", "liraco_version", std::string(LIRACO_VERSION));
+  file.set_attribute("/", "seed", static_cast<std::int64_t>(cli.trials.seed));
+  file.set_attribute("/", "trials", static_cast<std::int64_t>(cli.trials.trials));
+  file.set_attribute("/", "spread_deg", cli.trials.spread_deg);
+  file.set_attribute("/", "spread_m", cli.trials.spread_m);
+  file.set_attribute("/", "algorithm", cli.trials.calibration.algorithm);
+  file.set_attribute("/", "random_starts", static_cast<std::int64_t>(cli.trials.calibration.random_starts));
+  file.set_attribute("/", "restrainer", cli.engine.restrainer);
+  file.set_attribute("/", "objective", std::string(cli.engine.cost.normalised ? "normalised" : "phi"));
+  file.set_attribute("/", "v_threshold", cli.engine.prepare.occupancy.v_threshold);
+  file.set_attribute("/", "w_threshold", cli.engine.prepare.occupancy.w_threshold);
+  file.set_attribute("/", "success_tolerance",
+                     std::vector<double>(cli.trials.success_tolerance.begin(), cli.trials.success_tolerance.end()));
+  file.set_attribute("/", "locked", cli.lock.empty() ? std::string("none") : cli.lock);
+}
+
+// Six 1-D curves of the cost around the reference (+-5 deg, +-1 m, 41 samples each).
+void write_curves(Hdf5File& file, const std::string& group, const CostFunction& cost, const MountRotation& mount,
+                  const Xi& reference) {
+  file.create_group(group + "/curves");
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> axis, phi;
+    for (int s = -20; s <= 20; ++s) {
+      Xi xi = reference;
+      xi[k] += s * (xi_param_is_angle(k) ? 0.25 : 0.05);
+      axis.push_back(xi[k]);
+      phi.push_back(cost.evaluate(T_from_xi(xi, mount)).phi);
+    }
+    const std::string base = group + "/curves/" + kXiNames[k];
+    file.create_group(base);
+    file.create_double_dataset(base + "/axis0", {axis.size()});
+    file.write_double_row(base + "/axis0", 0, axis);
+    file.create_double_dataset(base + "/phi", {phi.size()});
+    file.write_double_row(base + "/phi", 0, phi);
+  }
 }
 
 void print_table(const TrialsCli& cli, const TrialsResult& r) {
@@ -97,8 +145,15 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
+  command->add_option("--experiment", cli->experiment,
+                      "guesses (random initial guesses), noise (the LiDAR cloud moved by a random transform) or "
+                      "thresholds (guesses for each V_th:W_th pair, with cost curves)")
+      ->capture_default_str();
+  command->add_option("--thresholds", cli->thresholds, "V_th:W_th pairs for the thresholds experiment")->capture_default_str();
   return [cli]() {
     if (cli->trials.trials < 1) throw std::invalid_argument("--trials must be at least 1");
+    if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
+      throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);
     cli->trials.calibration.bound_m = std::max(cli->trials.calibration.bound_m, 2.0 * cli->trials.spread_m);
@@ -107,15 +162,48 @@ CommandRunner add_trials_command(CLI::App& app) {
     const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     const Xi reference = resolve_xi(cli->reference, dataset, mount);
-    const CostFunction cost = build_cost(dataset, cli->engine);
-    Progress progress("trials", static_cast<std::size_t>(cli->trials.trials));
-    const TrialsResult result = run_trials(cost, mount, reference, cli->trials,
-                                           [&progress](int done, int) { progress.update(static_cast<std::size_t>(done)); });
-    progress.finish();
-    write_trials(cli->out, *cli, dataset, reference, result);
-    print_table(*cli, result);
-    std::cout << "wrote " << cli->out << " (index " << cost.frames().front().index->name() << ", seed " << cli->trials.seed
-              << ")\n";
+    Progress progress("trials", 0);
+    auto on_trial = [&progress](int done, int total) {
+      progress.set_total(static_cast<std::size_t>(total));
+      progress.update(static_cast<std::size_t>(done));
+    };
+    const std::string partial = cli->out + ".partial";
+    Hdf5File file = Hdf5File::create(partial);
+    write_settings(file, *cli, dataset, reference);
+    std::string index_name;
+    if (cli->experiment == "thresholds") {
+      file.create_group("/thresholds");
+      for (const auto& [v, w] : parse_threshold_pairs(cli->thresholds)) {
+        EngineCli engine = cli->engine;
+        engine.prepare.occupancy.v_threshold = v;
+        engine.prepare.occupancy.w_threshold = w;
+        const CostFunction cost = build_cost(dataset, engine);
+        index_name = cost.frames().front().index->name();
+        const TrialsResult result = run_trials(cost, mount, reference, cli->trials, on_trial);
+        std::ostringstream group;
+        group << "/thresholds/v" << v << "_w" << w;
+        file.create_group(group.str());
+        write_result(file, group.str(), result);
+        file.set_attribute(group.str(), "v_threshold", v);
+        file.set_attribute(group.str(), "w_threshold", w);
+        write_curves(file, group.str(), cost, mount, reference);
+        progress.finish();
+        std::cout << std::defaultfloat << "V_th " << v << ", W_th " << w << ":\n";
+        print_table(*cli, result);
+      }
+    } else {
+      const CostFunction cost = build_cost(dataset, cli->engine);
+      index_name = cost.frames().front().index->name();
+      const TrialsResult result = cli->experiment == "noise" ? run_noise_trials(cost, mount, reference, cli->trials, on_trial)
+                                                             : run_trials(cost, mount, reference, cli->trials, on_trial);
+      write_result(file, "", result);
+      progress.finish();
+      print_table(*cli, result);
+    }
+    file.close();
+    std::filesystem::rename(partial, cli->out);
+    std::cout << "wrote " << cli->out << " (" << cli->experiment << " experiment, index " << index_name << ", seed "
+              << cli->trials.seed << ")\n";
     return 0;
   };
 }

@@ -24,7 +24,10 @@ void report_embree_error(void*, RTCError code, const char* message) {
   (void)message;
 }
 
-std::vector<FrustumRun> make_runs(const OccupancyGrid& grid, int max_run_bins) {
+// Runs of occupied bins along range in each row; a run may bridge up to `max_gap_bins` empty
+// bins (the callback tests each bin's own weight) and is split at `max_run_bins` so its box
+// stays tight.
+std::vector<FrustumRun> make_runs(const OccupancyGrid& grid, int max_run_bins, int max_gap_bins) {
   std::vector<FrustumRun> runs;
   for (int row = 0; row < grid.num_rows; ++row) {
     int bin = grid.min_bin;
@@ -34,8 +37,11 @@ std::vector<FrustumRun> make_runs(const OccupancyGrid& grid, int max_run_bins) {
         continue;
       }
       const int begin = bin;
-      while (bin <= grid.max_bin && grid.weight_at(row, bin) != 0.0f && bin - begin < max_run_bins) ++bin;
-      runs.push_back({row, begin, bin});
+      int end = bin + 1;  // one past the last occupied bin so far
+      for (int next = end; next <= grid.max_bin && next - begin < max_run_bins && next - end <= max_gap_bins; ++next)
+        if (grid.weight_at(row, next) != 0.0f) end = next + 1;
+      runs.push_back({row, begin, end});
+      bin = end;
     }
   }
   return runs;
@@ -74,8 +80,8 @@ RTCBounds sector_bounds(const OccupancyGrid& grid, const FrustumRun& run) {
 
 }  // namespace
 
-EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins)
-    : grid_(grid), runs_(make_runs(grid, max_run_bins)), exclusive_rows_(polar_index_applies(grid)) {
+EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins, int max_gap_bins)
+    : grid_(grid), runs_(make_runs(grid, max_run_bins, max_gap_bins)), exclusive_rows_(polar_index_applies(grid)) {
   device_ = rtcNewDevice("threads=1");
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(device_, report_embree_error, nullptr);
@@ -118,7 +124,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
     inside = azimuth_inside_row(grid, run.row, state->x, state->y);
   }
   if (!inside) return false;
-  const float weight = grid.weight_at(run.row, bin);
+  const float weight = grid.weight_at(run.row, bin);  // 0 inside a bridged gap
   if (weight > state->best.weight) state->best = {weight, run.row, bin};
   return false;
 }

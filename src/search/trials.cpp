@@ -3,6 +3,8 @@
 #include <cmath>
 #include <functional>
 
+#include <Eigen/Geometry>
+
 #include "liraco/util/seeded_random.hpp"
 
 namespace liraco {
@@ -32,23 +34,70 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
     result.objective_start.push_back(one.objective_initial);
     result.objective_end.push_back(one.objective);
     result.evaluations.push_back(one.evaluations);
-    bool ok = true;
-    for (int k = 0; k < 6; ++k)
-      ok = ok && (options.calibration.locked[k] || std::abs(one.xi[k] - reference[k]) <= options.success_tolerance[k]);
-    result.success.push_back(ok);
     if (progress) progress(trial + 1, options.trials);
   }
+  result.truths.assign(result.ends.size(), reference);
+  summarise_trials(result, options);
+  return result;
+}
+
+void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
+  const std::vector<Xi>& truths = result.truths;
+  result.success.clear();
   const double n = static_cast<double>(result.ends.size());
+  for (std::size_t t = 0; t < result.ends.size(); ++t) {
+    bool ok = true;
+    for (int k = 0; k < 6; ++k)
+      ok = ok && (options.calibration.locked[k] || std::abs(result.ends[t][k] - truths[t][k]) <= options.success_tolerance[k]);
+    result.success.push_back(ok);
+  }
   for (int k = 0; k < 6 && n > 0; ++k) {
     double sum = 0.0, sum2 = 0.0;
-    for (const Xi& end : result.ends) {
-      const double e = end[k] - reference[k];
+    for (std::size_t t = 0; t < result.ends.size(); ++t) {
+      const double e = result.ends[t][k] - truths[t][k];
       sum += e;
       sum2 += e * e;
     }
     result.mean_error[k] = sum / n;
     result.std_error[k] = std::sqrt(std::max(0.0, sum2 / n - result.mean_error[k] * result.mean_error[k]));
   }
+}
+
+TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
+                              const TrialsOptions& options, const std::function<void(int, int)>& progress) {
+  TrialsResult result;
+  SeededRandom random(options.seed);
+  const Eigen::Isometry3d T_reference = T_from_xi(reference, mount);
+  for (int trial = 0; trial < options.trials; ++trial) {
+    Xi noise_xi{};
+    for (int k = 0; k < 6; ++k) {
+      const double spread = xi_param_is_angle(k) ? options.spread_deg : options.spread_m;
+      const double offset = random.uniform(-spread, spread);
+      if (!options.calibration.locked[k]) noise_xi[k] = offset;
+    }
+    const Eigen::Isometry3d N = T_from_xi(noise_xi, mount_from_name("identity"));
+    std::vector<PreparedFrame> moved = cost.frames();
+    for (PreparedFrame& frame : moved)
+      for (std::size_t i = 0; i < frame.size(); ++i) {
+        const Eigen::Vector3d p = N * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+        frame.x_m[i] = static_cast<float>(p.x());
+        frame.y_m[i] = static_cast<float>(p.y());
+        frame.z_m[i] = static_cast<float>(p.z());
+      }
+    const CostFunction moved_cost(std::move(moved), cost.options());
+    const Xi truth = xi_from_T(T_reference * N.inverse(), mount);
+    CalibrationOptions calibration = options.calibration;
+    calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
+    const CalibrationResult one = calibrate(moved_cost, mount, reference, calibration);
+    result.truths.push_back(truth);
+    result.starts.push_back(reference);
+    result.ends.push_back(one.xi);
+    result.objective_start.push_back(one.objective_initial);
+    result.objective_end.push_back(one.objective);
+    result.evaluations.push_back(one.evaluations);
+    if (progress) progress(trial + 1, options.trials);
+  }
+  summarise_trials(result, options);
   return result;
 }
 

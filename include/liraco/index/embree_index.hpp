@@ -1,5 +1,6 @@
 #pragma once
-// Embree user geometry: one primitive per run of occupied frusta along range in a row, with
+// Embree user geometry: one primitive per run of occupied frusta along range in a row (short
+// gaps bridged), with
 // exact bounds; the exact containment test runs in the point-query callback. One committed
 // scene per sweep, reused by every evaluation (queries are thread-safe).
 #include <embree3/rtcore.h>
@@ -18,7 +19,7 @@ struct FrustumRun {
 
 class EmbreeIndex final : public ContainmentIndex {
  public:
-  explicit EmbreeIndex(const OccupancyGrid& grid, int max_run_bins = 24);
+  explicit EmbreeIndex(const OccupancyGrid& grid, int max_run_bins = 64, int max_gap_bins = 8);
   ~EmbreeIndex() override;
   EmbreeIndex(const EmbreeIndex&) = delete;
   EmbreeIndex& operator=(const EmbreeIndex&) = delete;

@@ -22,7 +22,7 @@ struct TrialsOptions {
 };
 
 struct TrialsResult {
-  std::vector<Xi> starts, ends;
+  std::vector<Xi> starts, ends, truths;  // truths: the reference, or the moved truth (noise)
   std::vector<double> objective_start, objective_end;
   std::vector<int> evaluations;
   std::vector<bool> success;  // against the reference, free parameters only
@@ -32,5 +32,14 @@ struct TrialsResult {
 
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                         const TrialsOptions& options, const std::function<void(int, int)>& progress = {});
+
+// The random-noise experiment: each trial moves the LiDAR cloud by a seeded random transform N
+// (within the spreads), so the true extrinsic becomes T_reference * inv(N); calibration starts
+// from the reference and its error is taken against the moved truth.
+TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
+                              const TrialsOptions& options, const std::function<void(int, int)>& progress = {});
+
+// Success flags, mean and std of end - truth (shared by both experiments).
+void summarise_trials(TrialsResult& result, const TrialsOptions& options);
 
 }  // namespace liraco
