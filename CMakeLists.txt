@@ -46,6 +46,15 @@ file(GLOB LIRACO_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(liraco ${LIRACO_APP_SOURCES})
 target_compile_options(liraco PRIVATE ${LIRACO_WARNINGS})
 target_link_libraries(liraco PRIVATE liraco_core CLI11::CLI11)
+# The analysis scripts run with Debian's python3 (python3-numpy/h5py/matplotlib); a python3
+# earlier on PATH may lack them. Both can be overridden at run time (LIRACO_PYTHON,
+# LIRACO_ANALYSIS_DIR).
+find_program(LIRACO_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT LIRACO_PYTHON)
+  find_program(LIRACO_PYTHON NAMES python3 REQUIRED)
+endif()
+target_compile_definitions(liraco PRIVATE LIRACO_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis"
+                                          LIRACO_PYTHON_EXE="${LIRACO_PYTHON}")
 
 if(LIRACO_BUILD_TESTS)
   enable_testing()

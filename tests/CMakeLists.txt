@@ -24,16 +24,14 @@ add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_inp
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_round_trip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_round_trip.sh $<TARGET_FILE:liraco>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-# Debian's python3 has numpy (python3-numpy); a python3 earlier on PATH may not.
-find_program(LIRACO_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT LIRACO_PYTHON)
-  find_program(LIRACO_PYTHON NAMES python3 REQUIRED)
-endif()
 add_test(NAME reference_cost_orr COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference_cost.py
          $<TARGET_FILE:liraco> ${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reference_cost_orr PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli_landscape COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_landscape.sh $<TARGET_FILE:liraco> ${LIRACO_PYTHON}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+add_test(NAME analysis_scripts_and_report COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py
+         $<TARGET_FILE:liraco> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(fuzz)

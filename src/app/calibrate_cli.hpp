@@ -19,6 +19,8 @@ struct CalibrateCli {
   std::string mount;
   std::string out_dir = "liraco-result";
   bool global = false;
+  bool no_figures = false;
+  int overlay_frame = 0;
   GlobalSearchOptions global_options;
 };
 

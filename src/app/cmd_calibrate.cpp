@@ -5,12 +5,14 @@
 #include <iomanip>
 #include <iostream>
 
+#include "analysis_scripts.hpp"
 #include "calibrate_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/io/overlay_export.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "report_format.hpp"
@@ -185,6 +187,24 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
   return result;
 }
 
+// overlay.h5 for one frame and, unless --no-figures, overlay.png drawn by analysis/overlay.py.
+// A figure that cannot be drawn is a warning: the calibration itself is already written.
+void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFunction& cost, const MountRotation& mount,
+                   const CalibrationResult& result) {
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, cli.overlay_frame)), dataset.frames.size() - 1);
+  const std::string overlay = (std::filesystem::path(cli.out_dir) / "overlay.h5").string();
+  write_overlay_file(overlay, dataset.frames[k].radar, cost.frames()[k], cli.engine.prepare.occupancy,
+                     {T_from_xi(result.initial_xi, mount), T_from_xi(result.xi, mount), dataset.T_radar_lidar_truth});
+  if (cli.no_figures) return;
+  const std::string png = (std::filesystem::path(cli.out_dir) / "overlay.png").string();
+  const int status = run_analysis_script("overlay.py", {overlay, "--out", png}, true);
+  if (status == 0)
+    std::cout << "wrote " << png << '\n';
+  else
+    std::cerr << "liraco: warning: " << png << ": analysis/overlay.py failed (exit " << status
+              << "; needs python3-numpy, python3-h5py, python3-matplotlib); the calibration is written\n";
+}
+
 }  // namespace
 
 int run_calibrate(CalibrateCli& cli) {
@@ -215,6 +235,7 @@ int run_calibrate(CalibrateCli& cli) {
                           format_boreas_transform(T_from_xi(result.xi, mount)));
     print_summary(out);
     std::cout << "wrote " << path << '\n';
+    write_figures(cli, dataset, cost, mount, result);
     return 0;
 }
 
@@ -237,6 +258,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
   command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
+  command->add_flag("--no-figures", cli->no_figures, "do not draw overlay.png (overlay.h5 is still written)");
+  command->add_option("--overlay-frame", cli->overlay_frame, "frame shown in the overlay")->capture_default_str();
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

@@ -78,8 +78,11 @@ void Hdf5File::create_dataset(const std::string& name, const std::vector<hsize_t
   Hdf5Handle space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), path_, "create a dataspace"),
                    H5Sclose);
   Hdf5Handle properties = untimed_properties(H5P_DATASET_CREATE, path_);
+  // Whole rows per chunk, as many as fit in ~4096 values (N x 3 point lists need many rows).
   std::vector<hsize_t> chunk(dims.size(), 1);
   chunk.back() = dims.back();
+  if (dims.size() >= 2)
+    chunk[dims.size() - 2] = std::min<hsize_t>(dims[dims.size() - 2], std::max<hsize_t>(1, 4096 / std::max<hsize_t>(1, dims.back())));
   H5Pset_chunk(properties.id(), static_cast<int>(chunk.size()), chunk.data());
   H5Pset_shuffle(properties.id());
   H5Pset_deflate(properties.id(), 4);
@@ -94,6 +97,14 @@ void Hdf5File::create_double_dataset(const std::string& name, const std::vector<
 
 void Hdf5File::create_int64_dataset(const std::string& name, const std::vector<hsize_t>& dims) {
   create_dataset(name, dims, H5T_NATIVE_INT64);
+}
+
+void Hdf5File::create_uint8_dataset(const std::string& name, const std::vector<hsize_t>& dims) {
+  create_dataset(name, dims, H5T_NATIVE_UINT8);
+}
+
+void Hdf5File::write_uint8_row(const std::string& name, std::size_t row, const std::vector<std::uint8_t>& values) {
+  write_row(name, row, H5T_NATIVE_UINT8, values.data(), values.size());
 }
 
 void Hdf5File::write_row(const std::string& name, std::size_t row, hid_t type, const void* data, std::size_t count) {
@@ -130,6 +141,12 @@ std::vector<hsize_t> Hdf5File::dims(const std::string& name) const {
   std::vector<hsize_t> out(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.id())));
   H5Sget_simple_extent_dims(space.id(), out.data(), nullptr);
   return out;
+}
+
+void Hdf5File::write_all_doubles(const std::string& name, const std::vector<double>& values) {
+  Hdf5Handle dataset(check(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), path_, "open dataset " + name), H5Dclose);
+  check_status(H5Dwrite(dataset.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), path_,
+               "write " + name);
 }
 
 std::vector<double> Hdf5File::read_doubles(const std::string& name) const {

@@ -40,12 +40,16 @@ class Hdf5File {
 
   void create_group(const std::string& name);
   bool exists(const std::string& name) const;
-  // N-D dataset of doubles or int64, chunked by its last axis (one row per chunk), deflate 4.
+  // N-D dataset of doubles or int64, chunked in whole rows (the last axis), deflate 4.
   void create_double_dataset(const std::string& name, const std::vector<hsize_t>& dims);
   void create_int64_dataset(const std::string& name, const std::vector<hsize_t>& dims);
+  void create_uint8_dataset(const std::string& name, const std::vector<hsize_t>& dims);
+  void write_uint8_row(const std::string& name, std::size_t row, const std::vector<std::uint8_t>& values);
   // Writes one row (the last axis) at the flattened row index.
   void write_double_row(const std::string& name, std::size_t row, const std::vector<double>& values);
   void write_int64_row(const std::string& name, std::size_t row, const std::vector<std::int64_t>& values);
+  // Writes a whole dataset of doubles at once (row-major).
+  void write_all_doubles(const std::string& name, const std::vector<double>& values);
   std::vector<double> read_doubles(const std::string& name) const;
   // Names of the links directly inside a group, in name order.
   std::vector<std::string> children(const std::string& group) const;

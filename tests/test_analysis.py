@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Every analysis/ script on outputs these tests make (small simulated data): each image is
+written, non-blank and of the expected size; the report opens in headless Chromium and its
+screenshot is not blank."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from matplotlib import image as mpimg
+
+liraco = sys.argv[1]
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+analysis = os.path.join(root, "analysis")
+python = sys.executable
+tmp = tempfile.mkdtemp(prefix="liraco-analysis-")
+failures = 0
+
+
+def run(*args):
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+
+
+def check_image(path, height, width):
+    global failures
+    if not os.path.exists(path):
+        print(f"FAIL: {path} was not written")
+        failures += 1
+        return
+    pixels = mpimg.imread(path)
+    spread = float(np.std(pixels[..., :3]))
+    ok = pixels.shape[0] == height and pixels.shape[1] == width and spread > 0.02
+    failures += 0 if ok else 1
+    print(f"{'ok' if ok else 'FAIL'}: {os.path.basename(path)} {pixels.shape[1]}x{pixels.shape[0]} "
+          f"(expected {width}x{height}), pixel std {spread:.3f}")
+
+
+try:
+    for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py"]:
+        run(python, os.path.join(analysis, script), "--help")
+    result = os.path.join(tmp, "result")
+    run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
+    data = os.path.join(result, "data")
+    check_image(os.path.join(result, "overlay.png"), 540, 2080)  # written by calibrate by default
+    run(liraco, "landscape", data, "--centre", os.path.join(result, "calibration.json"), "--out",
+        os.path.join(result, "landscape-result.h5"), "--curve-range-deg", "2", "--curve-range-m", "0.5",
+        "--slices", "yaw:x,roll:pitch", "--slice-steps", "9")
+    run(liraco, "landscape", data, "--centre", os.path.join(result, "calibration.json") + ":initial", "--out",
+        os.path.join(result, "landscape-guess.h5"), "--curve-range-deg", "2", "--curve-range-m", "0.5")
+    run(liraco, "trials", data, "--trials", "3", "--starts", "0", "--max-evals", "100", "--lock", "roll,pitch,z",
+        "--out", os.path.join(result, "trials-guesses.h5"))
+    run(liraco, "trials", data, "--experiment", "thresholds", "--thresholds", "40:70,60:90", "--trials", "1",
+        "--starts", "0", "--max-evals", "60", "--lock", "roll,pitch,z", "--out", os.path.join(result, "trials-thresholds.h5"))
+    figures = os.path.join(tmp, "figures")
+    os.makedirs(figures)
+    run(python, os.path.join(analysis, "curves.py"), os.path.join(result, "landscape-guess.h5"),
+        os.path.join(result, "landscape-result.h5"), "--labels", "guess", "result", "--result",
+        os.path.join(result, "calibration.json"), "--out", os.path.join(figures, "curves.png"))
+    check_image(os.path.join(figures, "curves.png"), 800, 1500)
+    run(python, os.path.join(analysis, "slices.py"), os.path.join(result, "landscape-result.h5"), "--out",
+        os.path.join(figures, "slices.png"))
+    check_image(os.path.join(figures, "slices.png"), 430, 1000)
+    run(python, os.path.join(analysis, "trials.py"), os.path.join(result, "trials-guesses.h5"), "--out",
+        os.path.join(figures, "trials.png"))
+    check_image(os.path.join(figures, "trials.png"), 800, 1500)
+    run(python, os.path.join(analysis, "thresholds.py"), os.path.join(result, "trials-thresholds.h5"), "--out",
+        os.path.join(figures, "thresholds.png"))
+    check_image(os.path.join(figures, "thresholds.png"), 800, 1500)
+    run(liraco, "report", result)
+    report = os.path.join(result, "report.html")
+    text = open(report).read()
+    for needle in ["Estimate", "POORLY CONSTRAINED", "data:image/png;base64", "Local optima", "Intensity thresholds"]:
+        if needle not in text:
+            print(f"FAIL: report.html lacks '{needle}'")
+            failures += 1
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        print("FAIL: chromium is not installed (.ci/install-deps installs Debian's chromium)")
+        failures += 1
+    else:
+        shot = os.path.join(tmp, "report.png")
+        subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                        f"--user-data-dir={os.path.join(tmp, 'chromium-profile')}", f"--screenshot={shot}",
+                        "--window-size=1280,1600", "file://" + report],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120)
+        check_image(shot, 1600, 1280)
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+print(f"{'ok' if failures == 0 else 'FAIL'}: analysis scripts and report, {failures} failures")
+sys.exit(1 if failures else 0)
