@@ -27,3 +27,22 @@ PY
   "$liraco" cost "$tmp/$layout/data" --json >/dev/null
   echo "ok: $layout round trip"
 done
+# Driving data through liraco simulate: the loaders read the motion back.
+"$liraco" simulate --rig boreas --frames 3 --drive 10,5 --lidar-beams 8 --seed 3 --out "$tmp/drive-boreas" >/dev/null
+"$liraco" simulate --rig orr --frames 3 --drive 8,-3 --lidar-beams 8 --seed 3 --out "$tmp/drive-orr" >/dev/null
+for layout in boreas orr; do
+  "$liraco" inspect "$tmp/drive-$layout" --pairing overlap --json >"$tmp/drive-$layout.json"
+  python3 - "$tmp/drive-$layout.json" "$layout" <<'PY'
+import json, sys
+report = json.load(open(sys.argv[1]))
+expected = 10.0 if sys.argv[2] == "boreas" else 8.0
+speeds = [f["speed_mps"] for f in report["frames"]]
+assert all(abs(s - expected) < 0.05 for s in speeds), speeds
+scans = [len(f["lidar_scans"]) for f in report["frames"]]
+assert min(scans) >= (2 if sys.argv[2] == "boreas" else 4), scans
+assert report["stationary_frames"] == 0 and report["problems"] == [], report["problems"]
+PY
+  echo "ok: $layout driving data reads back at its speed"
+done
+if "$liraco" simulate --rig boreas --frames 2 --drive 10 --out "$tmp/bad" 2>"$tmp/err"; then echo "FAIL: bad --drive accepted"; exit 1; fi
+grep -q "SPEED,YAWRATE" "$tmp/err"

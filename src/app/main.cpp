@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   runners["convexity"] = liraco::app::add_convexity_command(app);
   runners["trials"] = liraco::app::add_trials_command(app);
   runners["report"] = liraco::app::add_report_command(app);
+  runners["simulate"] = liraco::app::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -75,8 +75,8 @@ RadarModel cts350x_model() {
   return model;
 }
 
-LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_world_lidar,
-                              const LidarModel& model, std::int64_t time_us, std::uint64_t seed) {
+LidarScan simulate_lidar_scan(const BoxScene& scene, const PoseAtTime& T_world_lidar_at, const LidarModel& model,
+                              std::int64_t time_us, std::uint64_t seed) {
   const int columns = static_cast<int>(std::lround(360.0 / model.azimuth_step_deg));
   const int beams = static_cast<int>(model.elevations_deg.size());
   std::vector<LidarScan> per_column(columns);
@@ -84,6 +84,8 @@ LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_
   for (int c = 0; c < columns; ++c) {
     SeededRandom random(seed * 1000003ULL + static_cast<std::uint64_t>(c));
     const double azimuth = deg_to_rad(c * model.azimuth_step_deg) - kPi;
+    const float column_time_s = static_cast<float>((azimuth + kPi) / (2.0 * kPi * model.rate_hz) - 0.5 / model.rate_hz);
+    const Eigen::Isometry3d T_world_lidar = T_world_lidar_at(time_us + static_cast<std::int64_t>(std::llround(column_time_s * 1e6)));
     LidarScan& out = per_column[c];
     for (int b = 0; b < beams; ++b) {
       const Eigen::Vector3d d_lidar = beam_direction(deg_to_rad(model.elevations_deg[b]), azimuth, model.z_down);
@@ -97,7 +99,7 @@ LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_
       out.z_m.push_back(static_cast<float>(range * d_lidar.z()));
       out.intensity.push_back(static_cast<float>(100.0 * hit.lidar_reflectivity * hit.cos_incidence));
       out.ring.push_back(static_cast<std::uint16_t>(b));
-      out.point_time_s.push_back(static_cast<float>((azimuth + kPi) / (2.0 * kPi * model.rate_hz) - 0.5 / model.rate_hz));
+      out.point_time_s.push_back(column_time_s);
     }
   }
   LidarScan scan;
@@ -113,8 +115,8 @@ LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_
   return scan;
 }
 
-RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& T_world_radar,
-                                const RadarModel& model, std::int64_t first_row_time_us, std::uint64_t seed) {
+RadarSweep simulate_radar_sweep(const BoxScene& scene, const PoseAtTime& T_world_radar_at, const RadarModel& model,
+                                std::int64_t first_row_time_us, std::uint64_t seed) {
   RadarSweep sweep;
   sweep.num_rows = model.rows;
   sweep.num_bins = model.bins;
@@ -131,6 +133,7 @@ RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& 
     sweep.row_time_us.push_back(first_row_time_us + static_cast<std::int64_t>(std::llround(row * row_period_us)));
     sweep.row_flag.push_back(model.flag);
     sweep.row_valid.push_back(true);
+    const Eigen::Isometry3d T_world_radar = T_world_radar_at(sweep.row_time_us.back());
     for (double da : {-0.3, 0.0, 0.3}) {
       for (double el : {-0.75, -0.25, 0.25, 0.75}) {
         const double weight = (da == 0.0 ? 1.0 : 0.8) * (std::abs(el) < 0.5 ? 1.0 : 0.8);
@@ -151,24 +154,41 @@ RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& 
 
 namespace {
 
-struct FramePose {
-  Eigen::Isometry3d T_world_radar;
+Eigen::Isometry3d vehicle_to_radar() {
+  Eigen::Isometry3d T_vehicle_radar = Eigen::Isometry3d::Identity();
+  T_vehicle_radar.linear() = rot_x(kPi);  // x forward, y right, z down, 1.9 m up
+  T_vehicle_radar.translation() = Eigen::Vector3d(0.0, 0.0, 1.9);
+  return T_vehicle_radar;
+}
+
+Eigen::Isometry3d planar_pose(double x, double y, double heading_rad) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rot_z(heading_rad);
+  T.translation() = Eigen::Vector3d(x, y, 0.0);
+  return T;
+}
+
+// Constant speed and yaw rate from the origin heading +x, starting at start_us.
+Eigen::Isometry3d driving_vehicle_pose(const SyntheticDatasetOptions& o, std::int64_t start_us, std::int64_t time_us) {
+  const double t = static_cast<double>(time_us - start_us) * 1e-6, w = deg_to_rad(o.yaw_rate_degps);
+  if (std::abs(w) < 1e-9) return planar_pose(o.speed_mps * t, 0.0, 0.0);
+  return planar_pose(o.speed_mps / w * std::sin(w * t), o.speed_mps / w * (1.0 - std::cos(w * t)), w * t);
+}
+
+struct Stop {
+  Eigen::Isometry3d T_world_vehicle;
   std::int64_t first_row_time_us;
 };
 
-std::vector<FramePose> frame_poses(const SyntheticDatasetOptions& options, std::int64_t epoch_us) {
+std::vector<Stop> stationary_stops(const SyntheticDatasetOptions& options, std::int64_t epoch_us) {
   SeededRandom random(options.seed ^ 0x5eedULL);
-  std::vector<FramePose> poses;
-  Eigen::Isometry3d T_vehicle_radar = Eigen::Isometry3d::Identity();
-  T_vehicle_radar.linear() = rot_x(kPi);  // x forward, y right, z down
-  T_vehicle_radar.translation() = Eigen::Vector3d(0.0, 0.0, 1.9);
+  std::vector<Stop> stops;
   for (int k = 0; k < options.frames; ++k) {
-    Eigen::Isometry3d T_world_vehicle = Eigen::Isometry3d::Identity();
-    T_world_vehicle.linear() = rot_z(deg_to_rad(random.uniform(-4.0, 4.0)));
-    T_world_vehicle.translation() = Eigen::Vector3d(k * options.frame_spacing_m, random.uniform(-0.8, 0.8), 0.0);
-    poses.push_back({T_world_vehicle * T_vehicle_radar, epoch_us + static_cast<std::int64_t>(k) * 10'000'000LL});
+    const double heading = deg_to_rad(random.uniform(-4.0, 4.0));
+    stops.push_back({planar_pose(k * options.frame_spacing_m, random.uniform(-0.8, 0.8), heading),
+                     epoch_us + static_cast<std::int64_t>(k) * 10'000'000LL});
   }
-  return poses;
+  return stops;
 }
 
 // `count` beams spread evenly over the model's, the top one always kept.
@@ -186,52 +206,104 @@ void write_text(const fs::path& path, const std::string& text) { write_file_atom
 
 }  // namespace
 
+namespace {
+
+struct Writer {
+  bool orr;
+  fs::path root, radar_dir, lidar_dir;
+  std::ostringstream radar_stamps, lidar_stamps, motion;
+
+  void radar(const RadarSweep& sweep, std::int64_t name_us) {
+    write_oxford_radar_png((radar_dir / (std::to_string(name_us) + ".png")).string(), sweep);
+    radar_stamps << name_us << " 1\n";
+  }
+  void lidar(const LidarScan& scan) {
+    write_lidar_bin((lidar_dir / (std::to_string(scan.time_us) + ".bin")).string(), scan,
+                    orr ? LidarBinLayout::kOrrPlanar : LidarBinLayout::kBoreas6);
+    lidar_stamps << scan.time_us << " 1\n";
+  }
+  // The sweep's motion: ORR, its pose in the previous sweep's radar frame; Boreas, the ENU
+  // pose and velocity of the vehicle at the sweep's file time.
+  void ego_motion(std::int64_t name_us, std::int64_t middle_us, const Eigen::Isometry3d& T_world_vehicle,
+                  const Eigen::Isometry3d& T_previous_now_radar, double speed_mps, double yaw_rate_radps) {
+    if (orr) {
+      const RollPitchYaw rpy = rpy_from_rotation(T_previous_now_radar.linear());
+      const Eigen::Vector3d t = T_previous_now_radar.translation();
+      motion << middle_us << ',' << middle_us - 250000 << ',' << t.x() << ',' << t.y() << ',' << t.z() << ','
+             << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ',' << name_us << ',' << name_us - 250000 << '\n';
+    } else {
+      const double heading = rpy_from_rotation(T_world_vehicle.linear()).yaw_rad;
+      const Eigen::Vector3d p = T_world_vehicle.translation();
+      motion << name_us << ',' << p.x() << ',' << p.y() << ",0," << speed_mps * std::cos(heading) << ','
+             << speed_mps * std::sin(heading) << ",0,0,0," << heading << ',' << yaw_rate_radps << ",0,0\n";
+    }
+  }
+};
+
+}  // namespace
+
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options) {
   const bool orr = options.layout == DatasetLayout::kOrr;
   const MountRotation mount = mount_from_name(orr ? "rz180" : "rx180");
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
-  const BoxScene scene = make_box_scene(options.scene, options.frames * options.frame_spacing_m, options.seed);
+  const double route_m = options.driving ? options.speed_mps * options.frames * 0.25 + 20.0 : options.frames * options.frame_spacing_m;
+  const BoxScene scene = make_box_scene(options.scene, route_m, options.seed);
   LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128);
   if (orr && options.lidar_beams > 0) lidar.elevations_deg = every_nth_beam(lidar.elevations_deg, options.lidar_beams);
   if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
   const RadarModel radar = orr ? cts350x_model() : cir304h_model();
-  const fs::path root(out_dir);
-  const fs::path radar_dir = root / "radar", lidar_dir = root / (orr ? "velodyne_left" : "lidar");
-  fs::create_directories(radar_dir);
-  fs::create_directories(lidar_dir);
-  std::ostringstream radar_stamps, lidar_stamps, motion;
-  motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
-                 : "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n");
-  const std::vector<FramePose> poses = frame_poses(options, orr ? kOrrEpochUs : kBoreasEpochUs);
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    const FramePose& pose = poses[k];
-    RadarSweep sweep = simulate_radar_sweep(scene, pose.T_world_radar, radar, pose.first_row_time_us, options.seed + 17 * k);
-    const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
-    const std::int64_t radar_name_us = orr ? sweep.row_time_us.front() : middle_us;
-    write_oxford_radar_png((radar_dir / (std::to_string(radar_name_us) + ".png")).string(), sweep);
-    const LidarScan scan = simulate_lidar_scan(scene, pose.T_world_radar * T_radar_lidar, lidar, middle_us, options.seed + 31 * k);
-    write_lidar_bin((lidar_dir / (std::to_string(middle_us) + ".bin")).string(), scan,
-                    orr ? LidarBinLayout::kOrrPlanar : LidarBinLayout::kBoreas6);
-    radar_stamps << radar_name_us << " 1\n";
-    lidar_stamps << middle_us << " 1\n";
-    if (orr)
-      motion << middle_us << ',' << middle_us - 250000 << ",0,0,0,0,0,0," << radar_name_us << ',' << radar_name_us - 250000 << '\n';
-    else
-      motion << radar_name_us << ",0,0,0,0,0,0,0,0,0,0,0,0\n";
+  Writer out{orr, fs::path(out_dir), fs::path(out_dir) / "radar", fs::path(out_dir) / (orr ? "velodyne_left" : "lidar"), {}, {}, {}};
+  fs::create_directories(out.radar_dir);
+  fs::create_directories(out.lidar_dir);
+  out.motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
+                     : "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n");
+  const std::int64_t epoch_us = orr ? kOrrEpochUs : kBoreasEpochUs;
+  const Eigen::Isometry3d T_vehicle_radar = vehicle_to_radar();
+  if (!options.driving) {
+    const std::vector<Stop> stops = stationary_stops(options, epoch_us);
+    for (std::size_t k = 0; k < stops.size(); ++k) {
+      const Eigen::Isometry3d T_world_radar = stops[k].T_world_vehicle * T_vehicle_radar;
+      const PoseAtTime radar_at = [&](std::int64_t) { return T_world_radar; };
+      const PoseAtTime lidar_at = [&](std::int64_t) { return T_world_radar * T_radar_lidar; };
+      const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, stops[k].first_row_time_us, options.seed + 17 * k);
+      const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
+      const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
+      out.radar(sweep, name_us);
+      out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, middle_us, options.seed + 31 * k));
+      out.ego_motion(name_us, middle_us, stops[k].T_world_vehicle, Eigen::Isometry3d::Identity(), 0.0, 0.0);
+    }
+  } else {
+    const PoseAtTime radar_at = [&](std::int64_t t) { return driving_vehicle_pose(options, epoch_us, t) * T_vehicle_radar; };
+    const PoseAtTime lidar_at = [&](std::int64_t t) { return radar_at(t) * T_radar_lidar; };
+    std::int64_t previous_middle_us = epoch_us - 125000;
+    for (int k = 0; k < options.frames; ++k) {
+      const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, epoch_us + k * 250000LL, options.seed + 17 * static_cast<std::uint64_t>(k));
+      const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
+      const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
+      out.radar(sweep, name_us);
+      out.ego_motion(name_us, middle_us, driving_vehicle_pose(options, epoch_us, middle_us),
+                     radar_at(previous_middle_us).inverse() * radar_at(middle_us), options.speed_mps,
+                     deg_to_rad(options.yaw_rate_degps));
+      previous_middle_us = middle_us;
+    }
+    const std::int64_t scan_period_us = static_cast<std::int64_t>(std::llround(1e6 / lidar.rate_hz));
+    for (std::int64_t t = epoch_us; t <= epoch_us + options.frames * 250000LL; t += scan_period_us)
+      out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, t, options.seed + 31 * static_cast<std::uint64_t>(t / scan_period_us)));
   }
+  const fs::path& root = out.root;
   if (orr) {
     fs::create_directories(root / "extrinsics");
     fs::create_directories(root / "gt");
-    write_text(root / "radar.timestamps", radar_stamps.str());
-    write_text(root / "velodyne_left.timestamps", lidar_stamps.str());
+    write_text(root / "radar.timestamps", out.radar_stamps.str());
+    write_text(root / "velodyne_left.timestamps", out.lidar_stamps.str());
     write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
     write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
-    write_text(root / "gt" / "radar_odometry.csv", motion.str());
+    write_text(root / "gt" / "radar_odometry.csv", out.motion.str());
   } else {
     fs::create_directories(root / "calib");
     fs::create_directories(root / "applanix");
     write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
-    write_text(root / "applanix" / "radar_poses.csv", motion.str());
+    write_text(root / "applanix" / "radar_poses.csv", out.motion.str());
   }
   return T_radar_lidar;
 }

@@ -16,5 +16,6 @@ CommandRunner add_landscape_command(CLI::App& app);
 CommandRunner add_convexity_command(CLI::App& app);
 CommandRunner add_trials_command(CLI::App& app);
 CommandRunner add_report_command(CLI::App& app);
+CommandRunner add_simulate_command(CLI::App& app);
 
 }  // namespace liraco::app

@@ -3,6 +3,7 @@
 // on-disk layouts so that the very same loaders read them.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,10 +40,14 @@ struct RadarModel {
 RadarModel cir304h_model();   // Boreas (before 2021-09-21): 0.0596 m, 3360 bins
 RadarModel cts350x_model();   // ORR: 0.0432 m, 3768 bins
 
-LidarScan simulate_lidar_scan(const BoxScene& scene, const Eigen::Isometry3d& T_world_lidar,
-                              const LidarModel& model, std::int64_t time_us, std::uint64_t seed);
-RadarSweep simulate_radar_sweep(const BoxScene& scene, const Eigen::Isometry3d& T_world_radar,
-                                const RadarModel& model, std::int64_t first_row_time_us, std::uint64_t seed);
+// The world pose of a sensor at a UNIX time [us]: every radar row and every LiDAR column is cast
+// from the pose at its own time, so driving data is distorted as real data is.
+using PoseAtTime = std::function<Eigen::Isometry3d(std::int64_t time_us)>;
+
+LidarScan simulate_lidar_scan(const BoxScene& scene, const PoseAtTime& T_world_lidar_at, const LidarModel& model,
+                              std::int64_t time_us, std::uint64_t seed);
+RadarSweep simulate_radar_sweep(const BoxScene& scene, const PoseAtTime& T_world_radar_at, const RadarModel& model,
+                                std::int64_t first_row_time_us, std::uint64_t seed);
 
 struct SyntheticDatasetOptions {
   DatasetLayout layout = DatasetLayout::kBoreas;
@@ -53,10 +58,15 @@ struct SyntheticDatasetOptions {
   int lidar_beams = 0;  // 0: the model's own (HDL-32E for ORR, Alpha-Prime for Boreas)
   double lidar_azimuth_step_deg = 0.0;  // 0: the model's own
   std::uint64_t seed = 1;
+  // Continuous driving (back-to-back sweeps at 4 Hz, LiDAR scans at its rate) when set;
+  // otherwise stationary frames at distinct places along the route.
+  bool driving = false;
+  double speed_mps = 10.0;
+  double yaw_rate_degps = 0.0;
 };
 
-// Writes the dataset; stationary frames at distinct places along the route. Returns the
-// ground-truth T_radar_lidar.
+// Writes the dataset with ego-motion in the layout's own files. Returns the ground-truth
+// T_radar_lidar.
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options);
 
 }  // namespace liraco

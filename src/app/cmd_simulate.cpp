@@ -1,0 +1,77 @@
+// liraco simulate: a simulated rig and scene written in the real ORR or Boreas layout.
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "liraco/app/commands.hpp"
+#include "liraco/synth/synthetic_dataset.hpp"
+
+namespace liraco::app {
+namespace {
+
+struct SimulateCli {
+  std::string rig = "boreas";
+  std::string scene = "urban";
+  int frames = 8;
+  std::string truth_xi;
+  std::string drive;
+  std::uint64_t seed = 1;
+  int lidar_beams = 0;
+  std::string out;
+};
+
+// "SPEED,YAWRATE" in m/s and deg/s.
+std::pair<double, double> parse_drive(const std::string& text) {
+  std::stringstream stream(text);
+  std::string speed, yaw_rate;
+  if (!std::getline(stream, speed, ',') || !std::getline(stream, yaw_rate, ','))
+    throw std::invalid_argument("--drive must be SPEED,YAWRATE (m/s, deg/s)");
+  try {
+    return {std::stod(speed), std::stod(yaw_rate)};
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--drive must be SPEED,YAWRATE (m/s, deg/s), got '" + text + "'");
+  }
+}
+
+}  // namespace
+
+CommandRunner add_simulate_command(CLI::App& app) {
+  auto cli = std::make_shared<SimulateCli>();
+  CLI::App* command = app.add_subcommand("simulate", "simulate a rig in a procedural scene, written in a real layout");
+  command->add_option("--rig", cli->rig, "boreas (Alpha-Prime + CIR304-H) or orr (HDL-32E + CTS350-X)")->capture_default_str();
+  command->add_option("--scene", cli->scene, "urban or open-road")->capture_default_str();
+  command->add_option("--frames", cli->frames, "radar sweeps")->capture_default_str();
+  command->add_option("--truth-xi", cli->truth_xi, "ground truth roll,pitch,yaw [deg],x,y,z [m] around the rig's mount (default: Boreas' published values / ORR's SDK values)");
+  command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames");
+  command->add_option("--seed", cli->seed, "scene, noise and poses")->capture_default_str();
+  command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
+  command->add_option("--out", cli->out, "dataset folder to write")->required();
+  return [cli]() {
+    SyntheticDatasetOptions options;
+    if (cli->rig != "boreas" && cli->rig != "orr") throw std::invalid_argument("--rig: boreas or orr");
+    options.layout = cli->rig == "orr" ? DatasetLayout::kOrr : DatasetLayout::kBoreas;
+    options.scene = scene_kind_from_name(cli->scene);
+    if (cli->frames < 1) throw std::invalid_argument("--frames must be at least 1");
+    options.frames = cli->frames;
+    options.truth_xi = cli->truth_xi.empty()
+                           ? (cli->rig == "orr" ? Xi{-0.2865, 0.4584, 0.4518, 0.1034, -0.4608, 0.2819} : Xi{0, 0, -2.25, 0, 0, 0.21})
+                           : parse_xi(cli->truth_xi);
+    if (!cli->drive.empty()) {
+      const auto [speed, yaw_rate] = parse_drive(cli->drive);
+      options.driving = true;
+      options.speed_mps = speed;
+      options.yaw_rate_degps = yaw_rate;
+    }
+    options.seed = cli->seed;
+    options.lidar_beams = cli->lidar_beams;
+    if (std::filesystem::exists(cli->out) && !std::filesystem::is_empty(cli->out))
+      throw std::invalid_argument(cli->out + ": exists and is not empty (simulate writes a new dataset)");
+    write_synthetic_dataset(cli->out, options);
+    std::cout << "wrote " << cli->out << ": " << cli->rig << " layout, " << cli->scene << " scene, " << cli->frames
+              << (options.driving ? " driving sweeps" : " stationary frames") << ", truth xi " << format_xi(options.truth_xi)
+              << " (mount " << (cli->rig == "orr" ? "rz180" : "rx180") << "), seed " << cli->seed << '\n';
+    return 0;
+  };
+}
+
+}  // namespace liraco::app
