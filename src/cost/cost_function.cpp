@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::size_t kBlockPoints = 4096;
 
-constexpr std::size_t kChunkPoints = 256;
+constexpr std::size_t kChunkPoints = 1024;
 
 struct PrefilterTransform {
   float r[9];
@@ -23,7 +23,7 @@ struct PrefilterTransform {
 // Conservative float pre-test of the height band |z| <= r tan(dB_V/2): it keeps every point
 // the exact double test keeps (the band is widened well beyond float rounding) and lets the
 // compiler vectorise the 95% of points that are far from the radar plane.
-__attribute__((target_clones("avx2", "default"))) void prefilter_band(
+__attribute__((target_clones("avx512f", "avx2", "default"))) void prefilter_band(
     const float* x, const float* y, const float* z, std::size_t n, const PrefilterTransform& T,
     std::uint8_t* maybe_in_band) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -115,7 +115,7 @@ __attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std:
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void process_survivors(SurvivorBatch& b, std::size_t n,
+__attribute__((target_clones("avx512f", "avx2", "default"))) void process_survivors(SurvivorBatch& b, std::size_t n,
                                                                         const BatchConstants& c) {
   if (c.restrainer == 0)
     survivors_loop<0>(b, n, c);
@@ -141,22 +141,39 @@ BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer)
           restrainer == Restrainer::kParabolic ? 0 : restrainer == Restrainer::kPaper ? 1 : 2};
 }
 
-// Gathers the prefilter survivors of one chunk, transformed exactly (double, as the scalar
-// path does), into the batch; returns how many.
-std::size_t gather_survivors(const PreparedFrame& frame, std::size_t chunk, std::size_t n,
-                             const std::uint8_t* maybe_in_band, const Eigen::Matrix3d& R,
-                             const Eigen::Vector3d& t, SurvivorBatch& batch) {
+// Gathers the prefilter survivors of one chunk, transformed exactly (double, the same
+// expression the scalar path evaluates), into the batch; returns how many. Branch-free
+// compaction, then a transform loop the compiler vectorises with gathers.
+struct ExactTransform {
+  double r[9];
+  double t[3];
+};
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_survivors(
+    const float* x, const float* y, const float* z, std::size_t n, const std::uint8_t* maybe_in_band,
+    const ExactTransform& T, SurvivorBatch& batch) {
+  std::uint32_t index[kChunkPoints];
   std::size_t count = 0;
   for (std::size_t j = 0; j < n; ++j) {
-    if (!maybe_in_band[j]) continue;
-    const std::size_t i = chunk + j;
-    const double px = frame.x_m[i], py = frame.y_m[i], pz = frame.z_m[i];
-    batch.x[count] = R(0, 0) * px + R(0, 1) * py + R(0, 2) * pz + t.x();
-    batch.y[count] = R(1, 0) * px + R(1, 1) * py + R(1, 2) * pz + t.y();
-    batch.z[count] = R(2, 0) * px + R(2, 1) * py + R(2, 2) * pz + t.z();
-    ++count;
+    index[count] = static_cast<std::uint32_t>(j);
+    count += maybe_in_band[j];
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const double px = x[index[k]], py = y[index[k]], pz = z[index[k]];
+    batch.x[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+    batch.y[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
   }
   return count;
+}
+
+ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  ExactTransform T{};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) T.r[3 * row + col] = R(row, col);
+    T.t[row] = t[row];
+  }
+  return T;
 }
 
 CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::size_t end,
@@ -164,13 +181,15 @@ CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::s
   const OccupancyGrid& grid = *frame.grid;
   const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
   const BatchConstants constants = batch_constants(grid, restrainer);
+  const ExactTransform exact = exact_transform(R, t);
   CostValue sum;
   std::uint8_t maybe_in_band[kChunkPoints];
   SurvivorBatch batch;
   for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
     const std::size_t n = std::min(kChunkPoints, end - chunk);
     prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
-    const std::size_t survivors = gather_survivors(frame, chunk, n, maybe_in_band, R, t, batch);
+    const std::size_t survivors =
+        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, maybe_in_band, exact, batch);
     process_survivors(batch, survivors, constants);
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
@@ -188,29 +207,35 @@ CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::s
   return sum;
 }
 
-// Any index, one point at a time: the reference path the polar batch must match.
+// Any index: the same vectorised batch decides band, bin and restrainer, and the index locates
+// each in-band point (the Embree point query).
 CostValue accumulate_any(const PreparedFrame& frame, const ContainmentIndex& index, std::size_t begin,
                          std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                          Restrainer restrainer) {
   const OccupancyGrid& grid = *frame.grid;
   const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
+  const BatchConstants constants = batch_constants(grid, restrainer);
+  const ExactTransform exact = exact_transform(R, t);
   CostValue sum;
   std::uint8_t maybe_in_band[kChunkPoints];
+  SurvivorBatch batch;
   for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
     const std::size_t n = std::min(kChunkPoints, end - chunk);
     prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
-    for (std::size_t j = 0; j < n; ++j) {
-      if (!maybe_in_band[j]) continue;
-      const std::size_t i = chunk + j;
-      const double px = frame.x_m[i], py = frame.y_m[i], pz = frame.z_m[i];
-      const double x = R(0, 0) * px + R(0, 1) * py + R(0, 2) * pz + t.x();
-      const double y = R(1, 0) * px + R(1, 1) * py + R(1, 2) * pz + t.y();
-      const double z = R(2, 0) * px + R(2, 1) * py + R(2, 2) * pz + t.z();
-      const BandSample sample = band_sample(grid, x, y, z);
-      if (!sample.in_band) continue;
-      const double h = restrainer_value(restrainer, sample.z_m, sample.half_height_m);
+    const std::size_t survivors =
+        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, maybe_in_band, exact, batch);
+    process_survivors(batch, survivors, constants);
+    for (std::size_t k = 0; k < survivors; ++k) {
+      if (batch.bin[k] < 0) continue;
+      const double x = batch.x[k], y = batch.y[k], z = batch.z[k];
+      const double h = batch.restrainer[k];
       sum.band_weight += h;
       ++sum.band_points;
+      BandSample sample;
+      sample.in_band = true;
+      sample.bin = batch.bin[k];
+      sample.z_m = z;
+      sample.half_height_m = std::sqrt(x * x + y * y) * grid.tan_half_vertical;
       const Containment contained = index.locate(x, y, z, sample);
       if (contained.weight == 0.0f) continue;
       sum.phi += h * contained.weight;
