@@ -8,6 +8,7 @@
 #include "liraco/index/polar_index.hpp"
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
+#include "liraco/lidar/beam_density.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
 
@@ -183,4 +184,27 @@ TEST(Cost, GroundRemovalOnTheRealOrrSample) {
   // ... and with it removed, the ground-lift positions fall far below the truth.
   for (double tz : {-1.6, -1.8, -2.0}) EXPECT_LT(at_tz(removed, tz), 0.5 * truth_removed) << "t_z " << tz;
   EXPECT_NEAR(truth_removed, truth_kept, 0.01 * truth_kept);  // the ground is not in the band at the truth
+}
+
+TEST(BeamDensity, WeightsFollowTheRingSpacing) {
+  // Rings at -2, -1, -0.5, 0, 0.5, 1, 3 deg: spacing 1, 0.75, 0.5, 0.5, 0.5, 1.25, 2.
+  const std::vector<double> rings_deg = {-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 3.0};
+  const std::vector<double> spacing = {1.0, 0.75, 0.5, 0.5, 0.5, 1.25, 2.0};
+  double mean = 0.0;
+  for (double s : spacing) mean += s / 7.0;
+  for (bool with_ring_field : {true, false}) {
+    LidarScan scan;
+    for (std::size_t k = 0; k < rings_deg.size(); ++k)
+      for (int a = 0; a < 360; ++a) {
+        const double e = deg_to_rad(rings_deg[k]), az = deg_to_rad(a), r = 20.0;
+        scan.x_m.push_back(static_cast<float>(r * std::cos(e) * std::cos(az)));
+        scan.y_m.push_back(static_cast<float>(r * std::cos(e) * std::sin(az)));
+        scan.z_m.push_back(static_cast<float>(r * std::sin(e)));
+        scan.intensity.push_back(1.0f);
+        if (with_ring_field) scan.ring.push_back(static_cast<std::uint16_t>(k));
+      }
+    const std::vector<float> w = beam_density_weights(scan);
+    for (std::size_t k = 0; k < rings_deg.size(); ++k)
+      EXPECT_NEAR(w[k * 360], spacing[k] / mean, 1e-3) << "ring " << k << (with_ring_field ? " (field)" : " (clustered)");
+  }
 }

@@ -19,6 +19,8 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_option("--lidar-min-range", prepare.lidar.min_range_m, "drop LiDAR points nearer than this [m]")->capture_default_str();
   command.add_option("--lidar-max-range", prepare.lidar.max_range_m, "drop LiDAR points farther than this [m]");
   command.add_flag("--no-ground-removal", no_ground_removal, "keep ground points");
+  command.add_flag("--beam-density-weighting", prepare.lidar.beam_density_weighting,
+                   "weigh each LiDAR point by its ring's elevation spacing (undoes dense-ring bias; not the paper's cost)");
   command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
   command.add_option("--threads", cost.num_threads, "OpenMP threads (0: all)")->capture_default_str();
 }
@@ -47,6 +49,7 @@ nlohmann::json EngineCli::to_json() const {
           {"restrainer", restrainer},
           {"normalised", cost.normalised},
           {"ground_removal", prepare.lidar.ground.enabled},
+          {"beam_density_weighting", prepare.lidar.beam_density_weighting},
           {"lidar_min_range_m", prepare.lidar.min_range_m},
           {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
           {"index_requested", index}};

@@ -51,6 +51,7 @@ PrefilterTransform prefilter_transform(const Eigen::Matrix3d& R, const Eigen::Ve
 struct SurvivorBatch {
   double x[kChunkPoints], y[kChunkPoints], z[kChunkPoints];
   double restrainer[kChunkPoints];
+  float weight[kChunkPoints];  // the points' own weights (1 when the frame has none)
   std::int32_t bin[kChunkPoints];  // -1: outside the band or the range limits
   std::int32_t row[kChunkPoints];  // -1: between rows; -2: near a row edge, decide exactly
 };
@@ -150,8 +151,8 @@ struct ExactTransform {
 };
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_survivors(
-    const float* x, const float* y, const float* z, std::size_t n, const std::uint8_t* maybe_in_band,
-    const ExactTransform& T, SurvivorBatch& batch) {
+    const float* x, const float* y, const float* z, const float* weight, std::size_t n,
+    const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
   std::uint32_t index[kChunkPoints];
   std::size_t count = 0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -164,6 +165,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_
     batch.y[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
     batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
   }
+  for (std::size_t k = 0; k < count; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
   return count;
 }
 
@@ -189,11 +191,12 @@ CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::s
     const std::size_t n = std::min(kChunkPoints, end - chunk);
     prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
     const std::size_t survivors =
-        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, maybe_in_band, exact, batch);
+        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
+                         frame.weight.empty() ? nullptr : &frame.weight[chunk], n, maybe_in_band, exact, batch);
     process_survivors(batch, survivors, constants);
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
-      const double h = batch.restrainer[k];
+      const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
       ++sum.band_points;
       const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
@@ -223,12 +226,13 @@ CostValue accumulate_any(const PreparedFrame& frame, const ContainmentIndex& ind
     const std::size_t n = std::min(kChunkPoints, end - chunk);
     prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
     const std::size_t survivors =
-        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, maybe_in_band, exact, batch);
+        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
+                         frame.weight.empty() ? nullptr : &frame.weight[chunk], n, maybe_in_band, exact, batch);
     process_survivors(batch, survivors, constants);
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
       const double x = batch.x[k], y = batch.y[k], z = batch.z[k];
-      const double h = batch.restrainer[k];
+      const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
       ++sum.band_points;
       BandSample sample;

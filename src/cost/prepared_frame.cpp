@@ -4,12 +4,14 @@
 #include <exception>
 
 #include "liraco/io/input_error.hpp"
+#include "liraco/lidar/beam_density.hpp"
 
 namespace liraco {
 namespace {
 
 void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, PreparedFrame& out) {
   LidarScan scan = source;
+  if (options.beam_density_weighting) scan.point_weight = beam_density_weights(scan);
   std::vector<bool> keep(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double r = std::sqrt(double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
@@ -21,6 +23,7 @@ void append_cropped(const LidarScan& source, const LidarPreprocessOptions& optio
   out.x_m.insert(out.x_m.end(), scan.x_m.begin(), scan.x_m.end());
   out.y_m.insert(out.y_m.end(), scan.y_m.begin(), scan.y_m.end());
   out.z_m.insert(out.z_m.end(), scan.z_m.begin(), scan.z_m.end());
+  if (options.beam_density_weighting) out.weight.insert(out.weight.end(), scan.point_weight.begin(), scan.point_weight.end());
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ void LidarScan::keep_if(const std::vector<bool>& keep) {
   keep_field(intensity, keep);
   keep_field(ring, keep);
   keep_field(point_time_s, keep);
+  keep_field(point_weight, keep);
 }
 
 }  // namespace liraco

@@ -16,12 +16,14 @@ struct LidarPreprocessOptions {
   double min_range_m = 0.0;  // e.g. 2 m drops the vehicle's own body
   double max_range_m = std::numeric_limits<double>::infinity();
   GroundRemovalOptions ground;
+  bool beam_density_weighting = false;  // weigh points by their ring's elevation spacing
 };
 
 struct PreparedFrame {
   std::shared_ptr<const OccupancyGrid> grid;
   std::shared_ptr<const ContainmentIndex> index;
   std::vector<float> x_m, y_m, z_m;
+  std::vector<float> weight;  // per point; empty: all 1
   std::size_t ground_points_removed = 0;
   std::size_t size() const { return x_m.size(); }
 };

@@ -12,6 +12,7 @@ struct LidarScan {
   std::vector<float> x_m, y_m, z_m, intensity;
   std::vector<std::uint16_t> ring;   // empty when the format has none
   std::vector<float> point_time_s;   // relative to time_us; empty when the format has none
+  std::vector<float> point_weight;   // a weight per point for the cost; empty: all 1
 
   std::size_t size() const { return x_m.size(); }
   bool empty() const { return x_m.empty(); }
