@@ -178,8 +178,11 @@ ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
   return T;
 }
 
-CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::size_t end,
-                           const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Restrainer restrainer) {
+// The chunk loop both indexes share: prefilter, exact transform of the survivors, band, bin and
+// restrainer; `weight_of(batch, k)` is the index's answer for in-band survivor k.
+template <typename WeightOf>
+CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightOf& weight_of) {
   const OccupancyGrid& grid = *frame.grid;
   const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
   const BatchConstants constants = batch_constants(grid, restrainer);
@@ -199,9 +202,7 @@ CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::s
       const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
       ++sum.band_points;
-      const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
-      if (row < 0) continue;
-      const float weight = grid.weight_at(row, batch.bin[k]);
+      const float weight = weight_of(batch, k);
       if (weight == 0.0f) continue;
       sum.phi += h * weight;
       ++sum.contained_points;
@@ -210,43 +211,21 @@ CostValue accumulate_polar(const PreparedFrame& frame, std::size_t begin, std::s
   return sum;
 }
 
-// Any index: the same vectorised batch decides band, bin and restrainer, and the index locates
-// each in-band point (the Embree point query).
-CostValue accumulate_any(const PreparedFrame& frame, const ContainmentIndex& index, std::size_t begin,
-                         std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                         Restrainer restrainer) {
-  const OccupancyGrid& grid = *frame.grid;
-  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
-  const BatchConstants constants = batch_constants(grid, restrainer);
-  const ExactTransform exact = exact_transform(R, t);
-  CostValue sum;
-  std::uint8_t maybe_in_band[kChunkPoints];
-  SurvivorBatch batch;
-  for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
-    const std::size_t n = std::min(kChunkPoints, end - chunk);
-    prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
-    const std::size_t survivors =
-        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
-                         frame.weight.empty() ? nullptr : &frame.weight[chunk], n, maybe_in_band, exact, batch);
-    process_survivors(batch, survivors, constants);
-    for (std::size_t k = 0; k < survivors; ++k) {
-      if (batch.bin[k] < 0) continue;
-      const double x = batch.x[k], y = batch.y[k], z = batch.z[k];
-      const double h = batch.restrainer[k] * batch.weight[k];
-      sum.band_weight += h;
-      ++sum.band_points;
-      BandSample sample;
-      sample.in_band = true;
-      sample.bin = batch.bin[k];
-      sample.z_m = z;
-      sample.half_height_m = std::sqrt(x * x + y * y) * grid.tan_half_vertical;
-      const Containment contained = index.locate(x, y, z, sample);
-      if (contained.weight == 0.0f) continue;
-      sum.phi += h * contained.weight;
-      ++sum.contained_points;
-    }
-  }
-  return sum;
+// The polar lookup: the batch's row, or the exact row where the fast angle was near an edge.
+float polar_weight(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t k) {
+  const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
+  return row < 0 ? 0.0f : grid.weight_at(row, batch.bin[k]);
+}
+
+// Any index (the Embree point query) locates the in-band survivor.
+float index_weight(const OccupancyGrid& grid, const ContainmentIndex& index, const SurvivorBatch& batch, std::size_t k) {
+  const double x = batch.x[k], y = batch.y[k], z = batch.z[k];
+  BandSample sample;
+  sample.in_band = true;
+  sample.bin = batch.bin[k];
+  sample.z_m = z;
+  sample.half_height_m = std::sqrt(x * x + y * y) * grid.tan_half_vertical;
+  return index.locate(x, y, z, sample).weight;
 }
 
 }  // namespace
@@ -273,9 +252,13 @@ std::size_t CostFunction::point_count() const {
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
+  const OccupancyGrid& grid = *frame.grid;
   if (dynamic_cast<const PolarIndex*>(frame.index.get()) != nullptr)
-    return accumulate_polar(frame, block.begin, block.end, R, t, options_.restrainer);
-  return accumulate_any(frame, *frame.index, block.begin, block.end, R, t, options_.restrainer);
+    return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
+                      [&grid](const SurvivorBatch& b, std::size_t k) { return polar_weight(grid, b, k); });
+  const ContainmentIndex& index = *frame.index;
+  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
+                    [&grid, &index](const SurvivorBatch& b, std::size_t k) { return index_weight(grid, index, b, k); });
 }
 
 CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {

@@ -84,6 +84,16 @@ void CalibrationOptions::validate() const {
     throw std::invalid_argument("all six parameters are locked: nothing to calibrate");
 }
 
+Xi random_offset(SeededRandom& random, double spread_deg, double spread_m, const std::array<bool, 6>& locked) {
+  Xi offset{};
+  for (int i = 0; i < 6; ++i) {
+    const double spread = xi_param_is_angle(i) ? spread_deg : spread_m;
+    const double value = random.uniform(-spread, spread);
+    offset[i] = locked[i] ? 0.0 : value;
+  }
+  return offset;
+}
+
 std::array<bool, 6> parse_locked_parameters(const std::string& text) {
   std::array<bool, 6> locked{};
   std::stringstream stream(text);
@@ -175,12 +185,9 @@ CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount
   std::vector<Xi> starts = {initial_xi};
   SeededRandom random(options.seed);
   for (int s = 0; s < options.random_starts; ++s) {
+    const Xi offset = random_offset(random, options.start_spread_deg, options.start_spread_m, options.locked);
     Xi start = initial_xi;
-    for (int i = 0; i < 6; ++i) {
-      const double spread = xi_param_is_angle(i) ? options.start_spread_deg : options.start_spread_m;
-      const double offset = random.uniform(-spread, spread);
-      if (!options.locked[i]) start[i] += offset;
-    }
+    for (int i = 0; i < 6; ++i) start[i] += offset[i];
     starts.push_back(start);
   }
   CalibrationResult result;

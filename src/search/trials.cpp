@@ -20,12 +20,9 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
   TrialsResult result;
   SeededRandom random(options.seed);
   for (int trial = 0; trial < options.trials; ++trial) {
+    const Xi offset = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
     Xi start = reference;
-    for (int k = 0; k < 6; ++k) {
-      const double spread = xi_param_is_angle(k) ? options.spread_deg : options.spread_m;
-      const double offset = random.uniform(-spread, spread);
-      if (!options.calibration.locked[k]) start[k] += offset;
-    }
+    for (int k = 0; k < 6; ++k) start[k] += offset[k];
     CalibrationOptions calibration = options.calibration;
     calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
     const CalibrationResult one = calibrate(cost, mount, start, calibration);
@@ -69,12 +66,7 @@ TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mou
   SeededRandom random(options.seed);
   const Eigen::Isometry3d T_reference = T_from_xi(reference, mount);
   for (int trial = 0; trial < options.trials; ++trial) {
-    Xi noise_xi{};
-    for (int k = 0; k < 6; ++k) {
-      const double spread = xi_param_is_angle(k) ? options.spread_deg : options.spread_m;
-      const double offset = random.uniform(-spread, spread);
-      if (!options.calibration.locked[k]) noise_xi[k] = offset;
-    }
+    const Xi noise_xi = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
     const Eigen::Isometry3d N = T_from_xi(noise_xi, mount_from_name("identity"));
     std::vector<PreparedFrame> moved = cost.frames();
     for (PreparedFrame& frame : moved)

@@ -8,6 +8,7 @@
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/geometry/extrinsic.hpp"
+#include "liraco/util/seeded_random.hpp"
 
 namespace liraco {
 
@@ -30,6 +31,10 @@ struct CalibrationOptions {
   // Throws std::invalid_argument with one line naming the bad option.
   void validate() const;
 };
+
+// A seeded uniform offset within +-spread_deg (angles) / +-spread_m (translations); locked
+// parameters get 0 (the draw is made for every parameter, so locks do not shift the stream).
+Xi random_offset(SeededRandom& random, double spread_deg, double spread_m, const std::array<bool, 6>& locked);
 
 // Parses "roll,pitch,z" style lists (names: roll pitch yaw x y z, or tx ty tz).
 std::array<bool, 6> parse_locked_parameters(const std::string& text);
