@@ -43,7 +43,7 @@ LidarModel hdl32e_model() {
   LidarModel model;
   model.name = "HDL-32E";
   for (int b = 0; b < 32; ++b) model.elevations_deg.push_back(-30.67 + b * (41.34 / 31.0));
-  model.azimuth_step_deg = 0.17;
+  model.azimuth_step_deg = 0.33;  // ~1090 firings per turn at 20 Hz: the real sample has ~21k points
   model.rate_hz = 20.0;
   model.max_range_m = 100.0;
   model.z_down = true;
