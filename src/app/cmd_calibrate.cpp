@@ -156,7 +156,13 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
   options.refinement = cli.calibration;
   options.bound_deg = cli.calibration.bound_deg;
   options.bound_m = cli.calibration.bound_m;
+  Progress progress("global search", 0);
+  options.progress = [&progress](std::size_t done, std::size_t total) {
+    progress.set_total(total);
+    progress.update(done);
+  };
   const GlobalSearchResult search = global_search(cost, mount, initial, options);
+  progress.finish();
   CalibrationResult result;
   result.initial_xi = initial;
   result.objective_initial = cost.objective(T_from_xi(initial, mount));

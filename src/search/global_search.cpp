@@ -41,6 +41,7 @@ std::vector<GridSample> evaluate_grid(const CostFunction& coarse, const MountRot
       s.xi[p] = centre[p] - h + 2.0 * h * k / (o.grid_steps - 1);
     }
     s.objective = coarse.objective(T_from_xi(s.xi, mount));
+    if (o.progress && flat % 64 == 0) o.progress(flat, total + static_cast<std::size_t>(o.candidates));
   }
   return samples;
 }
@@ -117,7 +118,9 @@ GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& 
   const double step_m = 2.0 * options.bound_m / (options.grid_steps - 1);
   CalibrationOptions refinement = options.refinement;
   refinement.locked = options.locked;
+  std::size_t refined = 0;
   for (const GridSample& candidate : distinct_maxima(grid, options.grid_steps, options.candidates)) {
+    if (options.progress) options.progress(grid.size() + refined++, grid.size() + static_cast<std::size_t>(options.candidates));
     const LocalResult mid = refine_at(middle, mount, candidate.xi, step_deg, step_m, options.middle_evaluations, refinement);
     const LocalResult fine = refine_at(cost, mount, mid.xi, 0.5 * step_deg, 0.5 * step_m, refinement.max_evaluations, refinement);
     result.middle_evaluations += mid.evaluations;

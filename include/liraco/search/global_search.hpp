@@ -3,6 +3,7 @@
 // coarsest pyramid level, the best K distinct grid maxima (non-maximum suppression), NLopt
 // refinement of each on a middle level, then at full resolution. Reports the global best and
 // every distinct local optimum found.
+#include <functional>
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
@@ -21,6 +22,7 @@ struct GlobalSearchOptions {
   int middle_evaluations = 250;
   std::array<bool, 6> locked{};
   CalibrationOptions refinement;  // the full-resolution refinement (its bounds apply around each candidate)
+  std::function<void(std::size_t done, std::size_t total)> progress;  // coarse grid and candidates
 };
 
 struct LocalOptimum {
