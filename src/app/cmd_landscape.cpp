@@ -1,5 +1,6 @@
 // liraco landscape DATASET --center ...: cost curves, slices and grids into HDF5.
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
@@ -27,29 +28,26 @@ struct LandscapeCli {
   int grid_steps = 9;
 };
 
+// Every engine setting (engine_cli's own list), plus provenance: the resume check covers all.
 LandscapeMetadata metadata_of(const LandscapeCli& cli, const Dataset& dataset, const CostFunction& cost) {
-  const OccupancyOptions& occ = cli.engine.prepare.occupancy;
   LandscapeMetadata m;
   m.text = {{"liraco_version", LIRACO_VERSION},
             {"dataset", dataset.root},
             {"layout", dataset_layout_name(dataset.layout)},
             {"pairing", cli.dataset.pairing},
-            {"restrainer", cli.engine.restrainer},
             {"objective", cli.engine.cost.normalised ? "normalised" : "phi"},
             {"index", cost.frames().front().index->name()},
             {"ground_removal", cli.engine.prepare.lidar.ground.enabled ? "on" : "off"},
             {"centre_source", cli.centre}};
-  m.numbers = {{"v_threshold", occ.v_threshold},
-               {"w_threshold", occ.w_threshold},
-               {"weak_weight", occ.weak_weight},
-               {"strong_weight", occ.strong_weight},
-               {"vertical_beamwidth_deg", occ.vertical_beamwidth_deg},
-               {"horizontal_beamwidth_deg", occ.horizontal_beamwidth_deg},
-               {"max_range_m", occ.max_range_m},
-               {"ground_removal_seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)},
-               {"seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)},
-               {"frames", static_cast<double>(cost.frames().size())},
-               {"lidar_points", static_cast<double>(cost.point_count())}};
+  const nlohmann::json engine = cli.engine.to_json();
+  for (const auto& [key, value] : engine.items()) {
+    if (value.is_number()) m.numbers.push_back({key, value.get<double>()});
+    else if (value.is_string()) m.text.push_back({key, value.get<std::string>()});
+    else if (value.is_boolean() && key != "ground_removal") m.text.push_back({key, value.get<bool>() ? "on" : "off"});
+  }
+  m.numbers.push_back({"seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)});
+  m.numbers.push_back({"frames", static_cast<double>(cost.frames().size())});
+  m.numbers.push_back({"lidar_points", static_cast<double>(cost.point_count())});
   return m;
 }
 

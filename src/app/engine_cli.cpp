@@ -51,6 +51,7 @@ nlohmann::json EngineCli::to_json() const {
           {"ground_removal", prepare.lidar.ground.enabled},
           {"beam_density_weighting", prepare.lidar.beam_density_weighting},
           {"lidar_min_range_m", prepare.lidar.min_range_m},
+          {"ground_removal_seed", static_cast<double>(prepare.lidar.ground.seed)},
           {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
           {"index_requested", index}};
 }

@@ -9,6 +9,24 @@
 
 namespace liraco {
 
+namespace {
+
+// Calibrates one trial (its own seed for the random starts) and records it.
+void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& start, const Xi& truth, int trial,
+             const TrialsOptions& options, TrialsResult& result) {
+  CalibrationOptions calibration = options.calibration;
+  calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
+  const CalibrationResult one = calibrate(cost, mount, start, calibration);
+  result.starts.push_back(start);
+  result.truths.push_back(truth);
+  result.ends.push_back(one.xi);
+  result.objective_start.push_back(one.objective_initial);
+  result.objective_end.push_back(one.objective);
+  result.evaluations.push_back(one.evaluations);
+}
+
+}  // namespace
+
 int TrialsResult::successes() const {
   int n = 0;
   for (bool s : success) n += s ? 1 : 0;
@@ -23,17 +41,9 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
     const Xi offset = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
     Xi start = reference;
     for (int k = 0; k < 6; ++k) start[k] += offset[k];
-    CalibrationOptions calibration = options.calibration;
-    calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-    const CalibrationResult one = calibrate(cost, mount, start, calibration);
-    result.starts.push_back(start);
-    result.ends.push_back(one.xi);
-    result.objective_start.push_back(one.objective_initial);
-    result.objective_end.push_back(one.objective);
-    result.evaluations.push_back(one.evaluations);
+    run_one(cost, mount, start, reference, trial, options, result);
     if (progress) progress(trial + 1, options.trials);
   }
-  result.truths.assign(result.ends.size(), reference);
   summarise_trials(result, options);
   return result;
 }
@@ -77,16 +87,7 @@ TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mou
         frame.z_m[i] = static_cast<float>(p.z());
       }
     const CostFunction moved_cost(std::move(moved), cost.options());
-    const Xi truth = xi_from_T(T_reference * N.inverse(), mount);
-    CalibrationOptions calibration = options.calibration;
-    calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-    const CalibrationResult one = calibrate(moved_cost, mount, reference, calibration);
-    result.truths.push_back(truth);
-    result.starts.push_back(reference);
-    result.ends.push_back(one.xi);
-    result.objective_start.push_back(one.objective_initial);
-    result.objective_end.push_back(one.objective);
-    result.evaluations.push_back(one.evaluations);
+    run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), trial, options, result);
     if (progress) progress(trial + 1, options.trials);
   }
   summarise_trials(result, options);
