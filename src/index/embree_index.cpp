@@ -86,7 +86,9 @@ EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins, int max_ga
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(device_, report_embree_error, nullptr);
   scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);  // built once per sweep, queried many times
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
   rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(runs_.size()));
   rtcSetGeometryUserData(geometry, this);
   rtcSetGeometryBoundsFunction(geometry, bounds_callback, this);
