@@ -38,7 +38,7 @@ def check_image(path, height, width):
 
 
 try:
-    for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py"]:
+    for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py", "realism.py"]:
         run(python, os.path.join(analysis, script), "--help")
     result = os.path.join(tmp, "result")
     run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
@@ -68,6 +68,12 @@ try:
     run(python, os.path.join(analysis, "thresholds.py"), os.path.join(result, "trials-thresholds.h5"), "--out",
         os.path.join(figures, "thresholds.png"))
     check_image(os.path.join(figures, "thresholds.png"), 800, 1500)
+    for seed in ("1", "2"):
+        run(liraco, "simulate", "--rig", "orr", "--frames", "2", "--lidar-beams", "8", "--seed", seed,
+            "--out", os.path.join(tmp, "orr-" + seed))
+    run(python, os.path.join(analysis, "realism.py"), os.path.join(tmp, "orr-1"), os.path.join(tmp, "orr-2"),
+        "--out", os.path.join(figures, "realism.png"))
+    check_image(os.path.join(figures, "realism.png"), 950, 1600)
     run(liraco, "report", result)
     report = os.path.join(result, "report.html")
     text = open(report).read()
