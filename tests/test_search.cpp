@@ -43,6 +43,18 @@ LandscapeSpec small_spec() {
   return spec;
 }
 
+// A few quick trials over yaw, x and y (roll, pitch and z locked), within +-1 deg / +-0.2 m.
+TrialsOptions small_trials(int trials, int max_evaluations) {
+  TrialsOptions options;
+  options.trials = trials;
+  options.spread_deg = 1.0;
+  options.spread_m = 0.2;
+  options.calibration.random_starts = 0;
+  options.calibration.max_evaluations = max_evaluations;
+  options.calibration.locked = parse_locked_parameters("roll,pitch,z");
+  return options;
+}
+
 const LandscapeMetadata kMetadata{{{"dataset", "small"}, {"restrainer", "parabolic"}}, {{"seed", 12.0}}};
 
 }  // namespace
@@ -179,13 +191,7 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
 
 TEST(Trials, SeededGuessesStatisticsAndSuccess) {
   const CostFunction cost = small_cost();
-  TrialsOptions options;
-  options.trials = 3;
-  options.spread_deg = 1.0;
-  options.spread_m = 0.2;
-  options.calibration.random_starts = 0;
-  options.calibration.max_evaluations = 200;
-  options.calibration.locked = parse_locked_parameters("roll,pitch,z");
+  TrialsOptions options = small_trials(3, 200);
   const MountRotation mount = mount_from_name("rx180");
   const TrialsResult a = run_trials(cost, mount, kTruth, options), b = run_trials(cost, mount, kTruth, options);
   ASSERT_EQ(a.ends.size(), 3u);
@@ -253,13 +259,7 @@ TEST(GlobalSearch, FindsTheTrueBasinFromTheWorstCornerOfTheBox) {
 
 TEST(Trials, TheNoiseExperimentMovesTheTruthWithTheCloud) {
   const CostFunction cost = small_cost();
-  TrialsOptions options;
-  options.trials = 2;
-  options.spread_deg = 1.0;
-  options.spread_m = 0.2;
-  options.calibration.random_starts = 0;
-  options.calibration.max_evaluations = 250;
-  options.calibration.locked = parse_locked_parameters("roll,pitch,z");
+  TrialsOptions options = small_trials(2, 250);
   const MountRotation mount = mount_from_name("rx180");
   const TrialsResult r = run_noise_trials(cost, mount, kTruth, options);
   ASSERT_EQ(r.truths.size(), 2u);

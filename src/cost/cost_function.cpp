@@ -60,45 +60,22 @@ struct BatchConstants {
   double tan_half, tan2, offset_m, inverse_resolution, centre_fraction, min_bin, max_bin;
   double first_row_lower_rad, inverse_spacing, spacing_rad, beam_width_rad;
   double num_rows;
-  int restrainer;
+  Restrainer restrainer;
 };
 
-template <int kRestrainer>
+template <Restrainer kRestrainer>
 __attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std::size_t n, const BatchConstants& c) {
-  constexpr double kTwoPi = 2.0 * kPi, kTanPiOver8 = 0.41421356237309503, kSafeRad = 1e-8;
+  constexpr double kTwoPi = 2.0 * kPi, kSafeRad = 1e-8;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = b.x[k], y = b.y[k], z = b.z[k];
     const double r2 = x * x + y * y;
     const double r = std::sqrt(r2);
     const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
     const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
-    const double half = r * c.tan_half;
-    double h = 1.0;
-    if constexpr (kRestrainer == 0) {
-      const double s = z / half;
-      h = 1.0 - s * s;
-    } else if constexpr (kRestrainer == 1) {
-      const double full = 2.0 * half, floor_m = kPaperRestrainerGuard * full;
-      const double du0 = half - z, dl0 = z + half;
-      const double du = du0 < floor_m ? floor_m : du0, dl = dl0 < floor_m ? floor_m : dl0;
-      h = full * full / (2.0 * du * du * dl * dl);
-    }
-    b.restrainer[k] = h;
+    b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
     b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
-    // fast_atan2 of polar_point.hpp, branch-free
-    const double ax = std::abs(x), ay = std::abs(y);
-    const bool y_major = ay > ax;
-    const double hi = y_major ? ay : ax, lo = y_major ? ax : ay;
-    const double t0 = lo / (hi > 0.0 ? hi : 1.0);
-    const bool big = t0 > kTanPiOver8;
-    const double t = big ? (t0 - 1.0) / (t0 + 1.0) : t0;
-    const double t2 = t * t;
-    const double poly = 0.999999997018029 + t2 * (-0.3333327800937291 + t2 * (0.19997219935624572 +
-                        t2 * (-0.14226554653997997 + t2 * (0.10493657261468249 + t2 * -0.05864112797732752))));
-    double angle = (big ? 0.25 * kPi : 0.0) + t * poly;
-    angle = y_major ? 0.5 * kPi - angle : angle;
-    angle = x < 0.0 ? kPi - angle : angle;
-    angle = y < 0.0 ? -angle : angle;
+    const double angle = fast_atan2(y, x);
+    const bool zero_direction = std::abs(x) == 0.0 && std::abs(y) == 0.0;
     double past = angle - c.first_row_lower_rad;
     past = past < 0.0 ? past + kTwoPi : past;
     past = past < 0.0 ? past + kTwoPi : past;
@@ -108,7 +85,7 @@ __attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std:
     const double within = past - row_real * c.spacing_rad;
     const bool near_edge = (within < kSafeRad) | (within > c.spacing_rad - kSafeRad) |
                            (std::abs(within - c.beam_width_rad) < kSafeRad) | (past > kTwoPi - kSafeRad) |
-                           (hi == 0.0);
+                           zero_direction;
     const double row_clamped = row_real >= c.num_rows ? 0.0 : row_real;
     const double past_lower = (u - row_clamped) * c.spacing_rad;
     const double row = near_edge ? -2.0 : past_lower < c.beam_width_rad ? row_clamped : -1.0;
@@ -118,12 +95,11 @@ __attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std:
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void process_survivors(SurvivorBatch& b, std::size_t n,
                                                                         const BatchConstants& c) {
-  if (c.restrainer == 0)
-    survivors_loop<0>(b, n, c);
-  else if (c.restrainer == 1)
-    survivors_loop<1>(b, n, c);
-  else
-    survivors_loop<2>(b, n, c);
+  switch (c.restrainer) {
+    case Restrainer::kParabolic: return survivors_loop<Restrainer::kParabolic>(b, n, c);
+    case Restrainer::kPaper: return survivors_loop<Restrainer::kPaper>(b, n, c);
+    case Restrainer::kBox: return survivors_loop<Restrainer::kBox>(b, n, c);
+  }
 }
 
 BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer) {
@@ -139,7 +115,7 @@ BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer)
           grid.azimuth_spacing_rad,
           2.0 * grid.half_horizontal_rad,
           static_cast<double>(grid.num_rows),
-          restrainer == Restrainer::kParabolic ? 0 : restrainer == Restrainer::kPaper ? 1 : 2};
+          restrainer};
 }
 
 // Gathers the prefilter survivors of one chunk, transformed exactly (double, the same
@@ -262,7 +238,6 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
 }
 
 CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
-  ++evaluations_;
   const Eigen::Matrix3d R = T_radar_lidar.linear();
   const Eigen::Vector3d t = T_radar_lidar.translation();
   std::vector<CostValue> partial(blocks_.size());

@@ -37,7 +37,6 @@ class CostFunction {
   const CostOptions& options() const { return options_; }
   const std::vector<PreparedFrame>& frames() const { return frames_; }
   std::size_t point_count() const;
-  std::int64_t evaluations() const { return evaluations_; }
 
  private:
   struct Block {
@@ -48,7 +47,6 @@ class CostFunction {
   std::vector<PreparedFrame> frames_;
   CostOptions options_;
   std::vector<Block> blocks_;
-  mutable std::int64_t evaluations_ = 0;
 };
 
 // The contained frustum of every point of one frame under T (for tests and analysis).

@@ -17,8 +17,9 @@ const char* restrainer_name(Restrainer restrainer);
 // caps H at 1 / (2 g^2 (1-g)^2 h^2), about 220 / h^2 (the centre value is 8 / h^2).
 constexpr double kPaperRestrainerGuard = 0.05;
 
-// half_height = h / 2 = r tan(dB_V / 2); |z| <= half_height is assumed.
-inline double restrainer_value(Restrainer restrainer, double z, double half_height) {
+// half_height = h / 2 = r tan(dB_V / 2); |z| <= half_height is assumed. Branch-free per case, so
+// the cost kernel's batch loop vectorises it.
+__attribute__((always_inline)) inline double restrainer_value(Restrainer restrainer, double z, double half_height) {
   switch (restrainer) {
     case Restrainer::kParabolic: {
       const double s = z / half_height;
@@ -27,8 +28,8 @@ inline double restrainer_value(Restrainer restrainer, double z, double half_heig
     case Restrainer::kPaper: {
       const double h = 2.0 * half_height;
       const double floor = kPaperRestrainerGuard * h;
-      const double d_upper = std::max(half_height - z, floor);
-      const double d_lower = std::max(z + half_height, floor);
+      const double d_upper = half_height - z < floor ? floor : half_height - z;
+      const double d_lower = z + half_height < floor ? floor : z + half_height;
       return h * h / (2.0 * d_upper * d_upper * d_lower * d_lower);
     }
     case Restrainer::kBox:

@@ -26,7 +26,6 @@ class EmbreeIndex final : public ContainmentIndex {
 
   Containment locate(double x, double y, double z, const BandSample& sample) const override;
   const char* name() const override { return "embree"; }
-  std::size_t primitive_count() const { return runs_.size(); }
 
  private:
   static void bounds_callback(const RTCBoundsFunctionArguments* args);

@@ -41,23 +41,22 @@ inline double azimuth_past_rad(double azimuth_rad, double lower_rad) {
 }
 
 // atan2 to within 2e-10 rad (an odd polynomial after octant reduction), several times faster
-// than libm's; callers fall back to std::atan2 wherever the error could matter.
-inline double fast_atan2(double y, double x) {
+// than libm's; callers fall back to std::atan2 wherever the error could matter. Written without
+// branches so that the cost kernel's batch loop vectorises it.
+__attribute__((always_inline)) inline double fast_atan2(double y, double x) {
   constexpr double kTanPiOver8 = 0.41421356237309503;
   const double ax = std::abs(x), ay = std::abs(y);
-  const double hi = std::max(ax, ay), lo = std::min(ax, ay);
-  if (hi == 0.0) return 0.0;
-  double t = lo / hi, base = 0.0;
-  if (t > kTanPiOver8) {
-    t = (t - 1.0) / (t + 1.0);
-    base = 0.25 * kPi;
-  }
+  const bool y_major = ay > ax;
+  const double hi = y_major ? ay : ax, lo = y_major ? ax : ay;
+  const double t0 = lo / (hi > 0.0 ? hi : 1.0);  // (0, 0) gives 0, as std::atan2 does
+  const bool big = t0 > kTanPiOver8;
+  const double t = big ? (t0 - 1.0) / (t0 + 1.0) : t0;
   const double t2 = t * t;
   const double poly = 0.999999997018029 + t2 * (-0.3333327800937291 + t2 * (0.19997219935624572 +
                       t2 * (-0.14226554653997997 + t2 * (0.10493657261468249 + t2 * -0.05864112797732752))));
-  double angle = base + t * poly;
-  if (ay > ax) angle = 0.5 * kPi - angle;
-  if (x < 0.0) angle = kPi - angle;
+  double angle = (big ? 0.25 * kPi : 0.0) + t * poly;
+  angle = y_major ? 0.5 * kPi - angle : angle;
+  angle = x < 0.0 ? kPi - angle : angle;
   return y < 0.0 ? -angle : angle;
 }
 
