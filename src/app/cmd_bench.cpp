@@ -73,7 +73,7 @@ nlohmann::json bench_one(const Workload& workload, IndexKind kind, int threads, 
   const double per_eval_s = elapsed / evaluations;
   const double ns_per_point = per_eval_s * 1e9 / static_cast<double>(cost.point_count());
   return {{"workload", workload.name},
-          {"index", cost.frames().front().index->name()},
+          {"index", cost.frames().front().index_name()},
           {"threads", threads},
           {"frames", cost.frames().size()},
           {"points", cost.point_count()},

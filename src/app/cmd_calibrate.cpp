@@ -70,7 +70,7 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
   out["layout"] = dataset_layout_name(dataset.layout);
   out["frames"] = cost.frames().size();
   out["lidar_points"] = cost.point_count();
-  out["index"] = cost.frames().front().index->name();
+  out["index"] = cost.frames().front().index_name();
   out["estimate"] = extrinsic_to_json(T_from_xi(result.xi, mount), mount);
   out["initial_guess"] = extrinsic_to_json(T_from_xi(result.initial_xi, mount), mount);
   out["initial_guess"]["source"] = init_source;

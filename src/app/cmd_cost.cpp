@@ -41,7 +41,7 @@ CommandRunner add_cost_command(CLI::App& app) {
     }
     const CostFunction cost = build_cost(dataset, cli->engine);
     const CostValue value = cost.evaluate(T_from_xi(xi, mount));
-    const char* index = cost.frames().front().index->name();
+    const char* index = cost.frames().front().index_name();
     if (cli->json) {
       nlohmann::json out = {{"xi", xi},
                             {"mount", mount.name},

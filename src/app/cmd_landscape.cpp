@@ -36,7 +36,7 @@ LandscapeMetadata metadata_of(const LandscapeCli& cli, const Dataset& dataset, c
             {"layout", dataset_layout_name(dataset.layout)},
             {"pairing", cli.dataset.pairing},
             {"objective", cli.engine.cost.normalised ? "normalised" : "phi"},
-            {"index", cost.frames().front().index->name()},
+            {"index", cost.frames().front().index_name()},
             {"ground_removal", cli.engine.prepare.lidar.ground.enabled ? "on" : "off"},
             {"centre_source", cli.centre}};
   const nlohmann::json engine = cli.engine.to_json();
@@ -95,7 +95,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
     progress.finish();
     std::cout << "wrote " << cli->out << ": " << spec.sweeps.size() << " sweeps, " << info.rows_total << " rows ("
               << info.rows_resumed << " resumed), " << info.evaluations << " evaluations in " << info.seconds
-              << " s (index " << cost.frames().front().index->name() << ")\n";
+              << " s (index " << cost.frames().front().index_name() << ")\n";
     return 0;
   };
 }

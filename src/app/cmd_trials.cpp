@@ -178,7 +178,7 @@ CommandRunner add_trials_command(CLI::App& app) {
         engine.prepare.occupancy.v_threshold = v;
         engine.prepare.occupancy.w_threshold = w;
         const CostFunction cost = build_cost(dataset, engine);
-        index_name = cost.frames().front().index->name();
+        index_name = cost.frames().front().index_name();
         const TrialsResult result = run_trials(cost, mount, reference, cli->trials, on_trial);
         std::ostringstream group;
         group << "/thresholds/v" << v << "_w" << w;
@@ -193,7 +193,7 @@ CommandRunner add_trials_command(CLI::App& app) {
       }
     } else {
       const CostFunction cost = build_cost(dataset, cli->engine);
-      index_name = cost.frames().front().index->name();
+      index_name = cost.frames().front().index_name();
       const TrialsResult result = cli->experiment == "noise" ? run_noise_trials(cost, mount, reference, cli->trials, on_trial)
                                                              : run_trials(cost, mount, reference, cli->trials, on_trial);
       write_result(file, "", result);

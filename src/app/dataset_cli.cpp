@@ -17,6 +17,11 @@ void DatasetCli::add_to(CLI::App& command) {
   command.add_flag("--stationary-only", stationary_only, "keep only stationary frames");
   command.add_flag("--drop-unpaired", drop_unpaired, "skip radar sweeps with no LiDAR scan in time");
   command.add_option("--orr-lidar", orr_lidar, "ORR LiDAR folder")->capture_default_str();
+  command.add_option("--lidar-stamp", lidar_stamp,
+                     "where a LiDAR file's stamp lies in its spin, for files without per-point times: start, middle or end")
+      ->capture_default_str();
+  command.add_option("--lidar-spin-rate", lidar_spin_rate_hz, "spin rate for files without per-point times [Hz]")
+      ->capture_default_str();
 }
 
 DatasetOptions DatasetCli::options() const {
@@ -35,6 +40,10 @@ DatasetOptions DatasetCli::options() const {
   options.stationary_only = stationary_only;
   options.drop_unpaired = drop_unpaired;
   options.orr_lidar = orr_lidar;
+  options.lidar_stamp = spin_stamp_from_name(lidar_stamp);
+  if (!(lidar_spin_rate_hz > 0.0 && lidar_spin_rate_hz < 1000.0))
+    throw std::invalid_argument("--lidar-spin-rate must be in (0, 1000) Hz");
+  options.lidar_spin_rate_hz = lidar_spin_rate_hz;
   return options;
 }
 

@@ -18,6 +18,8 @@ struct DatasetCli {
   bool stationary_only = false;
   bool drop_unpaired = false;
   std::string orr_lidar = "velodyne_left";
+  std::string lidar_stamp = "middle";
+  double lidar_spin_rate_hz = 20.0;
 
   void add_to(CLI::App& command);
   DatasetOptions options() const;  // throws std::invalid_argument on bad names

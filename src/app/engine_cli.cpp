@@ -22,6 +22,10 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_flag("--beam-density-weighting", prepare.lidar.beam_density_weighting,
                    "weigh each LiDAR point by its ring's elevation spacing (undoes dense-ring bias; not the paper's cost)");
   command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
+  command.add_flag("--motion-compensation", prepare.motion.compensate,
+                   "pose each radar row by its time and deskew the LiDAR (needs ego-motion; one frame per scan)");
+  command.add_option("--lidar-time-offset-ms", time_offset_ms,
+                     "the LiDAR scans were taken this long after their stamps (radar clock) [ms]")->capture_default_str();
   command.add_option("--threads", cost.num_threads, "OpenMP threads (0: all)")->capture_default_str();
 }
 
@@ -32,6 +36,10 @@ void EngineCli::resolve() {
   if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
   if (!(prepare.lidar.min_range_m >= 0.0) || !(prepare.lidar.max_range_m > prepare.lidar.min_range_m))
     throw std::invalid_argument("--lidar-min-range must be >= 0 and below --lidar-max-range");
+  cost.lidar_time_offset_s = time_offset_ms * 1e-3;
+  prepare.restrainer = cost.restrainer;
+  if (!std::isfinite(time_offset_ms) || std::abs(time_offset_ms) > 1000.0)
+    throw std::invalid_argument("--lidar-time-offset-ms must be finite and within +-1000 ms");
   if (cost.num_threads < 0) throw std::invalid_argument("--threads must not be negative");
   prepare.occupancy.validate();
 }
@@ -53,7 +61,9 @@ nlohmann::json EngineCli::to_json() const {
           {"lidar_min_range_m", prepare.lidar.min_range_m},
           {"ground_removal_seed", static_cast<double>(prepare.lidar.ground.seed)},
           {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
-          {"index_requested", index}};
+          {"index_requested", index},
+          {"motion_compensation", prepare.motion.compensate},
+          {"lidar_time_offset_ms", time_offset_ms}};
 }
 
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine) {

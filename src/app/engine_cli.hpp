@@ -16,6 +16,7 @@ struct EngineCli {
   std::string index = "auto";
   double min_range_m = -1.0;
   bool no_ground_removal = false;
+  double time_offset_ms = 0.0;
 
   void add_to(CLI::App& command);
   // Resolves names; throws std::invalid_argument on bad options.

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 
 #include "liraco/index/polar_index.hpp"
+#include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
 namespace {
@@ -18,6 +20,7 @@ struct PrefilterTransform {
   float r[9];
   float t[3];
   float tan2_widened;
+  float band_constant_m2;
 };
 
 // Conservative float pre-test of the height band |z| <= r tan(dB_V/2): it keeps every point
@@ -30,17 +33,22 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void prefilter_band
     const float px = T.r[0] * x[i] + T.r[1] * y[i] + T.r[2] * z[i] + T.t[0];
     const float py = T.r[3] * x[i] + T.r[4] * y[i] + T.r[5] * z[i] + T.t[1];
     const float pz = T.r[6] * x[i] + T.r[7] * y[i] + T.r[8] * z[i] + T.t[2];
-    maybe_in_band[i] = pz * pz <= (px * px + py * py) * T.tan2_widened + 1e-4f;
+    maybe_in_band[i] = pz * pz <= (px * px + py * py) * T.tan2_widened + T.band_constant_m2;
   }
 }
 
-PrefilterTransform prefilter_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half) {
+// `shift_m`: the band may be tested in frames moved up to this far in the plane (posed frusta).
+// Then |z| <= (r + d) tan, and (r + d)^2 <= 1.1 r^2 + 11 d^2 keeps the test a quadratic form.
+PrefilterTransform prefilter_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half,
+                                       double shift_m = 0.0) {
   PrefilterTransform T{};
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 3; ++col) T.r[3 * row + col] = static_cast<float>(R(row, col));
     T.t[row] = static_cast<float>(t[row]);
   }
-  T.tan2_widened = static_cast<float>(tan_half * tan_half * 1.01);
+  const double tan2 = tan_half * tan_half * 1.01;
+  T.tan2_widened = static_cast<float>(shift_m > 0.0 ? 1.1 * tan2 : tan2);
+  T.band_constant_m2 = static_cast<float>(1e-4 + (shift_m > 0.0 ? 11.0 * shift_m * shift_m * tan2 : 0.0));
   return T;
 }
 
@@ -187,6 +195,84 @@ CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t 
   return sum;
 }
 
+// The per-point deskew motion of the compensated path (PreparedFrame::deskew_*).
+struct DeskewArrays {
+  const float *c, *s, *tx, *ty;
+};
+
+// prefilter_band for deskewed points: the band test after the point's own planar motion.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void prefilter_band_deskewed(
+    const float* x, const float* y, const float* z, DeskewArrays d, std::size_t n, const PrefilterTransform& T,
+    std::uint8_t* maybe_in_band) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float px = T.r[0] * x[i] + T.r[1] * y[i] + T.r[2] * z[i] + T.t[0];
+    const float py = T.r[3] * x[i] + T.r[4] * y[i] + T.r[5] * z[i] + T.t[1];
+    const float pz = T.r[6] * x[i] + T.r[7] * y[i] + T.r[8] * z[i] + T.t[2];
+    const float qx = d.c[i] * px - d.s[i] * py + d.tx[i];
+    const float qy = d.s[i] * px + d.c[i] * py + d.ty[i];
+    maybe_in_band[i] = pz * pz <= (qx * qx + qy * qy) * T.tan2_widened + T.band_constant_m2;
+  }
+}
+
+// gather_survivors for deskewed points: the exact transform, then the point's planar motion.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_survivors_deskewed(
+    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, std::size_t n,
+    const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
+  std::uint32_t index[kChunkPoints];
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    index[count] = static_cast<std::uint32_t>(j);
+    count += maybe_in_band[j];
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = index[k];
+    const double px = x[i], py = y[i], pz = z[i];
+    const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+    const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+    const double c = d.c[i], s = d.s[i];
+    batch.x[k] = c * rx - s * ry + double(d.tx[i]);
+    batch.y[k] = s * rx + c * ry + double(d.ty[i]);
+    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+  }
+  for (std::size_t k = 0; k < count; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
+  return count;
+}
+
+// The motion-compensated path: the band weight (the normalised cost's denominator) is counted in
+// the reference frame; containment and the restrainer come from the posed frustum's own frame.
+CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& t, Restrainer restrainer) {
+  const OccupancyGrid& grid = *frame.grid;
+  const PosedFrustaIndex& posed = *frame.posed;
+  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical, posed.max_shift_m() + 0.01);
+  const BatchConstants constants = batch_constants(grid, restrainer);
+  const ExactTransform exact = exact_transform(R, t);
+  CostValue sum;
+  std::uint8_t maybe_in_band[kChunkPoints];
+  SurvivorBatch batch;
+  for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
+    const std::size_t n = std::min(kChunkPoints, end - chunk);
+    const DeskewArrays d{&frame.deskew_cos[chunk], &frame.deskew_sin[chunk], &frame.deskew_tx_m[chunk],
+                         &frame.deskew_ty_m[chunk]};
+    prefilter_band_deskewed(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], d, n, T, maybe_in_band);
+    const std::size_t survivors =
+        gather_survivors_deskewed(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
+                                  frame.weight.empty() ? nullptr : &frame.weight[chunk], d, n, maybe_in_band, exact, batch);
+    process_survivors(batch, survivors, constants);
+    for (std::size_t k = 0; k < survivors; ++k) {
+      if (batch.bin[k] >= 0) {
+        sum.band_weight += batch.restrainer[k] * batch.weight[k];
+        ++sum.band_points;
+      }
+      const PosedContainment found = posed.locate(batch.x[k], batch.y[k], batch.z[k]);
+      if (found.value == 0.0) continue;
+      sum.phi += found.value * batch.weight[k];
+      ++sum.contained_points;
+    }
+  }
+  return sum;
+}
+
 // The polar lookup: the batch's row, or the exact row where the fast angle was near an edge.
 float polar_weight(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t k) {
   const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
@@ -215,6 +301,9 @@ void CostValue::add(const CostValue& other) {
 
 CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options)
     : frames_(std::move(frames)), options_(options) {
+  for (const PreparedFrame& frame : frames_)
+    if (frame.posed && frame.posed->restrainer() != options_.restrainer)
+      throw std::invalid_argument("posed frusta were prepared for another restrainer");
   for (std::size_t f = 0; f < frames_.size(); ++f)
     for (std::size_t begin = 0; begin < frames_[f].size(); begin += kBlockPoints)
       blocks_.push_back({f, begin, std::min(frames_[f].size(), begin + kBlockPoints)});
@@ -229,6 +318,7 @@ std::size_t CostFunction::point_count() const {
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
   const OccupancyGrid& grid = *frame.grid;
+  if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer);
   if (dynamic_cast<const PolarIndex*>(frame.index.get()) != nullptr)
     return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
                       [&grid](const SurvivorBatch& b, std::size_t k) { return polar_weight(grid, b, k); });
@@ -237,14 +327,25 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
                     [&grid, &index](const SurvivorBatch& b, std::size_t k) { return index_weight(grid, index, b, k); });
 }
 
+Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar) const {
+  const std::optional<EgoMotion>& motion = frames_[frame].motion;
+  if (options_.lidar_time_offset_s == 0.0 || !motion) return T_radar_lidar;
+  return radar_pose_after(*motion, options_.lidar_time_offset_s) * T_radar_lidar;
+}
+
 CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
-  const Eigen::Matrix3d R = T_radar_lidar.linear();
-  const Eigen::Vector3d t = T_radar_lidar.translation();
+  std::vector<Eigen::Matrix3d> R(frames_.size());
+  std::vector<Eigen::Vector3d> t(frames_.size());
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    const Eigen::Isometry3d T = frame_transform(f, T_radar_lidar);
+    R[f] = T.linear();
+    t[f] = T.translation();
+  }
   std::vector<CostValue> partial(blocks_.size());
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
-    partial[b] = evaluate_block(blocks_[b], R, t);
+    partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
   CostValue total;
   for (const CostValue& value : partial) total.add(value);
   return total;
@@ -253,7 +354,15 @@ CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
 std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar) {
   std::vector<Containment> out(frame.size());
   for (std::size_t i = 0; i < frame.size(); ++i) {
-    const Eigen::Vector3d p = T_radar_lidar * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+    Eigen::Vector3d p = T_radar_lidar * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+    if (frame.posed) {
+      const double c = frame.deskew_cos[i], s = frame.deskew_sin[i];
+      p = Eigen::Vector3d(c * p.x() - s * p.y() + double(frame.deskew_tx_m[i]),
+                          s * p.x() + c * p.y() + double(frame.deskew_ty_m[i]), p.z());
+      const PosedContainment found = frame.posed->locate(p.x(), p.y(), p.z());
+      out[i] = {found.weight, found.row, found.bin};
+      continue;
+    }
     const BandSample sample = band_sample(*frame.grid, p.x(), p.y(), p.z());
     if (sample.in_band) out[i] = frame.index->locate(p.x(), p.y(), p.z(), sample);
   }

@@ -5,11 +5,24 @@
 
 #include "liraco/io/input_error.hpp"
 #include "liraco/lidar/beam_density.hpp"
+#include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
 namespace {
 
-void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, PreparedFrame& out) {
+// Each point's firing time turned into the radar's motion from then to the scan's stamp.
+void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame& out) {
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Isometry3d T = radar_pose_after(motion, scan.point_time_s[i]);
+    out.deskew_cos.push_back(static_cast<float>(T.linear()(0, 0)));
+    out.deskew_sin.push_back(static_cast<float>(T.linear()(1, 0)));
+    out.deskew_tx_m.push_back(static_cast<float>(T.translation().x()));
+    out.deskew_ty_m.push_back(static_cast<float>(T.translation().y()));
+  }
+}
+
+void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, const EgoMotion* deskew_motion,
+                    PreparedFrame& out) {
   LidarScan scan = source;
   if (options.beam_density_weighting) scan.point_weight = beam_density_weights(scan);
   std::vector<bool> keep(scan.size());
@@ -20,29 +33,67 @@ void append_cropped(const LidarScan& source, const LidarPreprocessOptions& optio
   }
   scan.keep_if(keep);
   out.ground_points_removed += remove_ground(scan, options.ground);
+  if (deskew_motion) append_deskew(scan, *deskew_motion, out);
   out.x_m.insert(out.x_m.end(), scan.x_m.begin(), scan.x_m.end());
   out.y_m.insert(out.y_m.end(), scan.y_m.begin(), scan.y_m.end());
   out.z_m.insert(out.z_m.end(), scan.z_m.begin(), scan.z_m.end());
   if (options.beam_density_weighting) out.weight.insert(out.weight.end(), scan.point_weight.begin(), scan.point_weight.end());
 }
 
-}  // namespace
+// Row i posed in the radar frame at the reference time.
+std::vector<RowPose> row_poses(const RadarSweep& sweep, const EgoMotion& motion, std::int64_t reference_time_us) {
+  std::vector<RowPose> poses(static_cast<std::size_t>(sweep.num_rows));
+  for (int row = 0; row < sweep.num_rows; ++row) {
+    const double dt_s = static_cast<double>(sweep.row_time_us[row] - reference_time_us) * 1e-6;
+    const Eigen::Isometry3d T = radar_pose_after(motion, dt_s);
+    poses[row] = {T.linear()(0, 0), T.linear()(1, 0), T.translation().x(), T.translation().y()};
+  }
+  return poses;
+}
 
-PreparedFrame prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m) {
-  PreparedFrame prepared;
-  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(frame.radar, options.occupancy, dataset_min_range_m));
-  prepared.index = make_containment_index(*grid, options.index);
-  prepared.grid = std::move(grid);
-  for (const LidarScan& scan : frame.lidar_scans) append_cropped(scan, options.lidar, prepared);
+void require_points(const PreparedFrame& prepared, const Frame& frame) {
   if (prepared.x_m.empty())
     throw InputError(frame.radar.source_path, "no LiDAR points left after cropping and ground removal");
-  return prepared;
+}
+
+}  // namespace
+
+std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m) {
+  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(frame.radar, options.occupancy, dataset_min_range_m));
+  if (!options.motion.compensate) {
+    PreparedFrame prepared;
+    prepared.index = make_containment_index(*grid, options.index);
+    prepared.grid = std::move(grid);
+    prepared.motion = frame.ego_motion;
+    prepared.reference_time_us = frame.lidar_scans.empty() ? 0 : frame.lidar_scans.front().time_us;
+    for (const LidarScan& scan : frame.lidar_scans)
+      append_cropped(scan, options.lidar, nullptr, prepared);
+    require_points(prepared, frame);
+    return {std::move(prepared)};
+  }
+  if (!frame.ego_motion)
+    throw InputError(frame.radar.source_path, "no ego-motion for this sweep (motion compensation needs it)");
+  std::vector<PreparedFrame> per_scan;
+  for (const LidarScan& scan : frame.lidar_scans) {
+    PreparedFrame prepared;
+    prepared.grid = grid;
+    prepared.motion = frame.ego_motion;
+    prepared.reference_time_us = scan.time_us;
+    prepared.posed = std::make_shared<PosedFrustaIndex>(*grid, row_poses(frame.radar, *frame.ego_motion, scan.time_us),
+                                                        options.restrainer);
+    if (scan.point_time_s.size() != scan.size())
+      throw InputError(scan.source_path, "no per-point times, so the scan cannot be deskewed");
+    append_cropped(scan, options.lidar, &*frame.ego_motion, prepared);
+    require_points(prepared, frame);
+    per_scan.push_back(std::move(prepared));
+  }
+  return per_scan;
 }
 
 std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, const PrepareOptions& options,
                                           double dataset_min_range_m) {
   options.occupancy.validate();
-  std::vector<PreparedFrame> prepared(frames.size());
+  std::vector<std::vector<PreparedFrame>> prepared(frames.size());
   // An exception must not leave an OpenMP region: keep each frame's, rethrow the first.
   std::vector<std::exception_ptr> errors(frames.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -55,7 +106,10 @@ std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, cons
   }
   for (const std::exception_ptr& error : errors)
     if (error) std::rethrow_exception(error);
-  return prepared;
+  std::vector<PreparedFrame> all;
+  for (auto& group : prepared)
+    for (auto& frame : group) all.push_back(std::move(frame));
+  return all;
 }
 
 }  // namespace liraco

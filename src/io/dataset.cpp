@@ -10,6 +10,7 @@
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/input_error.hpp"
 #include "liraco/io/radar_png.hpp"
+#include "liraco/lidar/spin_times.hpp"
 
 namespace fs = std::filesystem;
 
@@ -185,7 +186,10 @@ void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps,
     for (std::size_t index : paired) {
       used[index] = true;
       try {
-        frame.lidar_scans.push_back(load_lidar_bin(scans[index].path, dataset.lidar_layout));
+        LidarScan scan = load_lidar_bin(scans[index].path, dataset.lidar_layout);
+        if (scan.point_time_s.empty())
+          scan.point_time_s = estimate_spin_times_s(scan, options.lidar_spin_rate_hz, options.lidar_stamp);
+        frame.lidar_scans.push_back(std::move(scan));
       } catch (const InputError& error) {
         dataset.problems.push_back({error.path(), error.problem(), true});
       }

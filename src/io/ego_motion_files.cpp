@@ -40,7 +40,7 @@ EgoMotionByRadarTime load_boreas_radar_poses(const std::string& path) {
     EgoMotion motion;
     motion.speed_mps = std::sqrt(row[ve] * row[ve] + row[vn] * row[vn] + row[vu] * row[vu]);
     motion.vx_mps = motion.speed_mps;  // forward speed; the heading is not needed per sweep
-    motion.yaw_rate_radps = row[wz];
+    motion.yaw_rate_radps = row[wz];  // a body rate about the radar's own z axis
     motions[static_cast<std::int64_t>(row[time])] = motion;
   }
   return motions;

@@ -223,7 +223,8 @@ struct Writer {
     lidar_stamps << scan.time_us << " 1\n";
   }
   // The sweep's motion: ORR, its pose in the previous sweep's radar frame; Boreas, the ENU
-  // pose and velocity of the vehicle at the sweep's file time.
+  // pose and velocity of the vehicle at the sweep's file time, with angvel_z the body rate about
+  // the radar's own z axis, which points down (a left turn is negative).
   void ego_motion(std::int64_t name_us, std::int64_t middle_us, const Eigen::Isometry3d& T_world_vehicle,
                   const Eigen::Isometry3d& T_previous_now_radar, double speed_mps, double yaw_rate_radps) {
     if (orr) {
@@ -235,7 +236,7 @@ struct Writer {
       const double heading = rpy_from_rotation(T_world_vehicle.linear()).yaw_rad;
       const Eigen::Vector3d p = T_world_vehicle.translation();
       motion << name_us << ',' << p.x() << ',' << p.y() << ",0," << speed_mps * std::cos(heading) << ','
-             << speed_mps * std::sin(heading) << ",0,0,0," << heading << ',' << yaw_rate_radps << ",0,0\n";
+             << speed_mps * std::sin(heading) << ",0,0,0," << heading << ',' << -yaw_rate_radps << ",0,0\n";
     }
   }
 };

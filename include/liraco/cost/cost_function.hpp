@@ -15,6 +15,9 @@ struct CostOptions {
   Restrainer restrainer = Restrainer::kParabolic;
   bool normalised = false;  // phi / (restrainer-weighted count of in-band, in-range points)
   int num_threads = 0;      // 0: OpenMP's default
+  // The LiDAR scans were taken this long after their stamps, in the radar's clock: each frame's
+  // points are moved by the sweep's ego-motion over it (frames without ego-motion are not).
+  double lidar_time_offset_s = 0.0;
 };
 
 struct CostValue {
@@ -35,6 +38,9 @@ class CostFunction {
     return evaluate(T_radar_lidar).objective(options_.normalised);
   }
   const CostOptions& options() const { return options_; }
+  void set_lidar_time_offset_s(double offset_s) { options_.lidar_time_offset_s = offset_s; }
+  // T_radar_lidar as applied to one frame's points (with the time offset's motion).
+  Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar) const;
   const std::vector<PreparedFrame>& frames() const { return frames_; }
   std::size_t point_count() const;
 

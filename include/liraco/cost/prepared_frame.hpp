@@ -3,10 +3,14 @@
 // points (LiDAR frame) after preprocessing.
 #include <limits>
 #include <memory>
+#include <optional>
+
 #include <vector>
 
+#include "liraco/cost/restrainer.hpp"
 #include "liraco/data/frame.hpp"
 #include "liraco/index/containment_index.hpp"
+#include "liraco/index/posed_frusta_index.hpp"
 #include "liraco/lidar/ground_removal.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"
 
@@ -19,23 +23,41 @@ struct LidarPreprocessOptions {
   bool beam_density_weighting = false;  // weigh points by their ring's elevation spacing
 };
 
+// How the sweep's motion is handled.
+struct MotionOptions {
+  // Pose every frustum by its row's time in the radar frame at each LiDAR scan's stamp (one
+  // prepared frame per (sweep, scan) pair) and deskew the scans. Needs ego-motion per sweep.
+  bool compensate = false;
+};
+
 struct PreparedFrame {
   std::shared_ptr<const OccupancyGrid> grid;
-  std::shared_ptr<const ContainmentIndex> index;
+  std::shared_ptr<const ContainmentIndex> index;   // the sweep as recorded (no compensation)
+  std::shared_ptr<const PosedFrustaIndex> posed;   // set when motion-compensated: used instead
+  std::optional<EgoMotion> motion;                 // the sweep's, for the LiDAR time offset
+  std::int64_t reference_time_us = 0;              // the stamp of the LiDAR scan(s)
   std::vector<float> x_m, y_m, z_m;
   std::vector<float> weight;  // per point; empty: all 1
+  // Deskewing, when motion-compensated: the radar's planar motion from each point's firing time
+  // to the scan's stamp, p_stamp = R(theta) (T_radar_lidar p) + t, applied after the extrinsic
+  // being evaluated -- so the deskew is exact for every candidate extrinsic, not a nominal one.
+  std::vector<float> deskew_cos, deskew_sin, deskew_tx_m, deskew_ty_m;
   std::size_t ground_points_removed = 0;
   std::size_t size() const { return x_m.size(); }
+  const char* index_name() const { return posed ? "embree-posed" : index->name(); }
 };
 
 struct PrepareOptions {
   OccupancyOptions occupancy;
   LidarPreprocessOptions lidar;
   IndexKind index = IndexKind::kAuto;
+  MotionOptions motion;
+  Restrainer restrainer = Restrainer::kParabolic;  // the posed index scores in each row's frame
 };
 
-// Throws InputError naming the sweep when a frame has no LiDAR point left after cropping.
-PreparedFrame prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m);
+// One prepared frame, or one per LiDAR scan when motion-compensated. Throws InputError naming
+// the sweep when no LiDAR point is left after cropping, or when compensation lacks ego-motion.
+std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m);
 std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, const PrepareOptions& options,
                                           double dataset_min_range_m);
 

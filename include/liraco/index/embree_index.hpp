@@ -8,14 +8,9 @@
 #include <vector>
 
 #include "liraco/index/containment_index.hpp"
+#include "liraco/index/frustum_runs.hpp"
 
 namespace liraco {
-
-struct FrustumRun {
-  int row = 0;
-  int bin_begin = 0;  // first bin
-  int bin_end = 0;    // one past the last bin
-};
 
 class EmbreeIndex final : public ContainmentIndex {
  public:

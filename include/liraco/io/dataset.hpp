@@ -9,6 +9,7 @@
 #include "liraco/data/frame.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/lidar_bin.hpp"
+#include "liraco/lidar/spin_times.hpp"
 
 namespace liraco {
 
@@ -29,6 +30,10 @@ struct DatasetOptions {
   std::optional<double> radar_range_offset_m;
   std::optional<AzimuthReading> azimuth_reading;
   std::string orr_lidar = "velodyne_left";
+  // Scans without per-point times (ORR's velodyne .bin) get them from their azimuths
+  // (lidar/spin_times.hpp): the spin rate, and where in the spin the file's stamp lies.
+  double lidar_spin_rate_hz = 20.0;
+  SpinStamp lidar_stamp = SpinStamp::kMiddle;  // evidence: docs/accuracy.md
   int first_frame = 0;
   int max_frames = 0;  // 0: all
   bool stationary_only = false;

@@ -15,7 +15,9 @@ using EgoMotionByRadarTime = std::map<std::int64_t, EgoMotion>;
 EgoMotionByRadarTime load_orr_radar_odometry(const std::string& path);
 
 // Boreas applanix/radar_poses.csv: GPSTime [us] = radar file time, ENU velocities and
-// angular rates (angvel_z about the vehicle's up axis).
+// angular rates measured in the sensor frame (pyboreas DATA_REFERENCE), so angvel_z is the
+// yaw rate about the radar's own (downward) z axis. The velocity is taken as the speed along
+// the radar's x axis (forward; a car does not slip sideways at this scale).
 EgoMotionByRadarTime load_boreas_radar_poses(const std::string& path);
 
 }  // namespace liraco

@@ -1,0 +1,67 @@
+#pragma once
+// Motion-compensated occupancy: every occupied frustum posed by its own row's time and
+// expressed in the radar frame at one reference time (a LiDAR scan's). The frusta of a moving
+// sweep no longer form a polar grid, so this index is Embree user geometry: one primitive per
+// run of frusta along range, bounded by its posed box; the point-query callback moves the point
+// into the row's own frame and tests it exactly there (band, range bin, azimuth interval), and
+// scores it with the restrainer of that frame. Built once per (sweep, scan) pair.
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+#include "liraco/cost/restrainer.hpp"
+#include "liraco/index/frustum_runs.hpp"
+#include "liraco/occupancy/occupancy_grid.hpp"
+
+namespace liraco {
+
+// A planar pose: p_reference = R(theta) p_row + t.
+struct RowPose {
+  double cos_theta = 1.0, sin_theta = 0.0;
+  double tx_m = 0.0, ty_m = 0.0;
+};
+
+struct PosedContainment {
+  double value = 0.0;  // H * I of the best containing frustum (0: none)
+  float weight = 0.0f;
+  int row = -1;
+  int bin = -1;
+};
+
+class PosedFrustaIndex {
+ public:
+  // `row_pose[i]` poses row i in the reference frame; `grid` must outlive the index.
+  PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
+                   int max_run_bins = 64, int max_gap_bins = 8);
+  ~PosedFrustaIndex();
+  PosedFrustaIndex(const PosedFrustaIndex&) = delete;
+  PosedFrustaIndex& operator=(const PosedFrustaIndex&) = delete;
+
+  // The containing frustum with the largest H * I (a point near the sweep's seam can lie in the
+  // first and the last rows at once); ties go to the lower row.
+  PosedContainment locate(double x, double y, double z) const;
+  // The farthest any row is moved [m]: a point in band in some row's frame is within this of
+  // being in band in the reference frame.
+  double max_shift_m() const { return max_shift_m_; }
+  Restrainer restrainer() const { return restrainer_; }
+  const std::vector<RowPose>& row_poses() const { return row_pose_; }
+
+ private:
+  static void bounds_callback(const RTCBoundsFunctionArguments* args);
+  static bool query_callback(RTCPointQueryFunctionArguments* args);
+
+  const OccupancyGrid& grid_;
+  std::vector<RowPose> row_pose_;
+  Restrainer restrainer_;
+  std::vector<FrustumRun> runs_;
+  bool exclusive_rows_;
+  double max_shift_m_ = 0.0;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+};
+
+// The brute-force reference: every occupied cell tested in its row's frame.
+PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,
+                                          Restrainer restrainer, double x, double y, double z);
+
+}  // namespace liraco

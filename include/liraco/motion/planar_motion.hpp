@@ -1,0 +1,20 @@
+#pragma once
+// Constant-velocity (twist) ego-motion of the radar over a sweep: planar, in the radar frame.
+//
+// The radar moves with body velocity (vx, vy) [m/s] and yaw rate w [rad/s] about its own z
+// axis, all constant over the sweep. Vertical motion, roll and pitch rates are not modelled
+// (a car on a road; the datasets' z rates are noise at this scale).
+#include <Eigen/Geometry>
+
+#include "liraco/data/frame.hpp"
+
+namespace liraco {
+
+// T_{t0 <- t0+dt}: the radar frame dt seconds later, expressed in the radar frame at t0
+// (p_t0 = T * p_later). The exact SE(2) exponential of the constant twist.
+Eigen::Isometry3d radar_pose_after(const EgoMotion& motion, double dt_s);
+
+// The farthest the radar moves within |dt| <= dt_max_s [m] (a bound used to widen filters).
+double max_displacement_m(const EgoMotion& motion, double dt_max_s);
+
+}  // namespace liraco

@@ -1,0 +1,148 @@
+#include "liraco/index/posed_frusta_index.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "liraco/index/containment_index.hpp"
+#include "liraco/occupancy/polar_point.hpp"
+
+namespace liraco {
+namespace {
+
+struct PointInRow {
+  double x, y;
+};
+
+PointInRow into_row(const RowPose& pose, double x, double y) {
+  const double dx = x - pose.tx_m, dy = y - pose.ty_m;
+  return {pose.cos_theta * dx + pose.sin_theta * dy, -pose.sin_theta * dx + pose.cos_theta * dy};
+}
+
+bool better(const PosedContainment& candidate, const PosedContainment& best) {
+  return candidate.value > best.value || (candidate.value == best.value && candidate.value > 0.0 && candidate.row < best.row);
+}
+
+// The exact test of one cell (row, and any bin of [bin_begin, bin_end)) in the row's frame.
+PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose, Restrainer restrainer,
+                             int row, int bin_begin, int bin_end, double x, double y, double z) {
+  const PointInRow q = into_row(pose, x, y);
+  const BandSample sample = band_sample(grid, q.x, q.y, z);
+  if (!sample.in_band || sample.bin < bin_begin || sample.bin >= bin_end) return {};
+  const bool inside = exclusive_rows ? regular_row_of(grid, q.x, q.y) == row : azimuth_inside_row(grid, row, q.x, q.y);
+  if (!inside) return {};
+  const float weight = grid.weight_at(row, sample.bin);
+  if (weight == 0.0f) return {};
+  return {restrainer_value(restrainer, z, sample.half_height_m) * weight, weight, row, sample.bin};
+}
+
+struct QueryState {
+  const PosedFrustaIndex* index;
+  const OccupancyGrid* grid;
+  const std::vector<RowPose>* row_pose;
+  const std::vector<FrustumRun>* runs;
+  bool exclusive_rows;
+  Restrainer restrainer;
+  double x, y, z;
+  PosedContainment best;
+};
+
+RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
+  const double pad = 1e-4 * (1.0 + std::hypot(pose.tx_m, pose.ty_m));
+  double lo_x = 1e30, lo_y = 1e30, hi_x = -1e30, hi_y = -1e30;
+  for (double x : {double(local.lower_x), double(local.upper_x)})
+    for (double y : {double(local.lower_y), double(local.upper_y)}) {
+      const double px = pose.cos_theta * x - pose.sin_theta * y + pose.tx_m;
+      const double py = pose.sin_theta * x + pose.cos_theta * y + pose.ty_m;
+      lo_x = std::min(lo_x, px), hi_x = std::max(hi_x, px);
+      lo_y = std::min(lo_y, py), hi_y = std::max(hi_y, py);
+    }
+  RTCBounds bounds = local;
+  bounds.lower_x = static_cast<float>(lo_x - pad);
+  bounds.lower_y = static_cast<float>(lo_y - pad);
+  bounds.upper_x = static_cast<float>(hi_x + pad);
+  bounds.upper_y = static_cast<float>(hi_y + pad);
+  return bounds;
+}
+
+}  // namespace
+
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
+                                   int max_run_bins, int max_gap_bins)
+    : grid_(grid),
+      row_pose_(std::move(row_pose)),
+      restrainer_(restrainer),
+      runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
+      exclusive_rows_(polar_index_applies(grid)) {
+  if (static_cast<int>(row_pose_.size()) != grid.num_rows)
+    throw std::invalid_argument("posed frusta: one pose per row is needed");
+  for (const RowPose& pose : row_pose_) max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
+  device_ = rtcNewDevice("threads=1");
+  if (!device_) throw std::runtime_error("Embree: cannot create a device");
+  rtcSetDeviceErrorFunction(device_, ignore_embree_error, nullptr);
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
+  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(runs_.size()));
+  rtcSetGeometryUserData(geometry, this);
+  rtcSetGeometryBoundsFunction(geometry, bounds_callback, this);
+  rtcSetGeometryPointQueryFunction(geometry, query_callback);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene_);
+  const RTCError error = rtcGetDeviceError(device_);
+  if (error != RTC_ERROR_NONE)
+    throw std::runtime_error("Embree: posed scene build failed with error " + std::to_string(static_cast<int>(error)));
+}
+
+PosedFrustaIndex::~PosedFrustaIndex() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
+  const auto* self = static_cast<const PosedFrustaIndex*>(args->geometryUserPtr);
+  const FrustumRun& run = self->runs_[args->primID];
+  *args->bounds_o = posed_bounds(frustum_run_bounds(self->grid_, run), self->row_pose_[run.row]);
+}
+
+bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
+  auto* state = static_cast<QueryState*>(args->userPtr);
+  const FrustumRun& run = (*state->runs)[args->primID];
+  const PosedContainment candidate =
+      test_in_row(*state->grid, state->exclusive_rows, (*state->row_pose)[run.row], state->restrainer, run.row,
+                  run.bin_begin, run.bin_end, state->x, state->y, state->z);
+  if (better(candidate, state->best)) state->best = candidate;
+  return false;
+}
+
+PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
+  QueryState state{this, &grid_, &row_pose_, &runs_, exclusive_rows_, restrainer_, x, y, z, {}};
+  RTCPointQuery query{};
+  query.x = static_cast<float>(x);
+  query.y = static_cast<float>(y);
+  query.z = static_cast<float>(z);
+  query.radius = 0.0f;
+  query.time = 0.0f;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(scene_, &query, &context, nullptr, &state);
+  return state.best;
+}
+
+PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,
+                                          Restrainer restrainer, double x, double y, double z) {
+  const bool exclusive_rows = polar_index_applies(grid);
+  PosedContainment best;
+  for (const OccupiedCell& cell : grid.cells) {
+    const PosedContainment candidate = test_in_row(grid, exclusive_rows, row_pose[cell.row], restrainer, cell.row,
+                                                   cell.bin, cell.bin + 1, x, y, z);
+    if (better(candidate, best)) best = candidate;
+  }
+  return best;
+}
+
+}  // namespace liraco

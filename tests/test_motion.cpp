@@ -1,0 +1,252 @@
+// Driving data: the constant-twist ego-motion, the motion-compensated (posed) frusta, the
+// deskewed cost, the azimuth-based LiDAR firing times and the LiDAR time offset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "liraco/cost/cost_function.hpp"
+#include "liraco/index/polar_index.hpp"
+#include "liraco/index/posed_frusta_index.hpp"
+#include "liraco/lidar/spin_times.hpp"
+#include "liraco/motion/planar_motion.hpp"
+#include "liraco/util/seeded_random.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+
+namespace {
+
+EgoMotion twist(double vx, double vy, double yaw_rate_degps) {
+  EgoMotion m;
+  m.vx_mps = vx;
+  m.vy_mps = vy;
+  m.speed_mps = std::hypot(vx, vy);
+  m.yaw_rate_radps = deg_to_rad(yaw_rate_degps);
+  return m;
+}
+
+// A sweep of blobs of strong and weak cells, 400 x 600 at 0.1 m.
+RadarSweep blob_sweep(std::uint64_t seed) {
+  SeededRandom random(seed);
+  RadarSweep sweep;
+  sweep.num_rows = 400;
+  sweep.num_bins = 600;
+  sweep.range = {0.1, 0.0, 0.5};
+  for (int r = 0; r < 400; ++r) {
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(3 + 14 * r));
+    sweep.encoder_angle_rad.push_back((3 + 14 * r) * 2.0 * kPi / 5600);
+    sweep.row_time_us.push_back(10'000'000 + 625 * r);
+    sweep.row_flag.push_back(255);
+    sweep.row_valid.push_back(true);
+  }
+  sweep.power.assign(400 * 600, 0);
+  for (int blob = 0; blob < 300; ++blob) {
+    const int row = static_cast<int>(random.below(400)), bin = 30 + static_cast<int>(random.below(560));
+    const std::uint8_t value = static_cast<std::uint8_t>(random.uniform01() < 0.5 ? 120 : 250);
+    for (int dr = -2; dr <= 2; ++dr)
+      for (int db = -3; db <= 3; ++db) sweep.power[((row + dr + 400) % 400) * 600 + std::min(599, bin + db)] = value;
+  }
+  return sweep;
+}
+
+OccupancyGrid blob_grid(std::uint64_t seed) {
+  OccupancyOptions options;
+  options.max_range_m = 58.0;
+  options.min_range_m = 2.0;
+  return build_occupancy_grid(blob_sweep(seed), options, 0.0);
+}
+
+std::vector<RowPose> twist_row_poses(const RadarSweep& sweep, const EgoMotion& motion, std::int64_t reference_us) {
+  std::vector<RowPose> poses;
+  for (int row = 0; row < sweep.num_rows; ++row) {
+    const Eigen::Isometry3d T = radar_pose_after(motion, static_cast<double>(sweep.row_time_us[row] - reference_us) * 1e-6);
+    poses.push_back({T.linear()(0, 0), T.linear()(1, 0), T.translation().x(), T.translation().y()});
+  }
+  return poses;
+}
+
+struct Point {
+  double x, y, z;
+};
+
+std::vector<Point> random_points(std::uint64_t seed, int n, double max_range_m, double tan_half) {
+  SeededRandom random(seed);
+  std::vector<Point> points;
+  for (int i = 0; i < n; ++i) {
+    const double r = random.uniform(0.0, max_range_m), a = random.uniform(-kPi, kPi);
+    points.push_back({r * std::cos(a), r * std::sin(a), random.uniform(-1.3, 1.3) * r * tan_half});
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST(PlanarMotion, EqualsTheIntegratedTwist) {
+  const EgoMotion m = twist(9.0, -0.4, 25.0);
+  Eigen::Isometry3d integrated = Eigen::Isometry3d::Identity();
+  const int steps = 200000;
+  const double dt = 0.25 / steps;
+  for (int k = 0; k < steps; ++k) {  // many tiny first-order steps, composed
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = Eigen::AngleAxisd(m.yaw_rate_radps * dt, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    step.translation() = Eigen::Vector3d(m.vx_mps * dt, m.vy_mps * dt, 0.0);
+    integrated = integrated * step;
+  }
+  const Eigen::Isometry3d exact = radar_pose_after(m, 0.25);
+  EXPECT_LT((exact.translation() - integrated.translation()).norm(), 1e-4);
+  EXPECT_LT((exact.linear() - integrated.linear()).norm(), 1e-9);
+  // A one-parameter group: later(a + b) = later(a) * later(b); straight driving is linear.
+  const Eigen::Isometry3d composed = radar_pose_after(m, 0.1) * radar_pose_after(m, -0.03);
+  EXPECT_LT((composed.matrix() - radar_pose_after(m, 0.07).matrix()).norm(), 1e-12);
+  EXPECT_LT((radar_pose_after(twist(8, 1, 0), 0.5).translation() - Eigen::Vector3d(4, 0.5, 0)).norm(), 1e-12);
+  EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(), max_displacement_m(m, 0.2) + 1e-12);
+}
+
+TEST(PosedFrusta, UnmovedRowsEqualThePolarIndex) {
+  const OccupancyGrid grid = blob_grid(3);
+  const PolarIndex polar(grid);
+  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400), Restrainer::kParabolic);
+  int contained = 0;
+  for (const Point& p : random_points(5, 40000, 60.0, grid.tan_half_vertical)) {
+    const BandSample sample = band_sample(grid, p.x, p.y, p.z);
+    const Containment expected = sample.in_band ? polar.locate(p.x, p.y, p.z, sample) : Containment{};
+    const PosedContainment got = posed.locate(p.x, p.y, p.z);
+    ASSERT_EQ(got.weight, expected.weight);
+    if (expected.weight > 0) {
+      ASSERT_EQ(got.row, expected.row);
+      ASSERT_EQ(got.bin, expected.bin);
+      ASSERT_EQ(got.value, restrainer_value(Restrainer::kParabolic, p.z, sample.half_height_m) * expected.weight);
+      ++contained;
+    }
+  }
+  EXPECT_GT(contained, 200);
+}
+
+TEST(PosedFrusta, ARigidlyMovedSweepEqualsTheIndependentReferenceInItsOwnFrame) {
+  const OccupancyGrid grid = blob_grid(4);
+  const double theta = deg_to_rad(7.0), tx = 1.3, ty = -0.6;
+  const RowPose pose{std::cos(theta), std::sin(theta), tx, ty};
+  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400, pose), Restrainer::kBox);
+  int contained = 0;
+  for (const Point& p : random_points(6, 40000, 60.0, grid.tan_half_vertical)) {
+    const double dx = p.x - tx, dy = p.y - ty;
+    const double qx = pose.cos_theta * dx + pose.sin_theta * dy, qy = -pose.sin_theta * dx + pose.cos_theta * dy;
+    const Containment expected = test::reference_locate(grid, qx, qy, p.z);
+    const PosedContainment got = posed.locate(p.x, p.y, p.z);
+    ASSERT_EQ(got.weight, expected.weight) << p.x << "," << p.y << "," << p.z;
+    contained += expected.weight > 0;
+  }
+  EXPECT_GT(contained, 200);
+}
+
+TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
+  const RadarSweep sweep = blob_sweep(5);
+  OccupancyOptions options;
+  options.max_range_m = 58.0;
+  const OccupancyGrid grid = build_occupancy_grid(sweep, options, 0.0);
+  for (const EgoMotion& m : {twist(10.0, 0.0, 5.0), twist(20.0, 1.0, -40.0)}) {
+    const std::vector<RowPose> poses = twist_row_poses(sweep, m, sweep.row_time_us[130]);
+    const PosedFrustaIndex posed(grid, poses, Restrainer::kPaper);
+    EXPECT_GT(posed.max_shift_m(), 0.5);
+    int contained = 0, seam = 0;
+    std::vector<Point> points = random_points(7, 20000, 60.0, grid.tan_half_vertical);
+    for (const OccupiedCell& cell : grid.cells) {  // every occupied frustum's own centre, posed
+      if (cell.row != 0 && cell.row != 399 && cell.bin % 7 != 0) continue;
+      const double r = grid.range.range_of_bin_m(cell.bin), a = grid.row_centre_rad[cell.row];
+      const RowPose& pose = poses[cell.row];
+      const double x = r * std::cos(a), y = r * std::sin(a);
+      points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m, pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
+    }
+    for (const Point& p : points) {
+      const PosedContainment expected = locate_posed_brute_force(grid, poses, Restrainer::kPaper, p.x, p.y, p.z);
+      const PosedContainment got = posed.locate(p.x, p.y, p.z);
+      ASSERT_EQ(got.value, expected.value);
+      ASSERT_EQ(got.row, expected.row);
+      ASSERT_EQ(got.bin, expected.bin);
+      contained += expected.value > 0;
+      seam += expected.row == 0 || expected.row == 399;
+    }
+    EXPECT_GT(contained, 1000);
+    EXPECT_GT(seam, 10) << "the first and last rows, where the sweep's seam lies, must be exercised";
+  }
+}
+
+TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
+  auto grid = std::make_shared<OccupancyGrid>(blob_grid(8));
+  PreparedFrame plain, posed;
+  plain.grid = posed.grid = grid;
+  plain.index = std::make_shared<PolarIndex>(*grid);
+  posed.posed = std::make_shared<PosedFrustaIndex>(*grid, std::vector<RowPose>(400), Restrainer::kParabolic);
+  for (const Point& p : random_points(9, 50000, 60.0, grid->tan_half_vertical)) {
+    for (PreparedFrame* f : {&plain, &posed}) {
+      f->x_m.push_back(static_cast<float>(p.x));
+      f->y_m.push_back(static_cast<float>(p.y));
+      f->z_m.push_back(static_cast<float>(p.z));
+    }
+    posed.deskew_cos.push_back(1.0f);
+    posed.deskew_sin.push_back(0.0f);
+    posed.deskew_tx_m.push_back(0.0f);
+    posed.deskew_ty_m.push_back(0.0f);
+  }
+  const CostFunction a({plain}, {}), b({posed}, {});
+  const Eigen::Isometry3d T = T_from_xi({0.3, -0.2, 4.0, 0.5, -0.4, 0.1}, mount_from_name("identity"));
+  const CostValue va = a.evaluate(T), vb = b.evaluate(T);
+  EXPECT_EQ(va.phi, vb.phi);
+  EXPECT_EQ(va.contained_points, vb.contained_points);
+  EXPECT_EQ(va.band_weight, vb.band_weight);
+  EXPECT_GT(va.contained_points, 100);
+}
+
+TEST(SpinTimes, RecoversTheFiringTimesOfARingOrderedScan) {
+  // 4 rings, each one clockwise-or-not turn from 93.7 deg, stored ring after ring (ORR's order).
+  for (double direction : {1.0, -1.0}) {
+    LidarScan scan;
+    std::vector<double> truth_s;
+    SeededRandom random(3);
+    for (int ring = 0; ring < 4; ++ring)
+      for (int column = 0; column < 1000; ++column) {
+        if (random.uniform01() < 0.3) continue;  // dropouts leave gaps
+        const double share = (column + random.uniform(-0.2, 0.2) * (column > 0)) / 1000.0;
+        const double azimuth = deg_to_rad(93.7) + direction * 2.0 * kPi * share;
+        scan.x_m.push_back(static_cast<float>(10 * std::cos(azimuth)));
+        scan.y_m.push_back(static_cast<float>(10 * std::sin(azimuth)));
+        scan.z_m.push_back(static_cast<float>(ring));
+        truth_s.push_back((share - 0.5) / 20.0);
+      }
+    const std::vector<float> t = estimate_spin_times_s(scan, 20.0, SpinStamp::kMiddle);
+    ASSERT_EQ(t.size(), truth_s.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) worst = std::max(worst, std::abs(t[i] - truth_s[i]));
+    EXPECT_LT(worst, 1e-4) << "direction " << direction;  // the half-degree start margin: 69 us
+  }
+  EXPECT_TRUE(estimate_spin_times_s(LidarScan{}, 20.0, SpinStamp::kEnd).empty());
+}
+
+TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
+  const std::string dir = test::scratch_dir("driving");
+  SyntheticDatasetOptions sim;
+  sim.layout = DatasetLayout::kBoreas;
+  sim.frames = 3;
+  sim.lidar_beams = 32;
+  sim.lidar_azimuth_step_deg = 0.4;
+  sim.driving = true;
+  sim.speed_mps = 10.0;
+  sim.yaw_rate_degps = 5.0;
+  sim.truth_xi = {0.3, -0.2, 1.5, 0.1, -0.05, 0.25};
+  const Eigen::Isometry3d truth = write_synthetic_dataset(dir, sim);
+  DatasetOptions dataset_options;
+  dataset_options.pairing = Pairing::kOverlap;
+  const Dataset dataset = load_dataset(dir, dataset_options);
+  PrepareOptions plain;
+  PrepareOptions compensated;
+  compensated.motion.compensate = true;
+  CostFunction off(prepare_frames(dataset.frames, plain, dataset.radar_min_range_m), {});
+  CostFunction on(prepare_frames(dataset.frames, compensated, dataset.radar_min_range_m), {});
+  EXPECT_GT(on.frames().size(), off.frames().size());
+  const double at_truth_on = on.evaluate(truth).phi, at_truth_off = off.evaluate(truth).phi;
+  EXPECT_GT(at_truth_on, 1.05 * at_truth_off);
+  for (double offset_s : {-0.02, 0.02}) {
+    on.set_lidar_time_offset_s(offset_s);
+    EXPECT_LT(on.evaluate(truth).phi, at_truth_on) << "offset " << offset_s;
+  }
+}
