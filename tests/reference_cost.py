@@ -85,13 +85,16 @@ def reference_phi(xi, name):
     return phi, contained
 
 
-truth = json.loads(subprocess.check_output([liraco, "cost", root, "--json", "--no-ground-removal"]))["xi"]
+# The SDK's readings (no range offset, centred azimuths) and the paper's setting (no motion
+# compensation), which the reference implements; liraco's ORR defaults differ (docs/accuracy.md).
+SDK = ["--azimuth-reading", "centre", "--radar-range-offset", "0", "--motion-compensation", "off"]
+truth = json.loads(subprocess.check_output([liraco, "cost", root, "--json", "--no-ground-removal"] + SDK))["xi"]
 failures = 0
 for xi in (truth, [t + d for t, d in zip(truth, [1.0, -1.0, 2.0, 0.3, -0.2, 0.1])]):
     for name in ("parabolic", "paper", "box"):
         out = json.loads(subprocess.check_output(
             [liraco, "cost", root, "--json", "--no-ground-removal", "--restrainer", name,
-             "--xi", ",".join(repr(v) for v in xi)]))
+             "--xi", ",".join(repr(v) for v in xi)] + SDK))
         ref_phi, ref_count = reference_phi(xi, name)
         rel = abs(out["phi"] - ref_phi) / ref_phi
         ok = rel <= 1e-6 and out["contained_points"] == ref_count

@@ -22,6 +22,8 @@ struct CalibrateCli {
   bool no_figures = false;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;
+  std::string estimate_time_offset;   // "RANGE_MS:STEP_MS" around --lidar-time-offset-ms
+  std::string estimate_range_offset;  // "RANGE_M:STEP_M" around the dataset's range offset
 };
 
 // Loads, calibrates, writes DIR/calibration.json and DIR/T_radar_lidar.txt, prints a summary.

@@ -14,6 +14,8 @@
 #include "liraco/io/input_error.hpp"
 #include "liraco/io/overlay_export.hpp"
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/reported_uncertainty.hpp"
+#include "liraco/search/secondary_search.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "report_format.hpp"
 
@@ -39,15 +41,27 @@ nlohmann::json error_json(const Xi& xi, const Xi& truth) {
   return out;
 }
 
-nlohmann::json uncertainty_json(const Uncertainty& u) {
+nlohmann::json finite_or_unbounded(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("unbounded");
+}
+
+nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported) {
   nlohmann::json out;
-  out["method"] = "quadratic least-squares fit on a central composite design around the estimate; "
-                  "sigma = sqrt(2 roughness [(-H)^-1]_ii), roughness = the fit's residual RMS";
+  out["method"] = "sigma = max(curvature_sigma, start_spread). curvature_sigma: quadratic least-squares fit on a "
+                  "central composite design around the estimate, sqrt(2 roughness [(-H)^-1]_ii), roughness = the "
+                  "fit's residual RMS. start_spread: half the range of the multi-start optima whose objective is "
+                  "within near_optimal_tolerance of the best";
   out["roughness"] = u.roughness;
+  out["near_optimal_tolerance"] = reported.tolerance;
+  out["near_optimal_starts"] = reported.near_optimal_starts;
   nlohmann::json per = nlohmann::json::object();
-  for (std::size_t k = 0; k < u.parameters.size(); ++k)
-    per[kXiNames[u.parameters[k]]] = {{"sigma", std::isfinite(u.sigma[k]) ? nlohmann::json(u.sigma[k]) : nlohmann::json("unbounded")},
-                                      {"poorly_constrained", static_cast<bool>(u.poorly_constrained[k])}};
+  for (std::size_t k = 0; k < u.parameters.size(); ++k) {
+    const int p = u.parameters[k];
+    per[kXiNames[p]] = {{"sigma", finite_or_unbounded(reported.sigma[p])},
+                        {"curvature_sigma", finite_or_unbounded(reported.curvature_sigma[p])},
+                        {"start_spread", reported.start_spread[p]},
+                        {"poorly_constrained", static_cast<bool>(reported.poorly_constrained[p])}};
+  }
   out["parameters"] = per;
   nlohmann::json directions = nlohmann::json::array();
   for (int e = 0; e < u.eigenvalues.size(); ++e) {
@@ -63,7 +77,7 @@ nlohmann::json uncertainty_json(const Uncertainty& u) {
 
 nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount,
                            const CalibrationResult& result, const CostFunction& cost, const std::string& init_source,
-                           double seconds, const Uncertainty& uncertainty) {
+                           double seconds, const Uncertainty& uncertainty, const ReportedUncertainty& reported) {
   nlohmann::json out;
   out["liraco_version"] = LIRACO_VERSION;
   out["dataset"] = dataset.root;
@@ -88,7 +102,7 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
                       {"objective", start.objective}, {"evaluations", start.evaluations}, {"status", start.nlopt_status}});
   out["starts"] = starts;
   out["best_start"] = result.best_start;
-  out["uncertainty"] = uncertainty_json(uncertainty);
+  out["uncertainty"] = uncertainty_json(uncertainty, reported);
   const CalibrationOptions& c = cli.calibration;
   nlohmann::json locked = nlohmann::json::array();
   for (int i = 0; i < 6; ++i)
@@ -143,7 +157,7 @@ void print_summary(const nlohmann::json& out) {
   }
   if (any_poor)
     std::cout << "warning: the parameters marked POORLY CONSTRAINED are not determined by this data (the cost is "
-                 "flat along them); do not use them as estimates: lock them (--lock) at CAD values, or add data.\n";
+                 "flat along them, or equally good optima disagree); do not use them as estimates: lock them (--lock) at CAD values, or add data.\n";
   print_extrinsic("estimate T_radar_lidar", out["estimate"]);
 }
 
@@ -198,8 +212,13 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
 void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFunction& cost, const MountRotation& mount,
                    const CalibrationResult& result) {
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, cli.overlay_frame)), dataset.frames.size() - 1);
+  std::size_t prepared = k;  // motion-compensated: one prepared frame per scan; show the sweep's first
+  if (cli.engine.prepare.motion.compensate) {
+    prepared = 0;
+    for (std::size_t j = 0; j < k; ++j) prepared += dataset.frames[j].lidar_scans.size();
+  }
   const std::string overlay = (std::filesystem::path(cli.out_dir) / "overlay.h5").string();
-  write_overlay_file(overlay, dataset.frames[k].radar, cost.frames()[k], cli.engine.prepare.occupancy,
+  write_overlay_file(overlay, dataset.frames[k].radar, cost.frames()[prepared], cli.engine.prepare.occupancy,
                      {T_from_xi(result.initial_xi, mount), T_from_xi(result.xi, mount), dataset.T_radar_lidar_truth});
   if (cli.no_figures) return;
   const std::string png = (std::filesystem::path(cli.out_dir) / "overlay.png").string();
@@ -213,6 +232,60 @@ void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFu
 
 }  // namespace
 
+Dataset with_range_offset(const Dataset& dataset, double offset_m) {
+  Dataset copy = dataset;
+  for (Frame& frame : copy.frames) frame.radar.range.offset_m = offset_m;
+  return copy;
+}
+
+nlohmann::json curve_json(const SecondaryCurve& curve) {
+  return {{"estimate", curve.estimate}, {"values", curve.values}, {"objectives", curve.objectives},
+          {"method", "grid with the extrinsic refined locally at each value; parabola through the best three"}};
+}
+
+// The range and time offsets, when asked for: each searched in turn from the incumbent; then
+// the extrinsic is calibrated once more at the chosen values (`cost` and `result` updated).
+nlohmann::json estimate_secondary_parameters(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount,
+                                             const Xi& initial, CostFunction& cost, CalibrationResult& result) {
+  nlohmann::json out = nlohmann::json::object();
+  Xi xi = result.xi;
+  EngineCli engine = cli.engine;
+  if (!cli.estimate_range_offset.empty()) {
+    const std::vector<double> grid = secondary_grid(cli.estimate_range_offset, dataset.frames.front().radar.range.offset_m);
+    std::unique_ptr<CostFunction> current;
+    const auto cost_at = [&](double offset_m) -> const CostFunction& {
+      current = std::make_unique<CostFunction>(build_cost(with_range_offset(dataset, offset_m), engine));
+      return *current;
+    };
+    const SecondaryCurve curve = search_secondary("range_offset_m", grid, cost_at, mount, xi, cli.calibration);
+    cost = build_cost(with_range_offset(dataset, curve.estimate), engine);
+    xi = curve.xi;
+    out["range_offset_m"] = curve_json(curve);
+    std::cout << "radar range offset: " << curve.estimate << " m (searched " << grid.front() << " .. " << grid.back() << ")\n";
+  }
+  if (!cli.estimate_time_offset.empty()) {
+    const std::vector<double> grid = secondary_grid(cli.estimate_time_offset, cli.engine.time_offset_ms);
+    const auto cost_at = [&](double offset_ms) -> const CostFunction& {
+      cost.set_lidar_time_offset_s(offset_ms * 1e-3);
+      return cost;
+    };
+    const SecondaryCurve curve = search_secondary("time_offset_ms", grid, cost_at, mount, xi, cli.calibration);
+    cost.set_lidar_time_offset_s(curve.estimate * 1e-3);
+    xi = curve.xi;
+    out["time_offset_ms"] = curve_json(curve);
+    std::cout << "LiDAR time offset: " << curve.estimate << " ms (searched " << grid.front() << " .. " << grid.back() << ")\n";
+  }
+  if (out.empty()) return out;
+  // The multi-start again, around the incumbent: its starts are then comparable with each other
+  // under the final cost (the reported uncertainty uses their spread).
+  CalibrationResult final_result = calibrate(cost, mount, xi, cli.calibration);
+  final_result.initial_xi = initial;
+  final_result.objective_initial = cost.objective(T_from_xi(initial, mount));
+  final_result.evaluations += result.evaluations;
+  result = std::move(final_result);
+  return out;
+}
+
 int run_calibrate(CalibrateCli& cli) {
     cli.calibration.locked = parse_locked_parameters(cli.lock);
     cli.calibration.validate();
@@ -222,20 +295,23 @@ int run_calibrate(CalibrateCli& cli) {
     std::string init_source;
     const Xi initial = initial_guess(cli, dataset, mount, init_source);
     const auto start = std::chrono::steady_clock::now();
-    const CostFunction cost = build_cost(dataset, cli.engine);
+    CostFunction cost = build_cost(dataset, cli.engine);
     nlohmann::json global_json;
-    const CalibrationResult result = cli.global ? global_calibration(cost, mount, initial, cli, global_json)
-                                                : calibrate(cost, mount, initial, cli.calibration);
+    CalibrationResult result = cli.global ? global_calibration(cost, mount, initial, cli, global_json)
+                                          : calibrate(cost, mount, initial, cli.calibration);
+    const nlohmann::json secondary = estimate_secondary_parameters(cli, dataset, mount, initial, cost, result);
     std::vector<int> free_parameters;
     for (int i = 0; i < 6; ++i)
       if (!cli.calibration.locked[i]) free_parameters.push_back(i);
     const Uncertainty uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty);
+    const ReportedUncertainty reported = report_uncertainty(result, uncertainty);
+    const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty, reported);
     std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
     nlohmann::json written = out;
     if (cli.global) written["global_search"] = global_json;
+    if (!secondary.empty()) written["secondary_parameters"] = secondary;
     write_file_atomically(path, written.dump(2) + "\n");
     write_file_atomically((std::filesystem::path(cli.out_dir) / "T_radar_lidar.txt").string(),
                           format_boreas_transform(T_from_xi(result.xi, mount)));
@@ -259,6 +335,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--bound-deg", c.bound_deg, "angle bounds around the guess [deg]")->capture_default_str();
   command->add_option("--bound-m", c.bound_m, "translation bounds around the guess [m]")->capture_default_str();
   command->add_option("--max-evals", c.max_evaluations, "evaluation budget per start")->capture_default_str();
+  command->add_option("--initial-step-deg", c.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
+  command->add_option("--initial-step-m", c.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
   command->add_option("--xtol-deg", c.xtol_deg, "angle tolerance [deg]")->capture_default_str();
   command->add_option("--xtol-m", c.xtol_m, "translation tolerance [m]")->capture_default_str();
   command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
@@ -266,6 +344,10 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
   command->add_flag("--no-figures", cli->no_figures, "do not draw overlay.png (overlay.h5 is still written)");
   command->add_option("--overlay-frame", cli->overlay_frame, "frame shown in the overlay")->capture_default_str();
+  command->add_option("--estimate-time-offset", cli->estimate_time_offset,
+                      "also estimate the LiDAR time offset: RANGE_MS:STEP_MS around --lidar-time-offset-ms (driving data)");
+  command->add_option("--estimate-range-offset", cli->estimate_range_offset,
+                      "also estimate the radar range offset: RANGE_M:STEP_M around the dataset's");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

@@ -34,6 +34,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
   auto inside = [&](int p, double offset) { return std::abs(offset) <= (xi_param_is_angle(p) ? cli.window_deg : cli.window_m) + 1e-9; };
   for (const std::string& name : file.children("/curves")) {
     const int p = parameter_index(name);
+    if (p < 0) continue;  // the time offset: curve metrics only, not in the extrinsic's Hessian
     const auto axis = file.read_doubles("/curves/" + name + "/axis0"), v = file.read_doubles("/curves/" + name + "/" + cli.objective);
     for (std::size_t i = 0; i < axis.size(); ++i) {
       Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
@@ -48,6 +49,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
     const std::string path = "/slices/" + name;
     const auto split = name.find("__");
     const int a = parameter_index(name.substr(0, split)), b = parameter_index(name.substr(split + 2));
+    if (a < 0 || b < 0) continue;
     const auto axis0 = file.read_doubles(path + "/axis0"), axis1 = file.read_doubles(path + "/axis1");
     const auto v = file.read_doubles(path + "/" + cli.objective);
     for (std::size_t r = 0; r < axis0.size(); ++r)
@@ -82,7 +84,7 @@ nlohmann::json analyse_file(const ConvexityCli& cli) {
     const auto axis = file.read_doubles("/curves/" + name + "/axis0");
     const CurveAnalysis a = analyse_curve(axis, file.read_doubles("/curves/" + name + "/" + cli.objective));
     curves[name] = {{"peak_at", axis[a.peak_index]},
-                    {"peak_offset_from_centre", axis[a.peak_index] - centre[static_cast<std::size_t>(parameter_index(name))]},
+                    {"peak_offset_from_centre", axis[a.peak_index] - axis[axis.size() / 2]},  // curves are symmetric
                     {"local_maxima", a.local_maxima},
                     {"basin_width", a.basin_width},
                     {"sharpness", a.sharpness}};
@@ -103,7 +105,8 @@ nlohmann::json analyse_file(const ConvexityCli& cli) {
   std::vector<double> values;
   collect_samples(file, cli, centre, offsets, values);
   std::vector<int> parameters;
-  for (const std::string& name : file.children("/curves")) parameters.push_back(parameter_index(name));
+  for (const std::string& name : file.children("/curves"))
+    if (parameter_index(name) >= 0) parameters.push_back(parameter_index(name));
   std::sort(parameters.begin(), parameters.end());
   if (!parameters.empty()) {
     std::vector<Eigen::VectorXd> reduced;

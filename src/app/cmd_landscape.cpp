@@ -20,6 +20,7 @@ struct LandscapeCli {
   std::string out = "landscape.h5";
   std::string curves = "all";
   double curve_range_deg = 5.0, curve_step_deg = 0.1, curve_range_m = 2.0, curve_step_m = 0.05;
+  double curve_range_ms = 50.0, curve_step_ms = 2.5;
   std::string slices = "none";
   double slice_range_deg = 5.0, slice_range_m = 1.0;
   int slice_steps = 41;
@@ -66,6 +67,8 @@ CommandRunner add_landscape_command(CLI::App& app) {
   command->add_option("--curve-step-deg", cli->curve_step_deg)->capture_default_str();
   command->add_option("--curve-range-m", cli->curve_range_m)->capture_default_str();
   command->add_option("--curve-step-m", cli->curve_step_m)->capture_default_str();
+  command->add_option("--curve-range-ms", cli->curve_range_ms, "time offset curve (the 'time' parameter): +- this [ms]")->capture_default_str();
+  command->add_option("--curve-step-ms", cli->curve_step_ms)->capture_default_str();
   command->add_option("--slices", cli->slices, "2-D slices: all (15 pairs), none, or roll:pitch,yaw:x")->capture_default_str();
   command->add_option("--slice-range-deg", cli->slice_range_deg)->capture_default_str();
   command->add_option("--slice-range-m", cli->slice_range_m)->capture_default_str();
@@ -81,10 +84,13 @@ CommandRunner add_landscape_command(CLI::App& app) {
     LandscapeSpec spec;
     spec.centre = resolve_xi(cli->centre, dataset, mount);
     spec.mount = mount;
+    spec.centre_time_offset_ms = cli->engine.time_offset_ms;
     add_curves(spec, parse_parameter_list(cli->curves), cli->curve_range_deg, cli->curve_step_deg, cli->curve_range_m,
-               cli->curve_step_m);
-    add_slices(spec, parse_parameter_pairs(cli->slices), cli->slice_range_deg, cli->slice_range_m, cli->slice_steps);
-    add_grid(spec, parse_parameter_list(cli->grid), cli->grid_range_deg, cli->grid_range_m, cli->grid_steps);
+               cli->curve_step_m, cli->curve_range_ms, cli->curve_step_ms);
+    add_slices(spec, parse_parameter_pairs(cli->slices), cli->slice_range_deg, cli->slice_range_m, cli->slice_steps,
+               cli->curve_range_ms);
+    add_grid(spec, parse_parameter_list(cli->grid), cli->grid_range_deg, cli->grid_range_m, cli->grid_steps,
+             cli->curve_range_ms);
     const CostFunction cost = build_cost(dataset, cli->engine);
     Progress progress("landscape rows", 0);
     const LandscapeRunInfo info = run_landscape(cost, spec, metadata_of(*cli, dataset, cost), cli->out,

@@ -1,6 +1,7 @@
 // liraco trials DATASET: N seeded random initial guesses, each calibrated; HDF5 and the
 // paper's table (mean (std) error per parameter) with the success rate.
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <iomanip>
 #include <iostream>
@@ -22,11 +23,33 @@ struct TrialsCli {
   TrialsOptions trials;
   std::string reference = "truth";
   std::string lock;
+  std::string tolerance = "0.3,0.3,0.1,0.03,0.03,0.05";
   std::string mount;
   std::string out = "trials.h5";
   std::string experiment = "guesses";
   std::string thresholds = "30:60,50:80,70:100";
 };
+
+// Six comma-separated tolerances; "inf" for a parameter that does not decide success.
+std::array<double, 6> parse_tolerance(const std::string& text) {
+  std::array<double, 6> out{};
+  std::stringstream stream(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(stream, item, ',')) {
+    if (k >= 6) break;
+    double value = 0.0;
+    try {
+      value = item == "inf" ? std::numeric_limits<double>::infinity() : std::stod(item);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--tolerance: '" + item + "' is not a number");
+    }
+    if (!(value > 0.0)) throw std::invalid_argument("--tolerance: each value must be positive");
+    out[k++] = value;
+  }
+  if (k != 6 || stream.rdbuf()->in_avail() > 0) throw std::invalid_argument("--tolerance needs six values");
+  return out;
+}
 
 // "30:60,50:80" -> {(30, 60), (50, 80)}.
 std::vector<std::pair<double, double>> parse_threshold_pairs(const std::string& text) {
@@ -62,6 +85,7 @@ void write_result(Hdf5File& file, const std::string& group, const TrialsResult& 
   write_vector("/objective_start", r.objective_start);
   write_vector("/objective_end", r.objective_end);
   write_vector("/evaluations", std::vector<double>(r.evaluations.begin(), r.evaluations.end()));
+  if (!r.reported_sigma.empty()) write_matrix("/reported_sigma", r.reported_sigma);
   std::vector<double> success;
   for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
   write_vector("/success", success);
@@ -116,10 +140,12 @@ void write_curves(Hdf5File& file, const std::string& group, const CostFunction& 
 }
 
 void print_table(const TrialsCli& cli, const TrialsResult& r) {
-  std::cout << "error against the reference over " << r.ends.size() << " trials, mean (std):\n" << std::fixed;
+  std::cout << "error against the reference over " << r.ends.size()
+            << " trials, mean (std), and the median sigma calibrate reported:\n" << std::fixed;
   for (int k = 0; k < 6; ++k) {
     std::cout << std::setw(10) << kXiNames[k] << std::setprecision(xi_param_is_angle(k) ? 3 : 4) << std::setw(10)
               << r.mean_error[k] << " (" << r.std_error[k] << ")";
+    if (!r.reported_sigma.empty() && !cli.trials.calibration.locked[k]) std::cout << "  sigma " << r.median_reported_sigma[k];
     std::cout << (cli.trials.calibration.locked[k] ? "  locked" : "") << '\n';
   }
   std::cout << "success (|error| <= " << std::setprecision(2);
@@ -142,8 +168,13 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--starts", t.calibration.random_starts, "random starts per calibration")->capture_default_str();
   command->add_option("--algorithm", t.calibration.algorithm)->capture_default_str();
   command->add_option("--max-evals", t.calibration.max_evaluations, "evaluation budget per start")->capture_default_str();
+  command->add_option("--initial-step-deg", t.calibration.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
+  command->add_option("--initial-step-m", t.calibration.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
+  command->add_option("--tolerance", cli->tolerance,
+                      "success: |error| within these roll,pitch,yaw [deg],x,y,z [m]; 'inf' ignores one")
+      ->capture_default_str();
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
   command->add_option("--experiment", cli->experiment,
                       "guesses (random initial guesses), noise (the LiDAR cloud moved by a random transform) or "
@@ -155,6 +186,7 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
+    cli->trials.success_tolerance = parse_tolerance(cli->tolerance);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);
     cli->trials.calibration.bound_m = std::max(cli->trials.calibration.bound_m, 2.0 * cli->trials.spread_m);
     cli->trials.calibration.validate();

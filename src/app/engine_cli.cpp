@@ -1,5 +1,6 @@
 #include "engine_cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace liraco::app {
@@ -22,8 +23,10 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_flag("--beam-density-weighting", prepare.lidar.beam_density_weighting,
                    "weigh each LiDAR point by its ring's elevation spacing (undoes dense-ring bias; not the paper's cost)");
   command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
-  command.add_flag("--motion-compensation", prepare.motion.compensate,
-                   "pose each radar row by its time and deskew the LiDAR (needs ego-motion; one frame per scan)");
+  command.add_option("--motion-compensation", motion_compensation,
+                     "on: pose each radar row by its time and deskew the LiDAR (needs ego-motion; one frame per "
+                     "scan); off; auto: on when the vehicle moves")
+      ->capture_default_str();
   command.add_option("--lidar-time-offset-ms", time_offset_ms,
                      "the LiDAR scans were taken this long after their stamps (radar clock) [ms]")->capture_default_str();
   command.add_option("--threads", cost.num_threads, "OpenMP threads (0: all)")->capture_default_str();
@@ -36,6 +39,8 @@ void EngineCli::resolve() {
   if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
   if (!(prepare.lidar.min_range_m >= 0.0) || !(prepare.lidar.max_range_m > prepare.lidar.min_range_m))
     throw std::invalid_argument("--lidar-min-range must be >= 0 and below --lidar-max-range");
+  if (motion_compensation != "auto" && motion_compensation != "on" && motion_compensation != "off")
+    throw std::invalid_argument("--motion-compensation must be auto, on or off");
   cost.lidar_time_offset_s = time_offset_ms * 1e-3;
   prepare.restrainer = cost.restrainer;
   if (!std::isfinite(time_offset_ms) || std::abs(time_offset_ms) > 1000.0)
@@ -62,12 +67,22 @@ nlohmann::json EngineCli::to_json() const {
           {"ground_removal_seed", static_cast<double>(prepare.lidar.ground.seed)},
           {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
           {"index_requested", index},
+          {"motion_compensation_requested", motion_compensation},
           {"motion_compensation", prepare.motion.compensate},
           {"lidar_time_offset_ms", time_offset_ms}};
 }
 
+bool dataset_moves(const Dataset& dataset) {
+  constexpr double kMovingMps = 0.05;  // the paper's stationary threshold
+  return std::any_of(dataset.frames.begin(), dataset.frames.end(), [](const Frame& frame) {
+    return frame.ego_motion && frame.ego_motion->speed_mps > kMovingMps;
+  });
+}
+
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine) {
   engine.resolve();
+  engine.prepare.motion.compensate =
+      engine.motion_compensation == "on" || (engine.motion_compensation == "auto" && dataset_moves(dataset));
   return CostFunction(prepare_frames(dataset.frames, engine.prepare, dataset.radar_min_range_m), engine.cost);
 }
 

@@ -17,6 +17,7 @@ struct EngineCli {
   double min_range_m = -1.0;
   bool no_ground_removal = false;
   double time_offset_ms = 0.0;
+  std::string motion_compensation = "auto";
 
   void add_to(CLI::App& command);
   // Resolves names; throws std::invalid_argument on bad options.
@@ -24,7 +25,10 @@ struct EngineCli {
   nlohmann::json to_json() const;
 };
 
-// Loads the dataset and prepares its frames; prints nothing.
+// Whether any frame's ego-motion is faster than the paper's stationary threshold.
+bool dataset_moves(const Dataset& dataset);
+
+// Loads the dataset and prepares its frames (deciding "auto" motion compensation); prints nothing.
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine);
 
 }  // namespace liraco::app

@@ -327,17 +327,18 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
                     [&grid, &index](const SurvivorBatch& b, std::size_t k) { return index_weight(grid, index, b, k); });
 }
 
-Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar) const {
+Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
+                                                double lidar_time_offset_s) const {
   const std::optional<EgoMotion>& motion = frames_[frame].motion;
-  if (options_.lidar_time_offset_s == 0.0 || !motion) return T_radar_lidar;
-  return radar_pose_after(*motion, options_.lidar_time_offset_s) * T_radar_lidar;
+  if (lidar_time_offset_s == 0.0 || !motion) return T_radar_lidar;
+  return radar_pose_after(*motion, lidar_time_offset_s) * T_radar_lidar;
 }
 
-CostValue CostFunction::evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
+CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const {
   std::vector<Eigen::Matrix3d> R(frames_.size());
   std::vector<Eigen::Vector3d> t(frames_.size());
   for (std::size_t f = 0; f < frames_.size(); ++f) {
-    const Eigen::Isometry3d T = frame_transform(f, T_radar_lidar);
+    const Eigen::Isometry3d T = frame_transform(f, T_radar_lidar, lidar_time_offset_s);
     R[f] = T.linear();
     t[f] = T.translation();
   }

@@ -57,7 +57,9 @@ LayoutPaths layout_paths(const std::string& root, DatasetLayout layout, const Da
 
 void set_radar_reading(RadarSweep& sweep, DatasetLayout layout, const DatasetOptions& options) {
   if (layout == DatasetLayout::kOrr) {
-    sweep.range = {0.0432, 0.0, 0.5};
+    // The SDK applies no range offset and centres rows on their encoder angles; the LiDAR agrees
+    // best with Navtech's -0.31 m and rows that start at their angles (docs/accuracy.md).
+    sweep.range = {0.0432, -0.31, 0.5};
     apply_flag_meaning(sweep, RadarFlagMeaning::kValidFlag);
   } else {
     sweep.range = {boreas_range_resolution_m(sweep.row_time_us.front()), -0.31, 0.0};
@@ -66,7 +68,8 @@ void set_radar_reading(RadarSweep& sweep, DatasetLayout layout, const DatasetOpt
   }
   if (options.radar_resolution_m) sweep.range.resolution_m = *options.radar_resolution_m;
   if (options.radar_range_offset_m) sweep.range.offset_m = *options.radar_range_offset_m;
-  sweep.azimuth_reading = options.azimuth_reading.value_or(AzimuthReading::kCentre);
+  sweep.azimuth_reading = options.azimuth_reading.value_or(layout == DatasetLayout::kOrr ? AzimuthReading::kStart
+                                                                                          : AzimuthReading::kCentre);
 }
 
 std::optional<Eigen::Isometry3d> try_load(Dataset& dataset, const fs::path& path,

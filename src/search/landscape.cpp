@@ -1,5 +1,7 @@
 #include "liraco/search/landscape.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -16,7 +18,15 @@
 namespace liraco {
 namespace {
 
-const char* unit_of(int parameter) { return xi_param_is_angle(parameter) ? "deg" : "m"; }
+const char* unit_of(int parameter) { return landscape_parameter_unit(parameter); }
+
+double centre_of(const LandscapeSpec& spec, int parameter) {
+  return parameter == kTimeOffsetParameter ? spec.centre_time_offset_ms : spec.centre[parameter];
+}
+
+double range_for(int parameter, double range_deg, double range_m, double range_ms) {
+  return parameter == kTimeOffsetParameter ? range_ms : xi_param_is_angle(parameter) ? range_deg : range_m;
+}
 
 std::uint64_t fnv1a(const std::string& text) {
   std::uint64_t hash = 1469598103934665603ULL;
@@ -28,6 +38,7 @@ std::string describe(const LandscapeSpec& spec, const LandscapeMetadata& metadat
   std::ostringstream out;
   out.precision(17);
   out << format_xi(spec.centre, 12) << '|' << spec.mount.name;
+  if (spec.centre_time_offset_ms != 0.0) out << "|dt=" << spec.centre_time_offset_ms;
   for (const auto& sweep : spec.sweeps) {
     out << '|' << sweep.group << '/' << sweep.name();
     for (const auto& axis : sweep.axes)
@@ -44,6 +55,7 @@ std::string path_of(const LandscapeSweep& sweep) { return "/" + sweep.group + "/
 
 void write_root_attributes(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   file.set_attribute("/", "centre_xi", std::vector<double>(spec.centre.begin(), spec.centre.end()));
+  file.set_attribute("/", "centre_time_offset_ms", spec.centre_time_offset_ms);
   file.set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
   file.set_attribute("/", "mount", spec.mount.name);
   file.set_attribute("/", "convention", std::string(
@@ -52,7 +64,7 @@ void write_root_attributes(Hdf5File& file, const LandscapeSpec& spec, const Land
   for (const auto& [key, value] : metadata.numbers) file.set_attribute("/", key, value);
 }
 
-void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const Xi& centre) {
+void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const LandscapeSpec& spec) {
   const std::string path = path_of(sweep);
   file.create_group(path);
   std::vector<hsize_t> dims;
@@ -60,16 +72,16 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const Xi& centre)
   for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
     const LandscapeAxis& axis = sweep.axes[a];
     dims.push_back(axis.offsets.size());
-    names.push_back(kXiNames[axis.parameter]);
+    names.push_back(landscape_parameter_name(axis.parameter));
     units.push_back(unit_of(axis.parameter));
     std::vector<double> values;
-    for (double offset : axis.offsets) values.push_back(centre[axis.parameter] + offset);
+    for (double offset : axis.offsets) values.push_back(centre_of(spec, axis.parameter) + offset);
     const std::string axis_name = path + "/axis" + std::to_string(a);
     file.create_double_dataset(axis_name, {axis.offsets.size()});
     file.write_double_row(axis_name, 0, values);
-    file.set_attribute(axis_name, "parameter", std::string(kXiNames[axis.parameter]));
+    file.set_attribute(axis_name, "parameter", std::string(landscape_parameter_name(axis.parameter)));
     file.set_attribute(axis_name, "unit", std::string(unit_of(axis.parameter)));
-    file.set_attribute(axis_name, "centre", centre[axis.parameter]);
+    file.set_attribute(axis_name, "centre", centre_of(spec, axis.parameter));
   }
   file.create_double_dataset(path + "/phi", dims);
   file.create_double_dataset(path + "/normalised", dims);
@@ -81,11 +93,13 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const Xi& centre)
 // Evaluates one row (the last axis) of a sweep; row is the flattened index of the other axes.
 void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeSweep& sweep, std::size_t row,
                   std::vector<double>& phi, std::vector<double>& normalised, std::vector<std::int64_t>& contained) {
-  Xi xi = spec.centre;
+  std::array<double, 7> point{};  // xi, then the time offset [ms]
+  std::copy(spec.centre.begin(), spec.centre.end(), point.begin());
+  point[kTimeOffsetParameter] = spec.centre_time_offset_ms;
   std::size_t rest = row;
   for (int a = static_cast<int>(sweep.axes.size()) - 2; a >= 0; --a) {
     const LandscapeAxis& axis = sweep.axes[a];
-    xi[axis.parameter] = spec.centre[axis.parameter] + axis.offsets[rest % axis.offsets.size()];
+    point[axis.parameter] = centre_of(spec, axis.parameter) + axis.offsets[rest % axis.offsets.size()];
     rest /= axis.offsets.size();
   }
   const LandscapeAxis& last = sweep.axes.back();
@@ -93,8 +107,10 @@ void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const Lan
   normalised.clear();
   contained.clear();
   for (double offset : last.offsets) {
-    xi[last.parameter] = spec.centre[last.parameter] + offset;
-    const CostValue value = cost.evaluate(T_from_xi(xi, spec.mount));
+    point[last.parameter] = centre_of(spec, last.parameter) + offset;
+    Xi xi;
+    std::copy(point.begin(), point.begin() + 6, xi.begin());
+    const CostValue value = cost.evaluate_at(T_from_xi(xi, spec.mount), point[kTimeOffsetParameter] * 1e-3);
     phi.push_back(value.phi);
     normalised.push_back(value.normalised());
     contained.push_back(value.contained_points);
@@ -142,7 +158,7 @@ Hdf5File open_or_create(const std::string& partial, const std::string& progress_
   write_root_attributes(file, spec, metadata);
   for (const std::string group : {"curves", "slices", "grids"}) file.create_group("/" + group);
   for (const LandscapeSweep& sweep : spec.sweeps) {
-    create_sweep(file, sweep, spec.centre);
+    create_sweep(file, sweep, spec);
     progress.rows_done[path_of(sweep)] = 0;
   }
   file.flush();
@@ -159,7 +175,7 @@ void write_final(const std::string& path, const Hdf5File& partial, const Landsca
   write_root_attributes(file, spec, metadata);
   for (const std::string group : {"curves", "slices", "grids"}) file.create_group("/" + group);
   for (const LandscapeSweep& sweep : spec.sweeps) {
-    create_sweep(file, sweep, spec.centre);
+    create_sweep(file, sweep, spec);
     const std::string base = path_of(sweep);
     const std::size_t row_length = sweep.axes.back().offsets.size();
     const std::vector<double> phi = partial.read_doubles(base + "/phi");
@@ -183,9 +199,17 @@ void write_final(const std::string& path, const Hdf5File& partial, const Landsca
 
 }  // namespace
 
+const char* landscape_parameter_name(int parameter) {
+  return parameter == kTimeOffsetParameter ? "time_offset_ms" : kXiNames.at(static_cast<std::size_t>(parameter));
+}
+
+const char* landscape_parameter_unit(int parameter) {
+  return parameter == kTimeOffsetParameter ? "ms" : xi_param_is_angle(parameter) ? "deg" : "m";
+}
+
 std::string LandscapeSweep::name() const {
   std::string out;
-  for (const auto& axis : axes) out += (out.empty() ? "" : "__") + std::string(kXiNames[axis.parameter]);
+  for (const auto& axis : axes) out += (out.empty() ? "" : "__") + std::string(landscape_parameter_name(axis.parameter));
   return out;
 }
 
@@ -204,10 +228,10 @@ std::vector<double> symmetric_offsets(double range, double step) {
 }
 
 void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double step_deg,
-                double range_m, double step_m) {
+                double range_m, double step_m, double range_ms, double step_ms) {
   for (int p : parameters)
-    spec.sweeps.push_back({"curves", {{p, xi_param_is_angle(p) ? symmetric_offsets(range_deg, step_deg)
-                                                              : symmetric_offsets(range_m, step_m)}}});
+    spec.sweeps.push_back({"curves", {{p, symmetric_offsets(range_for(p, range_deg, range_m, range_ms),
+                                                            range_for(p, step_deg, step_m, step_ms))}}});
 }
 
 namespace {
@@ -218,15 +242,16 @@ std::vector<double> steps_over(double range, int steps) {
 }  // namespace
 
 void add_slices(LandscapeSpec& spec, const std::vector<std::pair<int, int>>& pairs, double range_deg, double range_m,
-                int steps) {
+                int steps, double range_ms) {
   for (const auto& [a, b] : pairs)
-    spec.sweeps.push_back({"slices", {{a, steps_over(xi_param_is_angle(a) ? range_deg : range_m, steps)},
-                                      {b, steps_over(xi_param_is_angle(b) ? range_deg : range_m, steps)}}});
+    spec.sweeps.push_back({"slices", {{a, steps_over(range_for(a, range_deg, range_m, range_ms), steps)},
+                                      {b, steps_over(range_for(b, range_deg, range_m, range_ms), steps)}}});
 }
 
-void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps) {
+void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps,
+              double range_ms) {
   LandscapeSweep sweep{"grids", {}};
-  for (int p : parameters) sweep.axes.push_back({p, steps_over(xi_param_is_angle(p) ? range_deg : range_m, steps)});
+  for (int p : parameters) sweep.axes.push_back({p, steps_over(range_for(p, range_deg, range_m, range_ms), steps)});
   if (!sweep.axes.empty()) spec.sweeps.push_back(sweep);
 }
 
@@ -234,13 +259,14 @@ std::vector<int> parse_parameter_list(const std::string& text) {
   if (text == "all") return {0, 1, 2, 3, 4, 5};
   if (text.empty() || text == "none") return {};
   const std::map<std::string, int> names = {{"roll", 0}, {"pitch", 1}, {"yaw", 2}, {"x", 3},  {"y", 4},  {"z", 5},
-                                            {"tx", 3},   {"ty", 4},    {"tz", 5},  {"rx", 0}, {"ry", 1}, {"rz", 2}};
+                                            {"tx", 3},   {"ty", 4},    {"tz", 5},  {"rx", 0}, {"ry", 1}, {"rz", 2},
+                                            {"time", kTimeOffsetParameter}, {"dt", kTimeOffsetParameter}};
   std::vector<int> out;
   std::stringstream stream(text);
   std::string name;
   while (std::getline(stream, name, ',')) {
     const auto it = names.find(name);
-    if (it == names.end()) throw std::invalid_argument("unknown parameter '" + name + "' (roll pitch yaw x y z)");
+    if (it == names.end()) throw std::invalid_argument("unknown parameter '" + name + "' (roll pitch yaw x y z time)");
     out.push_back(it->second);
   }
   return out;

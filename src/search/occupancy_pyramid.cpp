@@ -59,6 +59,12 @@ std::vector<PreparedFrame> coarsen_frames(const std::vector<PreparedFrame>& fram
       coarse.x_m.push_back(frame.x_m[i]);
       coarse.y_m.push_back(frame.y_m[i]);
       coarse.z_m.push_back(frame.z_m[i]);
+      if (frame.posed) {
+        coarse.deskew_cos.push_back(frame.deskew_cos[i]);
+        coarse.deskew_sin.push_back(frame.deskew_sin[i]);
+        coarse.deskew_tx_m.push_back(frame.deskew_tx_m[i]);
+        coarse.deskew_ty_m.push_back(frame.deskew_ty_m[i]);
+      }
     }
     out.push_back(std::move(coarse));
   }

@@ -1,10 +1,13 @@
 #include "liraco/search/trials.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
 #include <Eigen/Geometry>
 
+#include "liraco/search/reported_uncertainty.hpp"
+#include "liraco/search/uncertainty.hpp"
 #include "liraco/util/seeded_random.hpp"
 
 namespace liraco {
@@ -23,6 +26,11 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   result.objective_start.push_back(one.objective_initial);
   result.objective_end.push_back(one.objective);
   result.evaluations.push_back(one.evaluations);
+  std::vector<int> free;
+  for (int k = 0; k < 6; ++k)
+    if (!calibration.locked[k]) free.push_back(k);
+  const ReportedUncertainty reported = report_uncertainty(one, estimate_uncertainty(cost, mount, one.xi, free));
+  result.reported_sigma.push_back(reported.sigma);
 }
 
 }  // namespace
@@ -66,6 +74,12 @@ void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
       sum2 += e * e;
     }
     result.mean_error[k] = sum / n;
+    std::vector<double> sigmas;
+    for (const Xi& sigma : result.reported_sigma) sigmas.push_back(sigma[k]);
+    if (!sigmas.empty()) {
+      std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+      result.median_reported_sigma[k] = sigmas[sigmas.size() / 2];
+    }
     result.std_error[k] = std::sqrt(std::max(0.0, sum2 / n - result.mean_error[k] * result.mean_error[k]));
   }
 }

@@ -69,7 +69,8 @@ RadarModel cir304h_model() { return RadarModel{}; }
 RadarModel cts350x_model() {
   RadarModel model;
   model.bins = 3768;
-  model.range = {0.0432, 0.0, 0.5};
+  model.range = {0.0432, -0.31, 0.5};  // as the loader reads ORR by default (docs/accuracy.md)
+  model.azimuth_reading = AzimuthReading::kStart;
   model.first_encoder_count = 13;
   model.flag = 255;
   return model;
@@ -134,10 +135,12 @@ RadarSweep simulate_radar_sweep(const BoxScene& scene, const PoseAtTime& T_world
     sweep.row_flag.push_back(model.flag);
     sweep.row_valid.push_back(true);
     const Eigen::Isometry3d T_world_radar = T_world_radar_at(sweep.row_time_us.back());
+    const double centre_rad = sweep.encoder_angle_rad[row] +
+                              (model.azimuth_reading == AzimuthReading::kStart ? kPi / model.rows : 0.0);
     for (double da : {-0.3, 0.0, 0.3}) {
       for (double el : {-0.75, -0.25, 0.25, 0.75}) {
         const double weight = (da == 0.0 ? 1.0 : 0.8) * (std::abs(el) < 0.5 ? 1.0 : 0.8);
-        const Eigen::Vector3d d = beam_direction(deg_to_rad(el), sweep.encoder_angle_rad[row] + deg_to_rad(da), false);
+        const Eigen::Vector3d d = beam_direction(deg_to_rad(el), centre_rad + deg_to_rad(da), false);
         RayHit hit;
         if (!cast_ray(scene, T_world_radar.translation(), T_world_radar.linear() * d, model.max_range_m, hit)) continue;
         const int bin = static_cast<int>(std::lround((hit.range_m - model.range.offset_m) / model.range.resolution_m -

@@ -33,14 +33,19 @@ struct CostValue {
 class CostFunction {
  public:
   CostFunction(std::vector<PreparedFrame> frames, CostOptions options);
-  CostValue evaluate(const Eigen::Isometry3d& T_radar_lidar) const;
+  CostValue evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
+    return evaluate_at(T_radar_lidar, options_.lidar_time_offset_s);
+  }
+  // As evaluate, with this LiDAR time offset instead of the configured one.
+  CostValue evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const;
   double objective(const Eigen::Isometry3d& T_radar_lidar) const {
     return evaluate(T_radar_lidar).objective(options_.normalised);
   }
   const CostOptions& options() const { return options_; }
   void set_lidar_time_offset_s(double offset_s) { options_.lidar_time_offset_s = offset_s; }
   // T_radar_lidar as applied to one frame's points (with the time offset's motion).
-  Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar) const;
+  Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
+                                    double lidar_time_offset_s) const;
   const std::vector<PreparedFrame>& frames() const { return frames_; }
   std::size_t point_count() const;
 

@@ -12,8 +12,14 @@
 
 namespace liraco {
 
+// Landscape parameters: 0..5 index xi; this one is the LiDAR time offset [ms] (driving data:
+// it moves each frame's points by the sweep's ego-motion, CostFunction::evaluate_at).
+constexpr int kTimeOffsetParameter = 6;
+const char* landscape_parameter_name(int parameter);  // kXiNames, or "time_offset_ms"
+const char* landscape_parameter_unit(int parameter);  // deg, m or ms
+
 struct LandscapeAxis {
-  int parameter = 0;             // index into xi
+  int parameter = 0;             // index into xi, or kTimeOffsetParameter
   std::vector<double> offsets;   // relative to the centre, in xi units
 };
 
@@ -26,6 +32,7 @@ struct LandscapeSweep {
 
 struct LandscapeSpec {
   Xi centre{};
+  double centre_time_offset_ms = 0.0;
   MountRotation mount;
   std::vector<LandscapeSweep> sweeps;
 };
@@ -33,12 +40,14 @@ struct LandscapeSpec {
 // Offsets -range..range in `step` (both ends included).
 std::vector<double> symmetric_offsets(double range, double step);
 // The paper's six curves: +-range_deg in step_deg for angles, +-range_m in step_m for translations.
+// The time offset's axis spans +-range_ms (curves: in step_ms).
 void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double step_deg,
-                double range_m, double step_m);
+                double range_m, double step_m, double range_ms = 50.0, double step_ms = 2.5);
 void add_slices(LandscapeSpec& spec, const std::vector<std::pair<int, int>>& pairs, double range_deg,
-                double range_m, int steps);
-void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps);
-// "roll,yaw,x" -> indices; "all" -> 0..5. Throws std::invalid_argument.
+                double range_m, int steps, double range_ms = 50.0);
+void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps,
+              double range_ms = 50.0);
+// "roll,yaw,x,time" -> indices; "all" -> 0..5 (the extrinsic). Throws std::invalid_argument.
 std::vector<int> parse_parameter_list(const std::string& text);
 // "roll:pitch,yaw:x" or "all" (the 15 pairs).
 std::vector<std::pair<int, int>> parse_parameter_pairs(const std::string& text);

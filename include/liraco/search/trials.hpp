@@ -25,8 +25,10 @@ struct TrialsResult {
   std::vector<Xi> starts, ends, truths;  // truths: the reference, or the moved truth (noise)
   std::vector<double> objective_start, objective_end;
   std::vector<int> evaluations;
+  std::vector<Xi> reported_sigma;  // what calibrate would report per trial (reported_uncertainty.hpp); 0: locked
   std::vector<bool> success;  // against the reference, free parameters only
   std::array<double, 6> mean_error{}, std_error{};
+  std::array<double, 6> median_reported_sigma{};
   int successes() const;
 };
 

@@ -36,6 +36,7 @@ struct RadarModel {
   double rate_hz = 4.0;
   double max_range_m = 100.0;  // farther bins hold noise only
   std::uint8_t flag = 0;
+  AzimuthReading azimuth_reading = AzimuthReading::kCentre;  // how the loader will read the rows
 };
 RadarModel cir304h_model();   // Boreas (before 2021-09-21): 0.0596 m, 3360 bins
 RadarModel cts350x_model();   // ORR: 0.0432 m, 3768 bins

@@ -1,0 +1,31 @@
+#pragma once
+// The uncertainty calibrate reports: the larger of what the cost's local curvature says
+// (uncertainty.hpp) and how far apart the equally good answers of the multi-start lie.
+//
+// Why both: on a 32-beam LiDAR the cost of roll, pitch and t_z is not one smooth peak but a
+// rough plateau of many near-equal maxima; the curvature at the best one sees a narrow peak,
+// while the starts end metres and degrees apart at costs within a few percent of each other.
+// That scatter is what a user would see on rerunning from another guess, so it is reported.
+#include <array>
+#include <vector>
+
+#include "liraco/search/calibration.hpp"
+#include "liraco/search/uncertainty.hpp"
+
+namespace liraco {
+
+struct ReportedUncertainty {
+  std::array<double, 6> sigma{};          // per xi entry; 0 for locked ones, inf: unbounded
+  std::array<double, 6> curvature_sigma{};
+  std::array<double, 6> start_spread{};   // half the range of near-optimal start optima
+  std::array<bool, 6> poorly_constrained{};
+  int near_optimal_starts = 0;            // starts within `tolerance` of the best, the best included
+  double tolerance = 0.0;
+};
+
+// `tolerance`: a start counts as near-optimal when its objective is within this share of the
+// best (default 3%, the cost's typical roughness between neighbouring maxima on real data).
+ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
+                                       const ConstraintThresholds& thresholds = {}, double tolerance = 0.03);
+
+}  // namespace liraco

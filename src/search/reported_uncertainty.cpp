@@ -1,0 +1,32 @@
+#include "liraco/search/reported_uncertainty.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace liraco {
+
+ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
+                                       const ConstraintThresholds& thresholds, double tolerance) {
+  ReportedUncertainty out;
+  out.tolerance = tolerance;
+  std::array<double, 6> lowest = result.xi, highest = result.xi;
+  const double floor = result.objective - tolerance * std::abs(result.objective);
+  for (const LocalResult& start : result.starts) {
+    if (start.objective < floor) continue;
+    ++out.near_optimal_starts;
+    for (int k = 0; k < 6; ++k) {
+      lowest[k] = std::min(lowest[k], start.xi[k]);
+      highest[k] = std::max(highest[k], start.xi[k]);
+    }
+  }
+  for (int k = 0; k < 6; ++k) out.start_spread[k] = 0.5 * (highest[k] - lowest[k]);
+  for (std::size_t i = 0; i < curvature.parameters.size(); ++i) {
+    const int k = curvature.parameters[i];
+    out.curvature_sigma[k] = curvature.sigma[i];
+    out.sigma[k] = std::max(curvature.sigma[i], out.start_spread[k]);
+    out.poorly_constrained[k] = out.sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
+  }
+  return out;
+}
+
+}  // namespace liraco
