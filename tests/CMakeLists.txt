@@ -23,7 +23,7 @@ liraco_test(test_motion)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:liraco>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-add_test(NAME cli_round_trip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_round_trip.sh $<TARGET_FILE:liraco>
+add_test(NAME cli_round_trip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_round_trip.sh $<TARGET_FILE:liraco> ${LIRACO_PYTHON}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME reference_cost_orr COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference_cost.py
          $<TARGET_FILE:liraco> ${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48

@@ -2,6 +2,7 @@
 # simulate -> inspect -> calibrate -> cost, for both layouts, through the CLI.
 set -eu
 liraco="$1"
+python="${2:-python3}"  # needs h5py (Debian: /usr/bin/python3)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for layout in boreas orr; do
@@ -46,3 +47,31 @@ PY
 done
 if "$liraco" simulate --rig boreas --frames 2 --drive 10 --out "$tmp/bad" 2>"$tmp/err"; then echo "FAIL: bad --drive accepted"; exit 1; fi
 grep -q "SPEED,YAWRATE" "$tmp/err"
+# Driving calibration: motion compensation on by default, the time and range offsets searched;
+# the simulator's truth is a zero time offset and the layout's own range offset.
+"$liraco" calibrate "$tmp/drive-orr" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
+  --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --out "$tmp/drive-cal" >"$tmp/drive-cal.log"
+python3 - "$tmp/drive-cal/calibration.json" <<'PY'
+import json, sys
+result = json.load(open(sys.argv[1]))
+assert result["options"]["engine"]["motion_compensation"] is True, result["options"]["engine"]
+assert result["index"] == "embree-posed", result["index"]
+secondary = result["secondary_parameters"]
+assert abs(secondary["time_offset_ms"]["estimate"]) <= 10.0, secondary["time_offset_ms"]
+assert abs(secondary["range_offset_m"]["estimate"] - (-0.31)) <= 0.05, secondary["range_offset_m"]
+assert len(secondary["time_offset_ms"]["values"]) == 5 and len(secondary["range_offset_m"]["objectives"]) == 5
+for name in ("roll_deg", "yaw_deg", "tx_m"):
+    assert "start_spread" in result["uncertainty"]["parameters"][name]
+PY
+echo "ok: driving calibration with compensation and offsets"
+"$liraco" landscape "$tmp/drive-orr" --pairing overlap --centre truth --curves time,yaw --curve-range-ms 20 --curve-step-ms 5 \
+  --out "$tmp/time.h5" >/dev/null
+"$python" - "$tmp/time.h5" <<'PY'
+import h5py, sys
+with h5py.File(sys.argv[1], "r") as f:
+    axis = f["/curves/time_offset_ms/axis0"][:]
+    phi = f["/curves/time_offset_ms/phi"][:]
+    assert f["/curves/time_offset_ms/axis0"].attrs["unit"] in (b"ms", "ms")
+    assert len(axis) == 9 and abs(axis[phi.argmax()]) <= 5.0, (axis, phi)
+PY
+echo "ok: the time offset maps as a landscape curve peaking at the truth"

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
@@ -50,9 +51,13 @@ Workload boreas_sized_workload(const BenchCli& cli) {
   return {"boreas-sized (simulated, " + std::to_string(cli.boreas_frames) + " frames)", load_dataset(dir, DatasetOptions{})};
 }
 
-nlohmann::json bench_one(const Workload& workload, IndexKind kind, int threads, double seconds) {
+// The two indexes over the sweeps as recorded, and the motion-compensated (posed) frusta.
+enum class BenchIndex { kPolar, kEmbree, kPosed };
+
+nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads, double seconds) {
   PrepareOptions prepare;
-  prepare.index = kind;
+  prepare.index = which == BenchIndex::kPolar ? IndexKind::kPolar : IndexKind::kEmbree;
+  prepare.motion.compensate = which == BenchIndex::kPosed;
   const auto build_start = std::chrono::steady_clock::now();
   const CostFunction cost(prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m),
                           {Restrainer::kParabolic, false, threads});
@@ -85,7 +90,7 @@ nlohmann::json bench_one(const Workload& workload, IndexKind kind, int threads, 
 }
 
 void print_row(const nlohmann::json& row) {
-  std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(8)
+  std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(14)
             << row["index"].get<std::string>() << std::right << std::setw(4) << row["threads"].get<int>() << std::setw(10)
             << row["points"].get<std::size_t>() << std::fixed << std::setprecision(1) << std::setw(12)
             << row["evaluations_per_s"].get<double>() << std::setprecision(2) << std::setw(10)
@@ -110,15 +115,17 @@ CommandRunner add_bench_command(CLI::App& app) {
     if (cli->boreas_sized) workloads.push_back(boreas_sized_workload(*cli));
     nlohmann::json rows = nlohmann::json::array();
     if (!cli->json)
-      std::cout << std::left << std::setw(40) << "workload" << std::setw(8) << "index" << std::right << std::setw(4) << "thr"
+      std::cout << std::left << std::setw(40) << "workload" << std::setw(14) << "index" << std::right << std::setw(4) << "thr"
                 << std::setw(10) << "points" << std::setw(12) << "evals/s" << std::setw(10) << "ns/pt" << std::setw(12)
                 << "ns/pt/core" << std::setw(10) << "build s" << '\n';
     for (const Workload& workload : workloads)
-      for (IndexKind kind : {IndexKind::kPolar, IndexKind::kEmbree})
+      for (BenchIndex which : {BenchIndex::kPolar, BenchIndex::kEmbree, BenchIndex::kPosed}) {
+        if (which == BenchIndex::kPosed && !dataset_moves(workload.dataset)) continue;
         for (int threads : {1, 2}) {
-          rows.push_back(bench_one(workload, kind, threads, cli->seconds));
+          rows.push_back(bench_one(workload, which, threads, cli->seconds));
           if (!cli->json) print_row(rows.back());
         }
+      }
     const double peak = peak_rss_mib();
     if (cli->json)
       std::cout << nlohmann::json{{"rows", rows}, {"peak_rss_mib", peak}}.dump(2) << '\n';

@@ -16,13 +16,13 @@ struct CalibrationOptions {
   std::string algorithm = "bobyqa";  // bobyqa, sbplx, neldermead, cobyla
   double bound_deg = 10.0;           // bounds: guess +- these
   double bound_m = 2.0;
-  double initial_step_deg = 1.0;
-  double initial_step_m = 0.1;
+  double initial_step_deg = 2.0;  // ORR trials: 1 deg / 0.1 m stalled in local optima (docs/accuracy.md)
+  double initial_step_m = 0.3;
   double xtol_deg = 1e-3;
   double xtol_m = 1e-4;
   int max_evaluations = 1500;  // per start
   int refinement_rounds = 4;   // reruns from the incumbent with halved initial steps
-  int random_starts = 2;       // besides the guess (the paper: 2)
+  int random_starts = 4;       // besides the guess (the paper: 2; 4 on evidence, docs/accuracy.md)
   double start_spread_deg = 5.0;  // random starts: uniform within guess +- these
   double start_spread_m = 1.0;
   std::uint64_t seed = 1;
