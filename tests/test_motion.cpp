@@ -44,7 +44,8 @@ RadarSweep blob_sweep(std::uint64_t seed) {
     const int row = static_cast<int>(random.below(400)), bin = 30 + static_cast<int>(random.below(560));
     const std::uint8_t value = static_cast<std::uint8_t>(random.uniform01() < 0.5 ? 120 : 250);
     for (int dr = -2; dr <= 2; ++dr)
-      for (int db = -3; db <= 3; ++db) sweep.power[((row + dr + 400) % 400) * 600 + std::min(599, bin + db)] = value;
+      for (int db = -3; db <= 3; ++db)
+        sweep.power[((row + dr + 400) % 400) * 600 + std::min(599, bin + db)] = value;
   }
   return sweep;
 }
@@ -56,10 +57,12 @@ OccupancyGrid blob_grid(std::uint64_t seed) {
   return build_occupancy_grid(blob_sweep(seed), options, 0.0);
 }
 
-std::vector<RowPose> twist_row_poses(const RadarSweep& sweep, const EgoMotion& motion, std::int64_t reference_us) {
+std::vector<RowPose> twist_row_poses(const RadarSweep& sweep, const EgoMotion& motion,
+                                     std::int64_t reference_us) {
   std::vector<RowPose> poses;
   for (int row = 0; row < sweep.num_rows; ++row) {
-    const Eigen::Isometry3d T = radar_pose_after(motion, static_cast<double>(sweep.row_time_us[row] - reference_us) * 1e-6);
+    const Eigen::Isometry3d T =
+        radar_pose_after(motion, static_cast<double>(sweep.row_time_us[row] - reference_us) * 1e-6);
     poses.push_back({T.linear()(0, 0), T.linear()(1, 0), T.translation().x(), T.translation().y()});
   }
   return poses;
@@ -115,7 +118,8 @@ TEST(PosedFrusta, UnmovedRowsEqualThePolarIndex) {
     if (expected.weight > 0) {
       ASSERT_EQ(got.row, expected.row);
       ASSERT_EQ(got.bin, expected.bin);
-      ASSERT_EQ(got.value, restrainer_value(Restrainer::kParabolic, p.z, sample.half_height_m) * expected.weight);
+      ASSERT_EQ(got.value,
+                restrainer_value(Restrainer::kParabolic, p.z, sample.half_height_m) * expected.weight);
       ++contained;
     }
   }
@@ -130,7 +134,8 @@ TEST(PosedFrusta, ARigidlyMovedSweepEqualsTheIndependentReferenceInItsOwnFrame) 
   int contained = 0;
   for (const Point& p : random_points(6, 40000, 60.0, grid.tan_half_vertical)) {
     const double dx = p.x - tx, dy = p.y - ty;
-    const double qx = pose.cos_theta * dx + pose.sin_theta * dy, qy = -pose.sin_theta * dx + pose.cos_theta * dy;
+    const double qx = pose.cos_theta * dx + pose.sin_theta * dy,
+                 qy = -pose.sin_theta * dx + pose.cos_theta * dy;
     const Containment expected = test::reference_locate(grid, qx, qy, p.z);
     const PosedContainment got = posed.locate(p.x, p.y, p.z);
     ASSERT_EQ(got.weight, expected.weight) << p.x << "," << p.y << "," << p.z;
@@ -155,10 +160,12 @@ TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
       const double r = grid.range.range_of_bin_m(cell.bin), a = grid.row_centre_rad[cell.row];
       const RowPose& pose = poses[cell.row];
       const double x = r * std::cos(a), y = r * std::sin(a);
-      points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m, pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
+      points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
+                        pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
     }
     for (const Point& p : points) {
-      const PosedContainment expected = locate_posed_brute_force(grid, poses, Restrainer::kPaper, p.x, p.y, p.z);
+      const PosedContainment expected =
+          locate_posed_brute_force(grid, poses, Restrainer::kPaper, p.x, p.y, p.z);
       const PosedContainment got = posed.locate(p.x, p.y, p.z);
       ASSERT_EQ(got.value, expected.value);
       ASSERT_EQ(got.row, expected.row);

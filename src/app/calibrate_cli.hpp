@@ -20,6 +20,7 @@ struct CalibrateCli {
   std::string out_dir = "liraco-result";
   bool global = false;
   bool no_figures = false;
+  bool no_profile = false;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;
   std::string estimate_time_offset;   // "RANGE_MS:STEP_MS" around --lidar-time-offset-ms

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <iomanip>
 #include <iostream>
 
@@ -14,6 +15,7 @@
 #include "liraco/io/input_error.hpp"
 #include "liraco/io/overlay_export.hpp"
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/profile_uncertainty.hpp"
 #include "liraco/search/reported_uncertainty.hpp"
 #include "liraco/search/secondary_search.hpp"
 #include "liraco/search/uncertainty.hpp"
@@ -50,16 +52,20 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
   out["method"] = "sigma = max(curvature_sigma, start_spread). curvature_sigma: quadratic least-squares fit on a "
                   "central composite design around the estimate, sqrt(2 roughness [(-H)^-1]_ii), roughness = the "
                   "fit's residual RMS. start_spread: half the range of the multi-start optima whose objective is "
-                  "within near_optimal_tolerance of the best";
+                  "within near_optimal_tolerance of the best. profile_half_width: half the interval over which the "
+                  "parameter can move, the others re-optimised, with the objective within profile_tolerance (the "
+                  "roughness as a share of the peak, doubled, 1% .. 5%) of the best (0: not computed, --no-profile)";
   out["roughness"] = u.roughness;
   out["near_optimal_tolerance"] = reported.tolerance;
   out["near_optimal_starts"] = reported.near_optimal_starts;
+  out["profile_tolerance"] = reported.profile_tolerance;
   nlohmann::json per = nlohmann::json::object();
   for (std::size_t k = 0; k < u.parameters.size(); ++k) {
     const int p = u.parameters[k];
     per[kXiNames[p]] = {{"sigma", finite_or_unbounded(reported.sigma[p])},
                         {"curvature_sigma", finite_or_unbounded(reported.curvature_sigma[p])},
                         {"start_spread", reported.start_spread[p]},
+                        {"profile_half_width", reported.profile_half_width[p]},
                         {"poorly_constrained", static_cast<bool>(reported.poorly_constrained[p])}};
   }
   out["parameters"] = per;
@@ -303,9 +309,20 @@ int run_calibrate(CalibrateCli& cli) {
     std::vector<int> free_parameters;
     for (int i = 0; i < 6; ++i)
       if (!cli.calibration.locked[i]) free_parameters.push_back(i);
-    const Uncertainty uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+    Uncertainty uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+    std::optional<ProfileResult> profile;
+    if (!cli.no_profile) {
+      profile = profile_intervals(cost, mount, result.xi, result.objective, cli.calibration,
+                                  profile_options_for(uncertainty, result.objective));
+      result.evaluations += profile->evaluations;
+      if (profile->found_better) {  // the multi-start missed a better point on the profile: take it
+        result.xi = profile->better_xi;
+        result.objective = profile->better_objective;
+        uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+      }
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const ReportedUncertainty reported = report_uncertainty(result, uncertainty);
+    const ReportedUncertainty reported = report_uncertainty(result, uncertainty, profile ? &*profile : nullptr);
     const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty, reported);
     std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
@@ -348,6 +365,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
                       "also estimate the LiDAR time offset: RANGE_MS:STEP_MS around --lidar-time-offset-ms (driving data)");
   command->add_option("--estimate-range-offset", cli->estimate_range_offset,
                       "also estimate the radar range offset: RANGE_M:STEP_M around the dataset's");
+  command->add_flag("--no-profile", cli->no_profile,
+                    "skip the profile intervals of the reported uncertainty (faster; sigma then misses ridges)");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

@@ -172,6 +172,7 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--initial-step-m", t.calibration.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
+  command->add_flag("!--no-profile", t.profile, "skip the profile intervals in the reported sigma (faster)");
   command->add_option("--tolerance", cli->tolerance,
                       "success: |error| within these roll,pitch,yaw [deg],x,y,z [m]; 'inf' ignores one")
       ->capture_default_str();

@@ -26,7 +26,8 @@ std::vector<FrustumRun> make_frustum_runs(const OccupancyGrid& grid, int max_run
       }
       const int begin = bin;
       int end = bin + 1;  // one past the last occupied bin so far
-      for (int next = end; next <= grid.max_bin && next - begin < max_run_bins && next - end <= max_gap_bins; ++next)
+      for (int next = end; next <= grid.max_bin && next - begin < max_run_bins && next - end <= max_gap_bins;
+           ++next)
         if (grid.weight_at(row, next) != 0.0f) end = next + 1;
       runs.push_back({row, begin, end});
       bin = end;

@@ -21,16 +21,19 @@ PointInRow into_row(const RowPose& pose, double x, double y) {
 }
 
 bool better(const PosedContainment& candidate, const PosedContainment& best) {
-  return candidate.value > best.value || (candidate.value == best.value && candidate.value > 0.0 && candidate.row < best.row);
+  return candidate.value > best.value ||
+         (candidate.value == best.value && candidate.value > 0.0 && candidate.row < best.row);
 }
 
 // The exact test of one cell (row, and any bin of [bin_begin, bin_end)) in the row's frame.
-PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose, Restrainer restrainer,
-                             int row, int bin_begin, int bin_end, double x, double y, double z) {
+PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose,
+                             Restrainer restrainer, int row, int bin_begin, int bin_end, double x, double y,
+                             double z) {
   const PointInRow q = into_row(pose, x, y);
   const BandSample sample = band_sample(grid, q.x, q.y, z);
   if (!sample.in_band || sample.bin < bin_begin || sample.bin >= bin_end) return {};
-  const bool inside = exclusive_rows ? regular_row_of(grid, q.x, q.y) == row : azimuth_inside_row(grid, row, q.x, q.y);
+  const bool inside =
+      exclusive_rows ? regular_row_of(grid, q.x, q.y) == row : azimuth_inside_row(grid, row, q.x, q.y);
   if (!inside) return {};
   const float weight = grid.weight_at(row, sample.bin);
   if (weight == 0.0f) return {};
@@ -68,8 +71,8 @@ RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
 
 }  // namespace
 
-PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
-                                   int max_run_bins, int max_gap_bins)
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose,
+                                   Restrainer restrainer, int max_run_bins, int max_gap_bins)
     : grid_(grid),
       row_pose_(std::move(row_pose)),
       restrainer_(restrainer),
@@ -77,7 +80,8 @@ PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPos
       exclusive_rows_(polar_index_applies(grid)) {
   if (static_cast<int>(row_pose_.size()) != grid.num_rows)
     throw std::invalid_argument("posed frusta: one pose per row is needed");
-  for (const RowPose& pose : row_pose_) max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
+  for (const RowPose& pose : row_pose_)
+    max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
   device_ = rtcNewDevice("threads=1");
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(device_, ignore_embree_error, nullptr);
@@ -95,7 +99,8 @@ PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPos
   rtcCommitScene(scene_);
   const RTCError error = rtcGetDeviceError(device_);
   if (error != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: posed scene build failed with error " + std::to_string(static_cast<int>(error)));
+    throw std::runtime_error("Embree: posed scene build failed with error " +
+                             std::to_string(static_cast<int>(error)));
 }
 
 PosedFrustaIndex::~PosedFrustaIndex() {
@@ -113,8 +118,8 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<QueryState*>(args->userPtr);
   const FrustumRun& run = (*state->runs)[args->primID];
   const PosedContainment candidate =
-      test_in_row(*state->grid, state->exclusive_rows, (*state->row_pose)[run.row], state->restrainer, run.row,
-                  run.bin_begin, run.bin_end, state->x, state->y, state->z);
+      test_in_row(*state->grid, state->exclusive_rows, (*state->row_pose)[run.row], state->restrainer,
+                  run.row, run.bin_begin, run.bin_end, state->x, state->y, state->z);
   if (better(candidate, state->best)) state->best = candidate;
   return false;
 }
@@ -138,8 +143,8 @@ PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::
   const bool exclusive_rows = polar_index_applies(grid);
   PosedContainment best;
   for (const OccupiedCell& cell : grid.cells) {
-    const PosedContainment candidate = test_in_row(grid, exclusive_rows, row_pose[cell.row], restrainer, cell.row,
-                                                   cell.bin, cell.bin + 1, x, y, z);
+    const PosedContainment candidate = test_in_row(grid, exclusive_rows, row_pose[cell.row], restrainer,
+                                                   cell.row, cell.bin, cell.bin + 1, x, y, z);
     if (better(candidate, best)) best = candidate;
   }
   return best;

@@ -32,9 +32,12 @@ SpinStamp spin_stamp_from_name(const std::string& name) {
 
 const char* spin_stamp_name(SpinStamp stamp) {
   switch (stamp) {
-    case SpinStamp::kStart: return "start";
-    case SpinStamp::kMiddle: return "middle";
-    case SpinStamp::kEnd: return "end";
+    case SpinStamp::kStart:
+      return "start";
+    case SpinStamp::kMiddle:
+      return "middle";
+    case SpinStamp::kEnd:
+      return "end";
   }
   return "?";
 }
@@ -42,7 +45,8 @@ const char* spin_stamp_name(SpinStamp stamp) {
 std::vector<float> estimate_spin_times_s(const LidarScan& scan, double spin_rate_hz, SpinStamp stamp) {
   if (scan.empty()) return {};
   std::vector<double> azimuth_rad(scan.size());
-  for (std::size_t i = 0; i < scan.size(); ++i) azimuth_rad[i] = std::atan2(double(scan.y_m[i]), double(scan.x_m[i]));
+  for (std::size_t i = 0; i < scan.size(); ++i)
+    azimuth_rad[i] = std::atan2(double(scan.y_m[i]), double(scan.x_m[i]));
   const double direction = spin_direction(azimuth_rad);
   // Rings start within a column or two of the first point; half a degree before it is the start.
   const double start_rad = azimuth_rad.front() - direction * deg_to_rad(0.5);

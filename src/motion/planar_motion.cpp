@@ -11,7 +11,8 @@ Eigen::Isometry3d radar_pose_after(const EgoMotion& motion, double dt_s) {
   const double b = std::abs(theta) < 1e-6 ? dt_s * theta * 0.5 : (1.0 - std::cos(theta)) / w;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(a * motion.vx_mps - b * motion.vy_mps, b * motion.vx_mps + a * motion.vy_mps, 0.0);
+  T.translation() =
+      Eigen::Vector3d(a * motion.vx_mps - b * motion.vy_mps, b * motion.vx_mps + a * motion.vy_mps, 0.0);
   return T;
 }
 

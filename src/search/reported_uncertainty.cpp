@@ -6,9 +6,11 @@
 namespace liraco {
 
 ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
-                                       const ConstraintThresholds& thresholds, double tolerance) {
+                                       const ProfileResult* profile, const ConstraintThresholds& thresholds,
+                                       double tolerance) {
   ReportedUncertainty out;
   out.tolerance = tolerance;
+  out.profile_tolerance = profile ? profile->tolerance : 0.0;
   std::array<double, 6> lowest = result.xi, highest = result.xi;
   const double floor = result.objective - tolerance * std::abs(result.objective);
   for (const LocalResult& start : result.starts) {
@@ -23,8 +25,10 @@ ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Un
   for (std::size_t i = 0; i < curvature.parameters.size(); ++i) {
     const int k = curvature.parameters[i];
     out.curvature_sigma[k] = curvature.sigma[i];
-    out.sigma[k] = std::max(curvature.sigma[i], out.start_spread[k]);
-    out.poorly_constrained[k] = out.sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
+    if (profile) out.profile_half_width[k] = profile->interval[k].half_width();
+    out.sigma[k] = std::max({curvature.sigma[i], out.start_spread[k], out.profile_half_width[k]});
+    out.poorly_constrained[k] =
+        out.sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
   }
   return out;
 }

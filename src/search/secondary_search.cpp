@@ -17,7 +17,8 @@ std::vector<double> secondary_grid(const std::string& range_and_step, double cen
     throw std::invalid_argument("'" + range_and_step + "' must be RANGE:STEP, e.g. 40:5");
   }
   if (!(range > 0.0) || !(step > 0.0) || range / step > 200.0)
-    throw std::invalid_argument("'" + range_and_step + "': RANGE and STEP must be positive, at most 200 steps each side");
+    throw std::invalid_argument("'" + range_and_step +
+                                "': RANGE and STEP must be positive, at most 200 steps each side");
   std::vector<double> values;
   const int half = static_cast<int>(std::floor(range / step + 1e-9));
   for (int k = -half; k <= half; ++k) values.push_back(centre + k * step);
@@ -25,8 +26,9 @@ std::vector<double> secondary_grid(const std::string& range_and_step, double cen
 }
 
 SecondaryCurve search_secondary(const std::string& name, const std::vector<double>& values,
-                                const std::function<const CostFunction&(double)>& cost_at, const MountRotation& mount,
-                                const Xi& start, const CalibrationOptions& options) {
+                                const std::function<const CostFunction&(double)>& cost_at,
+                                const MountRotation& mount, const Xi& start,
+                                const CalibrationOptions& options) {
   SecondaryCurve curve;
   curve.name = name;
   curve.values = values;
@@ -46,7 +48,8 @@ SecondaryCurve search_secondary(const std::string& name, const std::vector<doubl
   curve.estimate = values[best];
   curve.xi = curve.xis[best];
   if (best > 0 && best + 1 < values.size()) {  // the vertex of the parabola through three samples
-    const double f0 = curve.objectives[best - 1], f1 = curve.objectives[best], f2 = curve.objectives[best + 1];
+    const double f0 = curve.objectives[best - 1], f1 = curve.objectives[best],
+                 f2 = curve.objectives[best + 1];
     const double denominator = f0 - 2.0 * f1 + f2;
     if (denominator < 0.0) {
       const double shift = 0.5 * (f0 - f2) / denominator;

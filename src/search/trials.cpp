@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -29,7 +30,11 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   std::vector<int> free;
   for (int k = 0; k < 6; ++k)
     if (!calibration.locked[k]) free.push_back(k);
-  const ReportedUncertainty reported = report_uncertainty(one, estimate_uncertainty(cost, mount, one.xi, free));
+  const Uncertainty curvature = estimate_uncertainty(cost, mount, one.xi, free);
+  std::optional<ProfileResult> profile;
+  if (options.profile)
+    profile = profile_intervals(cost, mount, one.xi, one.objective, calibration, profile_options_for(curvature, one.objective));
+  const ReportedUncertainty reported = report_uncertainty(one, curvature, profile ? &*profile : nullptr);
   result.reported_sigma.push_back(reported.sigma);
 }
 

@@ -17,6 +17,7 @@ struct TrialsOptions {
   double spread_m = 1.0;
   std::uint64_t seed = 1;
   CalibrationOptions calibration;  // its random starts take seeds derived from `seed`
+  bool profile = true;             // profile intervals in each trial's reported sigma
   // Success: |error| within these, per parameter (yaw 0.1 deg, roll/pitch 0.3 deg, x/y 3 cm, z 5 cm).
   std::array<double, 6> success_tolerance{0.3, 0.3, 0.1, 0.03, 0.03, 0.05};
 };
