@@ -37,6 +37,12 @@ expect_one_line_error "everything locked" "nothing to calibrate" "$liraco" calib
 expect_one_line_error "radar empty after cropping" "no radar bins left" "$liraco" cost "$data" --min-range 0.99 --max-range 1.0
 expect_one_line_error "LiDAR empty after cropping" "no LiDAR points left" "$liraco" cost "$data" --lidar-max-range 0.5
 expect_one_line_error "unknown pairing" "unknown pairing" "$liraco" inspect "$data" --pairing all
+expect_one_line_error "unknown motion compensation" "must be auto, on or off" "$liraco" cost "$data" --motion-compensation yes
+expect_one_line_error "unknown LiDAR stamp" "unknown LiDAR stamp" "$liraco" cost "$data" --lidar-stamp late
+expect_one_line_error "absurd time offset" "within +-1000 ms" "$liraco" cost "$data" --lidar-time-offset-ms 5000
+expect_one_line_error "bad offset grid" "RANGE:STEP" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --estimate-time-offset 40 --out "$tmp/r"
+cp -r "$data" "$tmp/no-motion" && rm -f "$tmp/no-motion/applanix/radar_poses.csv"
+expect_one_line_error "compensation without ego-motion" "no ego-motion for this sweep" "$liraco" cost "$tmp/no-motion" --motion-compensation on
 
 cp -r "$data" "$tmp/nocalib" && rm "$tmp/nocalib/calib/T_radar_lidar.txt"
 expect_one_line_error "missing calibration, no guess" "no initial guess" "$liraco" calibrate "$tmp/nocalib" --out "$tmp/r"

@@ -2,7 +2,9 @@
 // indexes and 1 / 2 threads, on a dataset and on a Boreas-sized simulated workload.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/cost/cost_function.hpp"
+#include "liraco/index/posed_polar_lookup.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"
 
@@ -89,6 +92,48 @@ nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads
           {"checksum", checksum}};
 }
 
+// The exact posed index against the polar approximation, point by point: the in-band candidates
+// of every compensated frame at the truth, located by both; time per candidate and disagreements.
+nlohmann::json compare_posed_lookups(const Workload& workload) {
+  PrepareOptions prepare;
+  prepare.motion.compensate = true;
+  const std::vector<PreparedFrame> frames = prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m);
+  const Eigen::Isometry3d T = workload.dataset.T_radar_lidar_truth.value_or(T_from_xi(Xi{}, workload.dataset.mount));
+  std::size_t candidates = 0, contained = 0, disagreements = 0;
+  double exact_s = 0.0, approximate_s = 0.0, checksum = 0.0;
+  for (const PreparedFrame& frame : frames) {
+    const PosedPolarLookup approximate(*frame.grid, frame.posed->row_poses(), frame.posed->restrainer());
+    std::vector<Eigen::Vector3d> points;
+    const double tan_half = frame.grid->tan_half_vertical, shift = frame.posed->max_shift_m() + 0.01;
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      Eigen::Vector3d p = T * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+      const double c = frame.deskew_cos[i], s = frame.deskew_sin[i];
+      p = {c * p.x() - s * p.y() + frame.deskew_tx_m[i], s * p.x() + c * p.y() + frame.deskew_ty_m[i], p.z()};
+      if (std::abs(p.z()) <= (std::hypot(p.x(), p.y()) + shift) * tan_half) points.push_back(p);
+    }
+    std::vector<PosedContainment> a(points.size()), b(points.size());
+    auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < points.size(); ++i) a[i] = frame.posed->locate(points[i].x(), points[i].y(), points[i].z());
+    exact_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < points.size(); ++i) b[i] = approximate.locate(points[i].x(), points[i].y(), points[i].z());
+    approximate_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      contained += a[i].value > 0.0;
+      disagreements += a[i].value != b[i].value;
+      checksum += a[i].value + b[i].value;
+    }
+    candidates += points.size();
+  }
+  return {{"workload", workload.name},
+          {"candidates", candidates},
+          {"contained_exact", contained},
+          {"disagreements", disagreements},
+          {"exact_ns_per_candidate", exact_s * 1e9 / static_cast<double>(std::max<std::size_t>(1, candidates))},
+          {"polar_approximation_ns_per_candidate", approximate_s * 1e9 / static_cast<double>(std::max<std::size_t>(1, candidates))},
+          {"checksum", checksum}};
+}
+
 void print_row(const nlohmann::json& row) {
   std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(14)
             << row["index"].get<std::string>() << std::right << std::setw(4) << row["threads"].get<int>() << std::setw(10)
@@ -126,9 +171,23 @@ CommandRunner add_bench_command(CLI::App& app) {
           if (!cli->json) print_row(rows.back());
         }
       }
+    nlohmann::json posed = nlohmann::json::array();
+    for (const Workload& workload : workloads) {
+      if (!dataset_moves(workload.dataset)) continue;
+      posed.push_back(compare_posed_lookups(workload));
+      if (!cli->json) {
+        const nlohmann::json& c = posed.back();
+        std::cout << "posed frusta, " << c["workload"].get<std::string>() << ": " << c["candidates"].get<std::size_t>()
+                  << " in-band candidates, exact Embree " << std::setprecision(1)
+                  << c["exact_ns_per_candidate"].get<double>() << " ns each, polar approximation "
+                  << c["polar_approximation_ns_per_candidate"].get<double>() << " ns; they disagree on "
+                  << c["disagreements"].get<std::size_t>() << " (of " << c["contained_exact"].get<std::size_t>()
+                  << " contained)\n";
+      }
+    }
     const double peak = peak_rss_mib();
     if (cli->json)
-      std::cout << nlohmann::json{{"rows", rows}, {"peak_rss_mib", peak}}.dump(2) << '\n';
+      std::cout << nlohmann::json{{"rows", rows}, {"posed_lookups", posed}, {"peak_rss_mib", peak}}.dump(2) << '\n';
     else
       std::cout << "peak resident memory: " << std::setprecision(0) << peak << " MiB\n";
     return 0;
