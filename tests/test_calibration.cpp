@@ -33,7 +33,7 @@ TEST(Calibration, RecoversYawAndTranslationOnSimulatedData) {
   const Xi guess = perturbed(kTruth, {1.5, -1.5, 3.0, 0.4, -0.4, 0.2});
   const CalibrationResult result = calibrate(cost, mount, guess, options);
   EXPECT_GT(result.objective, result.objective_initial);
-  EXPECT_EQ(result.starts.size(), 3u);
+  EXPECT_EQ(result.starts.size(), static_cast<std::size_t>(1 + options.random_starts));  // the guess and the random starts
   EXPECT_NEAR(result.xi[2], kTruth[2], 0.1);
   EXPECT_NEAR(result.xi[3], kTruth[3], 0.03);
   EXPECT_NEAR(result.xi[4], kTruth[4], 0.03);

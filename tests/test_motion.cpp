@@ -105,6 +105,20 @@ TEST(PlanarMotion, EqualsTheIntegratedTwist) {
   EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(), max_displacement_m(m, 0.2) + 1e-12);
 }
 
+TEST(PlanarMotion, TheTwistFromARelativePoseReproducesIt) {
+  for (const EgoMotion& m : {twist(9.0, -0.4, 25.0), twist(8.0, 0.0, 0.0), twist(-3.0, 1.0, -90.0)}) {
+    const Eigen::Isometry3d T = radar_pose_after(m, 0.25);
+    const double yaw = std::atan2(T.linear()(1, 0), T.linear()(0, 0));
+    const EgoMotion back = twist_from_relative_pose(T.translation().x(), T.translation().y(), yaw, 0.25);
+    EXPECT_NEAR(back.vx_mps, m.vx_mps, 1e-9);
+    EXPECT_NEAR(back.vy_mps, m.vy_mps, 1e-9);
+    EXPECT_NEAR(back.yaw_rate_radps, m.yaw_rate_radps, 1e-12);
+  }
+  // Dividing the chord by the time would tilt the velocity by half the turn.
+  const EgoMotion turning = twist_from_relative_pose(2.5, 0.0, deg_to_rad(0.6), 0.25);
+  EXPECT_NEAR(std::atan2(turning.vy_mps, turning.vx_mps), -deg_to_rad(0.3), 1e-6);
+}
+
 TEST(PosedFrusta, UnmovedRowsEqualThePolarIndex) {
   const OccupancyGrid grid = blob_grid(3);
   const PolarIndex polar(grid);

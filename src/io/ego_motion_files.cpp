@@ -4,6 +4,7 @@
 
 #include "liraco/io/csv_table.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
 
@@ -18,12 +19,9 @@ EgoMotionByRadarTime load_orr_radar_odometry(const std::string& path) {
   for (const auto& row : table.rows) {
     const double dt_s = (row[source] - row[destination]) * 1e-6;
     if (!(dt_s > 0.0)) throw InputError(path, "a row has source_timestamp <= destination_timestamp");
-    EgoMotion motion;
-    motion.vx_mps = row[x] / dt_s;
-    motion.vy_mps = row[y] / dt_s;
+    EgoMotion motion = twist_from_relative_pose(row[x], row[y], row[yaw], dt_s);
     motion.vz_mps = row[z] / dt_s;
-    motion.speed_mps = std::sqrt(row[x] * row[x] + row[y] * row[y] + row[z] * row[z]) / dt_s;
-    motion.yaw_rate_radps = row[yaw] / dt_s;
+    motion.speed_mps = std::sqrt(motion.speed_mps * motion.speed_mps + motion.vz_mps * motion.vz_mps);
     motions[static_cast<std::int64_t>(row[radar_time])] = motion;
   }
   return motions;

@@ -11,7 +11,8 @@ namespace liraco {
 using EgoMotionByRadarTime = std::map<std::int64_t, EgoMotion>;
 
 // ORR gt/radar_odometry.csv: the pose of each source sweep in the previous sweep's frame;
-// velocity = translation / (source_timestamp - destination_timestamp).
+// the constant twist that carries the earlier frame to it over (source_timestamp -
+// destination_timestamp), the exact SE(2) logarithm (motion/planar_motion.hpp).
 EgoMotionByRadarTime load_orr_radar_odometry(const std::string& path);
 
 // Boreas applanix/radar_poses.csv: GPSTime [us] = radar file time, ENU velocities and

@@ -14,6 +14,12 @@ namespace liraco {
 // (p_t0 = T * p_later). The exact SE(2) exponential of the constant twist.
 Eigen::Isometry3d radar_pose_after(const EgoMotion& motion, double dt_s);
 
+// The constant twist that carries the radar through the planar relative pose (x, y, yaw) --
+// the later frame in the earlier one -- in dt_s: the exact SE(2) logarithm, so that
+// radar_pose_after(twist, dt_s) reproduces the pose (dividing the chord by dt would point the
+// velocity half the turn off, 0.3 deg for ORR's 0.6 deg per sweep).
+EgoMotion twist_from_relative_pose(double x_m, double y_m, double yaw_rad, double dt_s);
+
 // The farthest the radar moves within |dt| <= dt_max_s [m] (a bound used to widen filters).
 double max_displacement_m(const EgoMotion& motion, double dt_max_s);
 
