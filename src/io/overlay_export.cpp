@@ -40,8 +40,22 @@ void write_overlay_file(const std::string& path, const RadarSweep& sweep, const 
     file.create_double_dataset("/lidar/points_lidar", {frame.size(), 3});
     std::vector<double> points;
     points.reserve(3 * frame.size());
-    for (std::size_t i = 0; i < frame.size(); ++i) points.insert(points.end(), {frame.x_m[i], frame.y_m[i], frame.z_m[i]});
+    // A motion-compensated frame's deskew acts after the extrinsic; carried back into the LiDAR
+    // frame through the estimate, it is exact for the estimate's panel and close for the others.
+    const bool deskewed = !frame.deskew_cos.empty();
+    const Eigen::Isometry3d T_lidar_radar = extrinsics.estimate.inverse();
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      Eigen::Vector3d p(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+      if (deskewed) {
+        const Eigen::Vector3d q = extrinsics.estimate * p;
+        const double c = frame.deskew_cos[i], sn = frame.deskew_sin[i];
+        p = T_lidar_radar * Eigen::Vector3d(c * q.x() - sn * q.y() + frame.deskew_tx_m[i],
+                                            sn * q.x() + c * q.y() + frame.deskew_ty_m[i], q.z());
+      }
+      points.insert(points.end(), {p.x(), p.y(), p.z()});
+    }
     file.write_all_doubles("/lidar/points_lidar", points);
+    file.set_attribute("/lidar", "deskew", std::string(deskewed ? "through the estimate's extrinsic" : "none"));
     file.create_group("/extrinsics");
     write_matrix(file, "/extrinsics/T_radar_lidar_initial", extrinsics.initial);
     write_matrix(file, "/extrinsics/T_radar_lidar_estimate", extrinsics.estimate);
