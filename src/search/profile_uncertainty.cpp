@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "liraco/search/uncertainty.hpp"
 
@@ -36,22 +37,38 @@ double profile_point(const CostFunction& cost, const MountRotation& mount, const
   return refined.objective;
 }
 
-// One side of parameter k's interval: the offset (signed) where the profile leaves the tolerance.
-double profile_side(const CostFunction& cost, const MountRotation& mount, const Xi& xi, int k,
-                    double direction, double floor, const CalibrationOptions& calibration,
-                    const ProfileOptions& options, ProfileResult& result, bool& open) {
-  double step = xi_param_is_angle(k) ? options.first_step_deg : options.first_step_m;
-  double last_within = 0.0;
-  for (int i = 0; i < options.steps; ++i, step *= 2.0) {
-    if (profile_point(cost, mount, xi, k, direction * step, calibration, options, result) < floor)
-      return direction * 0.5 * (last_within + step);
+// One side of an interval (direction +-1): the offset where the profile leaves the tolerance.
+double profile_side(const std::function<double(double)>& best_at, double first_step, double direction, double floor,
+                    int steps, bool& open) {
+  double last_within = 0.0, reach = 0.0;
+  int i = 0;
+  for (double step = first_step; i < steps; ++i, step *= 2.0) {
+    if (best_at(direction * step) < floor) {
+      reach = 0.5 * (last_within + step);
+      break;
+    }
     last_within = step;
   }
-  open = true;
-  return direction * last_within;
+  if (i == steps) {
+    open = true;
+    return direction * last_within;
+  }
+  for (int far = std::max(i + 1, steps - 2); far < steps; ++far) {  // a separate basin as good
+    const double step = first_step * std::ldexp(1.0, far);
+    if (best_at(direction * step) >= floor) reach = step;
+  }
+  return direction * reach;
 }
 
 }  // namespace
+
+ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor,
+                                 int steps) {
+  ProfileInterval interval;
+  interval.lower_offset = profile_side(best_at, first_step, -1.0, floor, steps, interval.open_lower);
+  interval.upper_offset = profile_side(best_at, first_step, +1.0, floor, steps, interval.open_upper);
+  return interval;
+}
 
 ProfileOptions profile_options_for(const Uncertainty& curvature, double peak) {
   ProfileOptions options;
@@ -69,11 +86,11 @@ ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& m
   const double floor = peak - options.tolerance * std::abs(peak);
   for (int k = 0; k < 6; ++k) {
     if (calibration.locked[static_cast<std::size_t>(k)]) continue;
-    ProfileInterval& interval = result.interval[static_cast<std::size_t>(k)];
-    interval.lower_offset =
-        profile_side(cost, mount, xi, k, -1.0, floor, calibration, options, result, interval.open_lower);
-    interval.upper_offset =
-        profile_side(cost, mount, xi, k, +1.0, floor, calibration, options, result, interval.open_upper);
+    const auto best_at = [&](double offset) {
+      return profile_point(cost, mount, xi, k, offset, calibration, options, result);
+    };
+    const double first = xi_param_is_angle(k) ? options.first_step_deg : options.first_step_m;
+    result.interval[static_cast<std::size_t>(k)] = profile_interval(best_at, first, floor, options.steps);
   }
   result.found_better = result.better_objective > peak;
   return result;

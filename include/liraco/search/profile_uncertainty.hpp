@@ -6,8 +6,11 @@
 //
 // Each parameter is stepped out both ways in doubling steps (0.25 .. 8 deg; 0.05 .. 1.6 m),
 // held there while the other free parameters are refined locally from the optimum; the interval
-// ends halfway between the last step within the tolerance and the first beyond it.
+// ends halfway between the last step within the tolerance and the first beyond it, or at the
+// farther of the two largest steps (probed past the first failure) that is back within it -- a
+// separate basin as good as the optimum.
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
@@ -39,6 +42,11 @@ struct ProfileResult {
   double better_objective = 0.0;
   bool found_better = false;
 };
+
+// One parameter's interval from `best_at(offset)`, the best objective with the parameter held at
+// that offset from the optimum: steps first_step * 2^i, i < steps, each way; `floor` is the
+// lowest objective still within the tolerance.
+ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor, int steps);
 
 // The tolerance is twice the cost's own roughness at the peak (the curvature fit's residual RMS,
 // as a share of the peak), within 1% .. 5%: differences below it are noise, not information.
