@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 namespace liraco {
 namespace {
@@ -21,31 +19,10 @@ struct QueryState {
 }  // namespace
 
 EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins, int max_gap_bins)
-    : grid_(grid), runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)), exclusive_rows_(polar_index_applies(grid)) {
-  device_ = rtcNewDevice("threads=1");
-  if (!device_) throw std::runtime_error("Embree: cannot create a device");
-  rtcSetDeviceErrorFunction(device_, ignore_embree_error, nullptr);
-  scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);  // built once per sweep, queried many times
-  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
-  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(runs_.size()));
-  rtcSetGeometryUserData(geometry, this);
-  rtcSetGeometryBoundsFunction(geometry, bounds_callback, this);
-  rtcSetGeometryPointQueryFunction(geometry, query_callback);
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometry(scene_, geometry);
-  rtcReleaseGeometry(geometry);
-  rtcCommitScene(scene_);
-  const RTCError error = rtcGetDeviceError(device_);
-  if (error != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: scene build failed with error " + std::to_string(static_cast<int>(error)));
-}
-
-EmbreeIndex::~EmbreeIndex() {
-  if (scene_) rtcReleaseScene(scene_);
-  if (device_) rtcReleaseDevice(device_);
-}
+    : grid_(grid),
+      runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
+      exclusive_rows_(polar_index_applies(grid)),
+      scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
 
 void EmbreeIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const EmbreeIndex*>(args->geometryUserPtr);
@@ -73,15 +50,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
   QueryState state{&grid_, &runs_, x, y, z, &sample, exclusive_rows_, -2, {}};
-  RTCPointQuery query{};
-  query.x = static_cast<float>(x);
-  query.y = static_cast<float>(y);
-  query.z = static_cast<float>(z);
-  query.radius = 0.0f;
-  query.time = 0.0f;
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(scene_, &query, &context, nullptr, &state);
+  scene_.query(x, y, z, &state);
   return state.best;
 }
 

@@ -7,11 +7,6 @@
 
 namespace liraco {
 
-void ignore_embree_error(void*, RTCError code, const char* message) {
-  (void)code;
-  (void)message;
-}
-
 // Runs of occupied bins along range in each row; a run may bridge up to `max_gap_bins` empty
 // bins (the callback tests each bin's own weight) and is split at `max_run_bins` so its box
 // stays tight.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 #include "liraco/index/containment_index.hpp"
 #include "liraco/occupancy/polar_point.hpp"
@@ -11,13 +10,16 @@
 namespace liraco {
 namespace {
 
-struct PointInRow {
-  double x, y;
-};
+std::vector<RowPose> checked_row_poses(const OccupancyGrid& grid, std::vector<RowPose> row_pose) {
+  if (static_cast<int>(row_pose.size()) != grid.num_rows)
+    throw std::invalid_argument("posed frusta: one pose per row is needed");
+  return row_pose;
+}
 
-PointInRow into_row(const RowPose& pose, double x, double y) {
-  const double dx = x - pose.tx_m, dy = y - pose.ty_m;
-  return {pose.cos_theta * dx + pose.sin_theta * dy, -pose.sin_theta * dx + pose.cos_theta * dy};
+double largest_shift_m(const std::vector<RowPose>& row_pose) {
+  double shift = 0.0;
+  for (const RowPose& pose : row_pose) shift = std::max(shift, std::hypot(pose.tx_m, pose.ty_m));
+  return shift;
 }
 
 bool better(const PosedContainment& candidate, const PosedContainment& best) {
@@ -29,7 +31,7 @@ bool better(const PosedContainment& candidate, const PosedContainment& best) {
 PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose,
                              Restrainer restrainer, int row, int bin_begin, int bin_end, double x, double y,
                              double z) {
-  const PointInRow q = into_row(pose, x, y);
+  const RowPose::Planar q = pose.into_row(x, y);
   const BandSample sample = band_sample(grid, q.x, q.y, z);
   if (!sample.in_band || sample.bin < bin_begin || sample.bin >= bin_end) return {};
   const bool inside =
@@ -39,17 +41,6 @@ PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, con
   if (weight == 0.0f) return {};
   return {restrainer_value(restrainer, z, sample.half_height_m) * weight, weight, row, sample.bin};
 }
-
-struct QueryState {
-  const PosedFrustaIndex* index;
-  const OccupancyGrid* grid;
-  const std::vector<RowPose>* row_pose;
-  const std::vector<FrustumRun>* runs;
-  bool exclusive_rows;
-  Restrainer restrainer;
-  double x, y, z;
-  PosedContainment best;
-};
 
 RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
   const double pad = 1e-4 * (1.0 + std::hypot(pose.tx_m, pose.ty_m));
@@ -71,42 +62,15 @@ RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
 
 }  // namespace
 
-PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose,
-                                   Restrainer restrainer, int max_run_bins, int max_gap_bins)
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
+                                   int max_run_bins, int max_gap_bins)
     : grid_(grid),
-      row_pose_(std::move(row_pose)),
+      row_pose_(checked_row_poses(grid, std::move(row_pose))),
       restrainer_(restrainer),
       runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
-      exclusive_rows_(polar_index_applies(grid)) {
-  if (static_cast<int>(row_pose_.size()) != grid.num_rows)
-    throw std::invalid_argument("posed frusta: one pose per row is needed");
-  for (const RowPose& pose : row_pose_)
-    max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
-  device_ = rtcNewDevice("threads=1");
-  if (!device_) throw std::runtime_error("Embree: cannot create a device");
-  rtcSetDeviceErrorFunction(device_, ignore_embree_error, nullptr);
-  scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
-  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(runs_.size()));
-  rtcSetGeometryUserData(geometry, this);
-  rtcSetGeometryBoundsFunction(geometry, bounds_callback, this);
-  rtcSetGeometryPointQueryFunction(geometry, query_callback);
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometry(scene_, geometry);
-  rtcReleaseGeometry(geometry);
-  rtcCommitScene(scene_);
-  const RTCError error = rtcGetDeviceError(device_);
-  if (error != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: posed scene build failed with error " +
-                             std::to_string(static_cast<int>(error)));
-}
-
-PosedFrustaIndex::~PosedFrustaIndex() {
-  if (scene_) rtcReleaseScene(scene_);
-  if (device_) rtcReleaseDevice(device_);
-}
+      exclusive_rows_(polar_index_applies(grid)),
+      max_shift_m_(largest_shift_m(row_pose_)),
+      scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
 
 void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const PosedFrustaIndex*>(args->geometryUserPtr);
@@ -116,25 +80,17 @@ void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
 
 bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<QueryState*>(args->userPtr);
-  const FrustumRun& run = (*state->runs)[args->primID];
-  const PosedContainment candidate =
-      test_in_row(*state->grid, state->exclusive_rows, (*state->row_pose)[run.row], state->restrainer,
-                  run.row, run.bin_begin, run.bin_end, state->x, state->y, state->z);
+  const PosedFrustaIndex& self = *state->self;
+  const FrustumRun& run = self.runs_[args->primID];
+  const PosedContainment candidate = test_in_row(self.grid_, self.exclusive_rows_, self.row_pose_[run.row], self.restrainer_,
+                                                 run.row, run.bin_begin, run.bin_end, state->x, state->y, state->z);
   if (better(candidate, state->best)) state->best = candidate;
   return false;
 }
 
 PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
-  QueryState state{this, &grid_, &row_pose_, &runs_, exclusive_rows_, restrainer_, x, y, z, {}};
-  RTCPointQuery query{};
-  query.x = static_cast<float>(x);
-  query.y = static_cast<float>(y);
-  query.z = static_cast<float>(z);
-  query.radius = 0.0f;
-  query.time = 0.0f;
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(scene_, &query, &context, nullptr, &state);
+  QueryState state{this, x, y, z, {}};
+  scene_.query(x, y, z, &state);
   return state.best;
 }
 

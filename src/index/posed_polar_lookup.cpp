@@ -18,10 +18,9 @@ PosedContainment PosedPolarLookup::locate(double x, double y, double z) const {
   if (row < 0) return {};
   double qx = x, qy = y;
   for (int step = 0; step < 3; ++step) {
-    const RowPose& pose = row_pose_[row];
-    const double dx = x - pose.tx_m, dy = y - pose.ty_m;
-    qx = pose.cos_theta * dx + pose.sin_theta * dy;
-    qy = -pose.sin_theta * dx + pose.cos_theta * dy;
+    const RowPose::Planar q = row_pose_[row].into_row(x, y);
+    qx = q.x;
+    qy = q.y;
     const int next = regular_row_of(grid_, qx, qy);
     if (next == row || next < 0) break;
     row = next;

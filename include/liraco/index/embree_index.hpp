@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "liraco/index/containment_index.hpp"
+#include "liraco/index/embree_user_scene.hpp"
 #include "liraco/index/frustum_runs.hpp"
 
 namespace liraco {
@@ -15,7 +16,6 @@ namespace liraco {
 class EmbreeIndex final : public ContainmentIndex {
  public:
   explicit EmbreeIndex(const OccupancyGrid& grid, int max_run_bins = 64, int max_gap_bins = 8);
-  ~EmbreeIndex() override;
   EmbreeIndex(const EmbreeIndex&) = delete;
   EmbreeIndex& operator=(const EmbreeIndex&) = delete;
 
@@ -29,8 +29,7 @@ class EmbreeIndex final : public ContainmentIndex {
   const OccupancyGrid& grid_;
   std::vector<FrustumRun> runs_;
   bool exclusive_rows_;
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  EmbreeUserScene scene_;  // last: its build calls back into the members above
 };
 
 }  // namespace liraco

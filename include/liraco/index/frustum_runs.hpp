@@ -23,7 +23,4 @@ std::vector<FrustumRun> make_frustum_runs(const OccupancyGrid& grid, int max_run
 // float rounding of query points.
 RTCBounds frustum_run_bounds(const OccupancyGrid& grid, const FrustumRun& run);
 
-// Swallows Embree's own error printing; callers check rtcGetDeviceError after each build.
-void ignore_embree_error(void* user, RTCError code, const char* message);
-
 }  // namespace liraco

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "liraco/cost/restrainer.hpp"
+#include "liraco/index/embree_user_scene.hpp"
 #include "liraco/index/frustum_runs.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"
 
@@ -19,6 +20,14 @@ namespace liraco {
 struct RowPose {
   double cos_theta = 1.0, sin_theta = 0.0;
   double tx_m = 0.0, ty_m = 0.0;
+  struct Planar {
+    double x, y;
+  };
+  // A reference-frame point in the row's own frame: R(theta)^T (p - t). Exact for the identity.
+  Planar into_row(double x, double y) const {
+    const double dx = x - tx_m, dy = y - ty_m;
+    return {cos_theta * dx + sin_theta * dy, -sin_theta * dx + cos_theta * dy};
+  }
 };
 
 struct PosedContainment {
@@ -33,7 +42,6 @@ class PosedFrustaIndex {
   // `row_pose[i]` poses row i in the reference frame; `grid` must outlive the index.
   PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
                    int max_run_bins = 64, int max_gap_bins = 8);
-  ~PosedFrustaIndex();
   PosedFrustaIndex(const PosedFrustaIndex&) = delete;
   PosedFrustaIndex& operator=(const PosedFrustaIndex&) = delete;
 
@@ -47,6 +55,11 @@ class PosedFrustaIndex {
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
+  struct QueryState {
+    const PosedFrustaIndex* self;
+    double x, y, z;
+    PosedContainment best;
+  };
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
   static bool query_callback(RTCPointQueryFunctionArguments* args);
 
@@ -55,9 +68,8 @@ class PosedFrustaIndex {
   Restrainer restrainer_;
   std::vector<FrustumRun> runs_;
   bool exclusive_rows_;
-  double max_shift_m_ = 0.0;
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  double max_shift_m_;
+  EmbreeUserScene scene_;  // last: its build calls back into the members above
 };
 
 // The brute-force reference: every occupied cell tested in its row's frame.

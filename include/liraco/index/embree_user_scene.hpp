@@ -1,0 +1,25 @@
+#pragma once
+// One Embree device and committed scene holding a single user geometry of `primitives`, and the
+// zero-radius point query both Embree indexes run (owner of both handles; not copyable).
+#include <embree3/rtcore.h>
+
+namespace liraco {
+
+class EmbreeUserScene {
+ public:
+  // Builds with RTC_BUILD_QUALITY_HIGH (built once per sweep, queried millions of times); the
+  // callbacks receive `user`. Throws std::runtime_error when Embree fails.
+  EmbreeUserScene(unsigned primitives, void* user, RTCBoundsFunction bounds, RTCPointQueryFunction on_query);
+  ~EmbreeUserScene();
+  EmbreeUserScene(const EmbreeUserScene&) = delete;
+  EmbreeUserScene& operator=(const EmbreeUserScene&) = delete;
+
+  // Calls the query callback for every primitive whose box holds the point, with `state`.
+  void query(double x, double y, double z, void* state) const;
+
+ private:
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+};
+
+}  // namespace liraco
