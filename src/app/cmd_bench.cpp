@@ -106,9 +106,7 @@ nlohmann::json compare_posed_lookups(const Workload& workload) {
     std::vector<Eigen::Vector3d> points;
     const double tan_half = frame.grid->tan_half_vertical, shift = frame.posed->max_shift_m() + 0.01;
     for (std::size_t i = 0; i < frame.size(); ++i) {
-      Eigen::Vector3d p = T * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
-      const double c = frame.deskew_cos[i], s = frame.deskew_sin[i];
-      p = {c * p.x() - s * p.y() + frame.deskew_tx_m[i], s * p.x() + c * p.y() + frame.deskew_ty_m[i], p.z()};
+      const Eigen::Vector3d p = frame.radar_point(i, T);
       if (std::abs(p.z()) <= (std::hypot(p.x(), p.y()) + shift) * tan_half) points.push_back(p);
     }
     std::vector<PosedContainment> a(points.size()), b(points.size());

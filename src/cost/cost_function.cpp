@@ -126,6 +126,17 @@ BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer)
           restrainer};
 }
 
+// The indices of the prefilter's survivors, branch-free; returns how many.
+__attribute__((always_inline)) inline std::size_t compact_survivors(const std::uint8_t* maybe_in_band, std::size_t n,
+                                                                    std::uint32_t* index) {
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    index[count] = static_cast<std::uint32_t>(j);
+    count += maybe_in_band[j];
+  }
+  return count;
+}
+
 // Gathers the prefilter survivors of one chunk, transformed exactly (double, the same
 // expression the scalar path evaluates), into the batch; returns how many. Branch-free
 // compaction, then a transform loop the compiler vectorises with gathers.
@@ -138,11 +149,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_
     const float* x, const float* y, const float* z, const float* weight, std::size_t n,
     const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
   std::uint32_t index[kChunkPoints];
-  std::size_t count = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    index[count] = static_cast<std::uint32_t>(j);
-    count += maybe_in_band[j];
-  }
+  const std::size_t count = compact_survivors(maybe_in_band, n, index);
   for (std::size_t k = 0; k < count; ++k) {
     const double px = x[index[k]], py = y[index[k]], pz = z[index[k]];
     batch.x[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
@@ -160,39 +167,6 @@ ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
     T.t[row] = t[row];
   }
   return T;
-}
-
-// The chunk loop both indexes share: prefilter, exact transform of the survivors, band, bin and
-// restrainer; `weight_of(batch, k)` is the index's answer for in-band survivor k.
-template <typename WeightOf>
-CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightOf& weight_of) {
-  const OccupancyGrid& grid = *frame.grid;
-  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical);
-  const BatchConstants constants = batch_constants(grid, restrainer);
-  const ExactTransform exact = exact_transform(R, t);
-  CostValue sum;
-  std::uint8_t maybe_in_band[kChunkPoints];
-  SurvivorBatch batch;
-  for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
-    const std::size_t n = std::min(kChunkPoints, end - chunk);
-    prefilter_band(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], n, T, maybe_in_band);
-    const std::size_t survivors =
-        gather_survivors(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
-                         frame.weight.empty() ? nullptr : &frame.weight[chunk], n, maybe_in_band, exact, batch);
-    process_survivors(batch, survivors, constants);
-    for (std::size_t k = 0; k < survivors; ++k) {
-      if (batch.bin[k] < 0) continue;
-      const double h = batch.restrainer[k] * batch.weight[k];
-      sum.band_weight += h;
-      ++sum.band_points;
-      const float weight = weight_of(batch, k);
-      if (weight == 0.0f) continue;
-      sum.phi += h * weight;
-      ++sum.contained_points;
-    }
-  }
-  return sum;
 }
 
 // The per-point deskew motion of the compensated path (PreparedFrame::deskew_*).
@@ -219,11 +193,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_
     const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, std::size_t n,
     const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
   std::uint32_t index[kChunkPoints];
-  std::size_t count = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    index[count] = static_cast<std::uint32_t>(j);
-    count += maybe_in_band[j];
-  }
+  const std::size_t count = compact_survivors(maybe_in_band, n, index);
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = index[k];
     const double px = x[i], py = y[i], pz = z[i];
@@ -238,27 +208,65 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_
   return count;
 }
 
-// The motion-compensated path: the band weight (the normalised cost's denominator) is counted in
-// the reference frame; containment and the restrainer come from the posed frustum's own frame.
-CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                           const Eigen::Vector3d& t, Restrainer restrainer) {
+// The chunk loop every path shares: prefilter, compaction and exact transform of the survivors
+// (each point's deskew applied after the extrinsic when the frame is motion-compensated; the band
+// then widened by the largest row shift), band, bin and restrainer; `visit(batch, survivors)`.
+template <typename Visit>
+void for_each_batch(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+                    const Eigen::Vector3d& t, Restrainer restrainer, const Visit& visit) {
   const OccupancyGrid& grid = *frame.grid;
-  const PosedFrustaIndex& posed = *frame.posed;
-  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical, posed.max_shift_m() + 0.01);
+  const double shift_m = frame.posed ? frame.posed->max_shift_m() + 0.01 : 0.0;
+  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical, shift_m);
   const BatchConstants constants = batch_constants(grid, restrainer);
   const ExactTransform exact = exact_transform(R, t);
-  CostValue sum;
   std::uint8_t maybe_in_band[kChunkPoints];
   SurvivorBatch batch;
   for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
     const std::size_t n = std::min(kChunkPoints, end - chunk);
-    const DeskewArrays d{&frame.deskew_cos[chunk], &frame.deskew_sin[chunk], &frame.deskew_tx_m[chunk],
-                         &frame.deskew_ty_m[chunk]};
-    prefilter_band_deskewed(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk], d, n, T, maybe_in_band);
-    const std::size_t survivors =
-        gather_survivors_deskewed(&frame.x_m[chunk], &frame.y_m[chunk], &frame.z_m[chunk],
-                                  frame.weight.empty() ? nullptr : &frame.weight[chunk], d, n, maybe_in_band, exact, batch);
+    const float *x = &frame.x_m[chunk], *y = &frame.y_m[chunk], *z = &frame.z_m[chunk];
+    const float* weight = frame.weight.empty() ? nullptr : &frame.weight[chunk];
+    std::size_t survivors = 0;
+    if (frame.posed) {
+      const DeskewArrays d{&frame.deskew_cos[chunk], &frame.deskew_sin[chunk], &frame.deskew_tx_m[chunk],
+                           &frame.deskew_ty_m[chunk]};
+      prefilter_band_deskewed(x, y, z, d, n, T, maybe_in_band);
+      survivors = gather_survivors_deskewed(x, y, z, weight, d, n, maybe_in_band, exact, batch);
+    } else {
+      prefilter_band(x, y, z, n, T, maybe_in_band);
+      survivors = gather_survivors(x, y, z, weight, n, maybe_in_band, exact, batch);
+    }
     process_survivors(batch, survivors, constants);
+    visit(batch, survivors);
+  }
+}
+
+// Frusta as recorded: `weight_of(batch, k)` is the index's answer for in-band survivor k.
+template <typename WeightOf>
+CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightOf& weight_of) {
+  CostValue sum;
+  for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+    for (std::size_t k = 0; k < survivors; ++k) {
+      if (batch.bin[k] < 0) continue;
+      const double h = batch.restrainer[k] * batch.weight[k];
+      sum.band_weight += h;
+      ++sum.band_points;
+      const float weight = weight_of(batch, k);
+      if (weight == 0.0f) continue;
+      sum.phi += h * weight;
+      ++sum.contained_points;
+    }
+  });
+  return sum;
+}
+
+// Motion-compensated: the band weight (the normalised cost's denominator) is counted in the
+// reference frame; containment and the restrainer come from the posed frustum's own frame.
+CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& t, Restrainer restrainer) {
+  const PosedFrustaIndex& posed = *frame.posed;
+  CostValue sum;
+  for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] >= 0) {
         sum.band_weight += batch.restrainer[k] * batch.weight[k];
@@ -269,7 +277,7 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
       sum.phi += found.value * batch.weight[k];
       ++sum.contained_points;
     }
-  }
+  });
   return sum;
 }
 
@@ -355,11 +363,8 @@ CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, doub
 std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar) {
   std::vector<Containment> out(frame.size());
   for (std::size_t i = 0; i < frame.size(); ++i) {
-    Eigen::Vector3d p = T_radar_lidar * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+    const Eigen::Vector3d p = frame.radar_point(i, T_radar_lidar);
     if (frame.posed) {
-      const double c = frame.deskew_cos[i], s = frame.deskew_sin[i];
-      p = Eigen::Vector3d(c * p.x() - s * p.y() + double(frame.deskew_tx_m[i]),
-                          s * p.x() + c * p.y() + double(frame.deskew_ty_m[i]), p.z());
       const PosedContainment found = frame.posed->locate(p.x(), p.y(), p.z());
       out[i] = {found.weight, found.row, found.bin};
       continue;

@@ -58,6 +58,13 @@ void require_points(const PreparedFrame& prepared, const Frame& frame) {
 
 }  // namespace
 
+Eigen::Vector3d PreparedFrame::radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const {
+  const Eigen::Vector3d p = T_radar_lidar * Eigen::Vector3d(x_m[i], y_m[i], z_m[i]);
+  if (deskew_cos.empty()) return p;
+  const double c = deskew_cos[i], s = deskew_sin[i];
+  return {c * p.x() - s * p.y() + double(deskew_tx_m[i]), s * p.x() + c * p.y() + double(deskew_ty_m[i]), p.z()};
+}
+
 std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m) {
   auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(frame.radar, options.occupancy, dataset_min_range_m));
   if (!options.motion.compensate) {

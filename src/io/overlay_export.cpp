@@ -45,13 +45,8 @@ void write_overlay_file(const std::string& path, const RadarSweep& sweep, const 
     const bool deskewed = !frame.deskew_cos.empty();
     const Eigen::Isometry3d T_lidar_radar = extrinsics.estimate.inverse();
     for (std::size_t i = 0; i < frame.size(); ++i) {
-      Eigen::Vector3d p(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
-      if (deskewed) {
-        const Eigen::Vector3d q = extrinsics.estimate * p;
-        const double c = frame.deskew_cos[i], sn = frame.deskew_sin[i];
-        p = T_lidar_radar * Eigen::Vector3d(c * q.x() - sn * q.y() + frame.deskew_tx_m[i],
-                                            sn * q.x() + c * q.y() + frame.deskew_ty_m[i], q.z());
-      }
+      const Eigen::Vector3d p = deskewed ? Eigen::Vector3d(T_lidar_radar * frame.radar_point(i, extrinsics.estimate))
+                                         : Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
       points.insert(points.end(), {p.x(), p.y(), p.z()});
     }
     file.write_all_doubles("/lidar/points_lidar", points);

@@ -5,6 +5,8 @@
 #include <memory>
 #include <optional>
 
+#include <Eigen/Geometry>
+
 #include <vector>
 
 #include "liraco/cost/restrainer.hpp"
@@ -45,6 +47,9 @@ struct PreparedFrame {
   std::size_t ground_points_removed = 0;
   std::size_t size() const { return x_m.size(); }
   const char* index_name() const { return posed ? "embree-posed" : index->name(); }
+  // Point i in the radar frame under T_radar_lidar, deskewed when motion-compensated (the scalar
+  // form of what the cost kernel computes).
+  Eigen::Vector3d radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const;
 };
 
 struct PrepareOptions {
