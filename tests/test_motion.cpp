@@ -102,7 +102,7 @@ TEST(PlanarMotion, EqualsTheIntegratedTwist) {
   const Eigen::Isometry3d composed = radar_pose_after(m, 0.1) * radar_pose_after(m, -0.03);
   EXPECT_LT((composed.matrix() - radar_pose_after(m, 0.07).matrix()).norm(), 1e-12);
   EXPECT_LT((radar_pose_after(twist(8, 1, 0), 0.5).translation() - Eigen::Vector3d(4, 0.5, 0)).norm(), 1e-12);
-  EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(), max_displacement_m(m, 0.2) + 1e-12);
+  EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(), std::hypot(m.vx_mps, m.vy_mps) * 0.2 + 1e-12);  // chord <= arc
 }
 
 TEST(PlanarMotion, TheTwistFromARelativePoseReproducesIt) {

@@ -119,7 +119,9 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
                     {"xtol_deg", c.xtol_deg}, {"xtol_m", c.xtol_m}, {"max_evaluations_per_start", c.max_evaluations},
                     {"random_starts", c.random_starts}, {"start_spread_deg", c.start_spread_deg},
                     {"start_spread_m", c.start_spread_m}, {"locked", locked},
-                    {"pairing", cli.dataset.pairing}};
+                    {"pairing", cli.dataset.pairing},
+                    {"lidar_stamp", cli.dataset.lidar_stamp},
+                    {"lidar_spin_rate_hz", cli.dataset.lidar_spin_rate_hz}};
   if (dataset.T_radar_lidar_truth) {
     const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, mount);
     out["ground_truth"] = extrinsic_to_json(*dataset.T_radar_lidar_truth, mount);

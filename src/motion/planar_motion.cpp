@@ -30,8 +30,4 @@ EgoMotion twist_from_relative_pose(double x_m, double y_m, double yaw_rad, doubl
   return motion;
 }
 
-double max_displacement_m(const EgoMotion& motion, double dt_max_s) {
-  return std::hypot(motion.vx_mps, motion.vy_mps) * std::abs(dt_max_s);
-}
-
 }  // namespace liraco

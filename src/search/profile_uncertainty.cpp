@@ -32,7 +32,6 @@ double profile_point(const CostFunction& cost, const MountRotation& mount, const
   if (refined.objective > result.better_objective) {
     result.better_objective = refined.objective;
     result.better_xi = refined.xi;
-    result.found_better = true;
   }
   return refined.objective;
 }

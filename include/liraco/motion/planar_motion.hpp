@@ -20,7 +20,4 @@ Eigen::Isometry3d radar_pose_after(const EgoMotion& motion, double dt_s);
 // velocity half the turn off, 0.3 deg for ORR's 0.6 deg per sweep).
 EgoMotion twist_from_relative_pose(double x_m, double y_m, double yaw_rad, double dt_s);
 
-// The farthest the radar moves within |dt| <= dt_max_s [m] (a bound used to widen filters).
-double max_displacement_m(const EgoMotion& motion, double dt_max_s);
-
 }  // namespace liraco
