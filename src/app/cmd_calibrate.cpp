@@ -340,6 +340,14 @@ int run_calibrate(CalibrateCli& cli) {
     return 0;
 }
 
+void add_optimiser_options(CLI::App& command, CalibrationOptions& c) {
+  command.add_option("--algorithm", c.algorithm, "bobyqa, sbplx, neldermead or cobyla")->capture_default_str();
+  command.add_option("--max-evals", c.max_evaluations, "evaluation budget per start")->capture_default_str();
+  command.add_option("--initial-step-deg", c.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
+  command.add_option("--initial-step-m", c.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
+  command.add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
+}
+
 CommandRunner add_calibrate_command(CLI::App& app) {
   auto cli = std::make_shared<CalibrateCli>();
   CLI::App* command = app.add_subcommand("calibrate", "estimate T_radar_lidar from an initial guess");
@@ -350,15 +358,11 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--init-xi", cli->init_xi, "initial guess roll,pitch,yaw [deg],x,y,z [m]")->excludes(init);
   command->add_option("--lock", cli->lock, "parameters held at the guess, e.g. roll,pitch,z");
   command->add_option("--mount", cli->mount, "nominal mount rotation (default: the dataset's)");
-  command->add_option("--algorithm", c.algorithm, "bobyqa, sbplx, neldermead or cobyla")->capture_default_str();
+  add_optimiser_options(*command, c);
   command->add_option("--bound-deg", c.bound_deg, "angle bounds around the guess [deg]")->capture_default_str();
   command->add_option("--bound-m", c.bound_m, "translation bounds around the guess [m]")->capture_default_str();
-  command->add_option("--max-evals", c.max_evaluations, "evaluation budget per start")->capture_default_str();
-  command->add_option("--initial-step-deg", c.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
-  command->add_option("--initial-step-m", c.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
   command->add_option("--xtol-deg", c.xtol_deg, "angle tolerance [deg]")->capture_default_str();
   command->add_option("--xtol-m", c.xtol_m, "translation tolerance [m]")->capture_default_str();
-  command->add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
   command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
   command->add_flag("--no-figures", cli->no_figures, "do not draw overlay.png (overlay.h5 is still written)");

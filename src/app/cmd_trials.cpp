@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "calibrate_cli.hpp"
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
@@ -165,11 +166,7 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--spread-deg", t.spread_deg, "guesses within reference +- this [deg]")->capture_default_str();
   command->add_option("--spread-m", t.spread_m, "guesses within reference +- this [m]")->capture_default_str();
   command->add_option("--seed", t.seed, "seed of the guesses and of each calibration's starts")->capture_default_str();
-  command->add_option("--starts", t.calibration.random_starts, "random starts per calibration")->capture_default_str();
-  command->add_option("--algorithm", t.calibration.algorithm)->capture_default_str();
-  command->add_option("--max-evals", t.calibration.max_evaluations, "evaluation budget per start")->capture_default_str();
-  command->add_option("--initial-step-deg", t.calibration.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
-  command->add_option("--initial-step-m", t.calibration.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
+  add_optimiser_options(*command, t.calibration);
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals in the reported sigma (faster)");
