@@ -295,6 +295,7 @@ float index_weight(const OccupancyGrid& grid, const ContainmentIndex& index, con
   sample.bin = batch.bin[k];
   sample.z_m = z;
   sample.half_height_m = std::sqrt(x * x + y * y) * grid.tan_half_vertical;
+  if (grid.regular_azimuths) sample.regular_row = batch.row[k];  // -2 (near an edge) is kRowUnknown
   return index.locate(x, y, z, sample).weight;
 }
 

@@ -12,7 +12,7 @@ struct QueryState {
   double x, y, z;
   const BandSample* sample;
   bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold the point
-  int regular_row;      // -2: not yet computed
+  int regular_row;      // BandSample::kRowUnknown: not yet computed
   Containment best;
 };
 
@@ -37,7 +37,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   const OccupancyGrid& grid = *state->grid;
   bool inside = false;
   if (state->exclusive_rows) {
-    if (state->regular_row == -2) state->regular_row = regular_row_of(grid, state->x, state->y);
+    if (state->regular_row == BandSample::kRowUnknown) state->regular_row = regular_row_of(grid, state->x, state->y);
     inside = state->regular_row == run.row;
   } else {
     inside = azimuth_inside_row(grid, run.row, state->x, state->y);
@@ -49,7 +49,7 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
 }
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
-  QueryState state{&grid_, &runs_, x, y, z, &sample, exclusive_rows_, -2, {}};
+  QueryState state{&grid_, &runs_, x, y, z, &sample, exclusive_rows_, sample.regular_row, {}};
   scene_.query(x, y, z, &state);
   return state.best;
 }

@@ -14,6 +14,10 @@ struct BandSample {
   int bin = -1;
   double half_height_m = 0.0;  // r tan(dB_V/2)
   double z_m = 0.0;
+  // The regular row when the caller already knows it (regular sweeps; -1 between rows), or
+  // kRowUnknown for the index to work out.
+  int regular_row = kRowUnknown;
+  static constexpr int kRowUnknown = -2;
 };
 
 inline BandSample band_sample(const OccupancyGrid& grid, double x, double y, double z) {
