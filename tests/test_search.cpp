@@ -2,9 +2,12 @@
 // through HDF5 on simulated data with truth, and an interrupted sweep resumed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <vector>
 
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/landscape.hpp"
@@ -258,6 +261,26 @@ TEST(GlobalSearch, FindsTheTrueBasinFromTheWorstCornerOfTheBox) {
   EXPECT_EQ(result.coarse_evaluations, 15625);
 }
 
+TEST(Trials, ReportedSigmasAreSummarisedAgainstTheSpread) {
+  // Yaw errors -1, 0, +1 (mean 0) with sigmas 0.25, 1, inf: rms over the finite ones is
+  // sqrt((0.0625 + 1) / 2); within 2 sigma: the second (0 <= 2) and third (inf), not the first.
+  TrialsResult r;
+  for (int t = 0; t < 3; ++t) {
+    Xi end{};
+    end[2] = t - 1.0;
+    r.ends.push_back(end);
+    r.truths.push_back(Xi{});
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  r.reported_sigma = {Xi{0, 0, 0.25, 0, 0, 0}, Xi{0, 0, 1.0, 0, 0, 0}, Xi{0, 0, inf, 0, 0, 0}};
+  summarise_trials(r, TrialsOptions{});
+  EXPECT_NEAR(r.mean_error[2], 0.0, 1e-15);
+  EXPECT_NEAR(r.std_error[2], std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_DOUBLE_EQ(r.median_reported_sigma[2], 1.0);
+  EXPECT_NEAR(r.rms_reported_sigma[2], std::sqrt((0.0625 + 1.0) / 2.0), 1e-12);
+  EXPECT_EQ(r.within_two_sigma[2], 2);
+}
+
 TEST(Trials, TheNoiseExperimentMovesTheTruthWithTheCloud) {
   const CostFunction cost = small_cost();
   TrialsOptions options = small_trials(2, 250);
@@ -290,4 +313,30 @@ TEST(ProfileInterval, EndsWhereAnAnalyticProfileLeavesTheTolerance) {
   const ProfileInterval f = profile_interval([](double) { return 100.0; }, 0.25, 99.0, 6);
   EXPECT_TRUE(f.open_lower && f.open_upper);
   EXPECT_DOUBLE_EQ(f.upper_offset, 8.0);
+}
+
+TEST(ProfileInterval, SquareRootTwoStepsProbeEveryOtherStepPastTheFirstFailure) {
+  // Steps 0.25 sqrt(2)^i, i < 11 (0.25 .. 8). Floor 98.5: |d| <= 1.22 is within, so 1 is the
+  // last step within and sqrt(2) the first beyond; the interval ends halfway between them.
+  const double root2 = std::sqrt(2.0);
+  const auto quadratic = [](double d) { return 100.0 - d * d; };
+  const ProfileInterval q = profile_interval(quadratic, 0.25, 98.5, 11, root2);
+  EXPECT_NEAR(q.upper_offset, 0.5 * (1.0 + root2), 1e-12);
+  EXPECT_NEAR(q.lower_offset, -0.5 * (1.0 + root2), 1e-12);
+  // A second basin around -4 sqrt(2) (step 9): the probes after the failure at step 5 are steps
+  // 7, 9 and 10; step 9 lands in it, step 10 (8) does not.
+  const double basin = -0.25 * std::pow(root2, 9);
+  std::vector<double> asked;
+  const auto two_basins = [&](double d) {
+    asked.push_back(d);
+    return std::max(100.0 - d * d, 100.0 - 4.0 * (d - basin) * (d - basin));
+  };
+  const ProfileInterval b = profile_interval(two_basins, 0.25, 98.5, 11, root2);
+  EXPECT_NEAR(b.lower_offset, basin, 1e-12);
+  EXPECT_NEAR(b.upper_offset, 0.5 * (1.0 + root2), 1e-12);
+  const std::vector<double> lower_side(asked.begin(), asked.begin() + 9);  // steps 0..5, then 7, 9, 10
+  ASSERT_EQ(lower_side.size(), 9u);
+  EXPECT_NEAR(lower_side[6], -0.25 * std::pow(root2, 7), 1e-12);
+  EXPECT_NEAR(lower_side[7], basin, 1e-12);
+  EXPECT_NEAR(lower_side[8], -8.0, 1e-12);
 }

@@ -49,13 +49,15 @@ nlohmann::json finite_or_unbounded(double value) {
 
 nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported) {
   nlohmann::json out;
-  out["method"] = "sigma = max(curvature_sigma, start_spread). curvature_sigma: quadratic least-squares fit on a "
-                  "central composite design around the estimate, sqrt(2 roughness [(-H)^-1]_ii), roughness = the "
-                  "fit's residual RMS. start_spread: half the range of the multi-start optima whose objective is "
-                  "within near_optimal_tolerance of the best. profile_half_width: half the interval over which the "
-                  "parameter can move, the others re-optimised, with the objective within profile_tolerance (the "
-                  "roughness as a share of the peak, doubled, 1% .. 5%) of the best (0: not computed, --no-profile)";
+  out["method"] = "sigma = max(curvature_sigma, start_spread, profile_half_width). curvature_sigma: quadratic "
+                  "least-squares fit on a central composite design around the estimate, sqrt(2 roughness "
+                  "[(-H)^-1]_ii), roughness = the fit's residual RMS. start_spread: half the range of the multi-start "
+                  "optima whose objective is within near_optimal_tolerance of the best. profile_half_width: half the "
+                  "interval over which the parameter can move, the others re-optimised step by step, with the "
+                  "objective within profile_tolerance of the fit's peak (fitted_peak; the best itself when lower): "
+                  "the roughness as a share of the best, doubled, 1% .. 5% (0: not computed, --no-profile)";
   out["roughness"] = u.roughness;
+  out["fitted_peak"] = u.peak;
   out["near_optimal_tolerance"] = reported.tolerance;
   out["near_optimal_starts"] = reported.near_optimal_starts;
   out["profile_tolerance"] = reported.profile_tolerance;

@@ -93,6 +93,14 @@ void write_result(Hdf5File& file, const std::string& group, const TrialsResult& 
   const std::string object = group.empty() ? "/" : group;
   file.set_attribute(object, "mean_error", std::vector<double>(r.mean_error.begin(), r.mean_error.end()));
   file.set_attribute(object, "std_error", std::vector<double>(r.std_error.begin(), r.std_error.end()));
+  if (!r.reported_sigma.empty()) {
+    file.set_attribute(object, "median_reported_sigma",
+                       std::vector<double>(r.median_reported_sigma.begin(), r.median_reported_sigma.end()));
+    file.set_attribute(object, "rms_reported_sigma",
+                       std::vector<double>(r.rms_reported_sigma.begin(), r.rms_reported_sigma.end()));
+    file.set_attribute(object, "within_two_sigma",
+                       std::vector<double>(r.within_two_sigma.begin(), r.within_two_sigma.end()));
+  }
   file.set_attribute(object, "successes", static_cast<std::int64_t>(r.successes()));
 }
 
@@ -142,11 +150,14 @@ void write_curves(Hdf5File& file, const std::string& group, const CostFunction& 
 
 void print_table(const TrialsCli& cli, const TrialsResult& r) {
   std::cout << "error against the reference over " << r.ends.size()
-            << " trials, mean (std), and the median sigma calibrate reported:\n" << std::fixed;
+            << " trials, mean (std); the sigma calibrate reported (median, root mean square of the finite ones) and\n"
+            << "how many trials lie within twice their own sigma of the mean error:\n" << std::fixed;
   for (int k = 0; k < 6; ++k) {
     std::cout << std::setw(10) << kXiNames[k] << std::setprecision(xi_param_is_angle(k) ? 3 : 4) << std::setw(10)
               << r.mean_error[k] << " (" << r.std_error[k] << ")";
-    if (!r.reported_sigma.empty() && !cli.trials.calibration.locked[k]) std::cout << "  sigma " << r.median_reported_sigma[k];
+    if (!r.reported_sigma.empty() && !cli.trials.calibration.locked[k])
+      std::cout << "  sigma " << r.median_reported_sigma[k] << ", rms " << r.rms_reported_sigma[k] << ", "
+                << r.within_two_sigma[k] << " of " << r.ends.size() << " within 2 sigma";
     std::cout << (cli.trials.calibration.locked[k] ? "  locked" : "") << '\n';
   }
   std::cout << "success (|error| <= " << std::setprecision(2);

@@ -9,9 +9,10 @@
 namespace liraco {
 namespace {
 
-// The best objective with parameter k held at xi[k] + offset, the other free ones refined.
-double profile_point(const CostFunction& cost, const MountRotation& mount, const Xi& xi, int k, double offset,
-                     const CalibrationOptions& calibration, const ProfileOptions& options,
+// The best objective with parameter k held at xi[k] + offset, the other free ones refined from
+// `warm` (the previous step's solution on this side: the profile follows a ridge as it bends).
+double profile_point(const CostFunction& cost, const MountRotation& mount, const Xi& xi, Xi& warm, int k,
+                     double offset, const CalibrationOptions& calibration, const ProfileOptions& options,
                      ProfileResult& result) {
   CalibrationOptions local = calibration;
   local.locked[static_cast<std::size_t>(k)] = true;
@@ -19,15 +20,16 @@ double profile_point(const CostFunction& cost, const MountRotation& mount, const
   local.refinement_rounds = 2;
   local.initial_step_deg = 0.5 * calibration.initial_step_deg;
   local.initial_step_m = 0.5 * calibration.initial_step_m;
-  Xi start = xi;
-  start[k] += offset;
-  Xi lower = start, upper = start;
+  Xi start = warm;
+  start[k] = xi[k] + offset;
+  Xi lower = xi, upper = xi;  // the calibration's own box around the optimum
   for (int i = 0; i < 6; ++i) {
     const double bound = xi_param_is_angle(i) ? calibration.bound_deg : calibration.bound_m;
-    lower[i] -= bound;
-    upper[i] += bound;
+    lower[i] = std::min(xi[i], start[i]) - bound;
+    upper[i] = std::max(xi[i], start[i]) + bound;
   }
   const LocalResult refined = refine_locally(cost, mount, start, lower, upper, local);
+  warm = refined.xi;
   result.evaluations += refined.evaluations;
   if (refined.objective > result.better_objective) {
     result.better_objective = refined.objective;
@@ -37,11 +39,11 @@ double profile_point(const CostFunction& cost, const MountRotation& mount, const
 }
 
 // One side of an interval (direction +-1): the offset where the profile leaves the tolerance.
-double profile_side(const std::function<double(double)>& best_at, double first_step, double direction, double floor,
-                    int steps, bool& open) {
+double profile_side(const std::function<double(double)>& best_at, double first_step, double growth, double direction,
+                    double floor, int steps, bool& open) {
   double last_within = 0.0, reach = 0.0;
   int i = 0;
-  for (double step = first_step; i < steps; ++i, step *= 2.0) {
+  for (double step = first_step; i < steps; ++i, step *= growth) {
     if (best_at(direction * step) < floor) {
       reach = 0.5 * (last_within + step);
       break;
@@ -52,9 +54,12 @@ double profile_side(const std::function<double(double)>& best_at, double first_s
     open = true;
     return direction * last_within;
   }
-  for (int far = std::max(i + 1, steps - 2); far < steps; ++far) {  // a separate basin as good
-    const double step = first_step * std::ldexp(1.0, far);
+  // A separate basin as good: probed past the first failure at every other step and the last.
+  for (int far = i + 2; far < steps + 1; far += 2) {
+    const int probe = std::min(far, steps - 1);
+    const double step = first_step * std::pow(growth, probe);
     if (best_at(direction * step) >= floor) reach = step;
+    if (probe == steps - 1) break;
   }
   return direction * reach;
 }
@@ -62,10 +67,10 @@ double profile_side(const std::function<double(double)>& best_at, double first_s
 }  // namespace
 
 ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor,
-                                 int steps) {
+                                 int steps, double growth) {
   ProfileInterval interval;
-  interval.lower_offset = profile_side(best_at, first_step, -1.0, floor, steps, interval.open_lower);
-  interval.upper_offset = profile_side(best_at, first_step, +1.0, floor, steps, interval.open_upper);
+  interval.lower_offset = profile_side(best_at, first_step, growth, -1.0, floor, steps, interval.open_lower);
+  interval.upper_offset = profile_side(best_at, first_step, growth, +1.0, floor, steps, interval.open_upper);
   return interval;
 }
 
@@ -85,11 +90,15 @@ ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& m
   const double floor = peak - options.tolerance * std::abs(peak);
   for (int k = 0; k < 6; ++k) {
     if (calibration.locked[static_cast<std::size_t>(k)]) continue;
+    Xi warm = xi;
+    double side = 0.0;
     const auto best_at = [&](double offset) {
-      return profile_point(cost, mount, xi, k, offset, calibration, options, result);
+      if (offset * side <= 0.0) warm = xi;  // a new side starts from the optimum
+      side = offset;
+      return profile_point(cost, mount, xi, warm, k, offset, calibration, options, result);
     };
     const double first = xi_param_is_angle(k) ? options.first_step_deg : options.first_step_m;
-    result.interval[static_cast<std::size_t>(k)] = profile_interval(best_at, first, floor, options.steps);
+    result.interval[static_cast<std::size_t>(k)] = profile_interval(best_at, first, floor, options.steps, options.growth);
   }
   result.found_better = result.better_objective > peak;
   return result;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,31 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
   return result;
 }
 
+namespace {
+
+void summarise_sigmas(TrialsResult& result, int k) {
+  std::vector<double> sigmas;
+  double finite_sum2 = 0.0;
+  int finite = 0, within = 0;
+  for (std::size_t t = 0; t < result.reported_sigma.size(); ++t) {
+    const double sigma = result.reported_sigma[t][k];
+    sigmas.push_back(sigma);
+    if (std::isfinite(sigma)) {
+      finite_sum2 += sigma * sigma;
+      ++finite;
+    }
+    const double deviation = result.ends[t][k] - result.truths[t][k] - result.mean_error[k];
+    if (std::abs(deviation) <= 2.0 * sigma) ++within;
+  }
+  result.within_two_sigma[k] = within;
+  if (sigmas.empty()) return;
+  std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+  result.median_reported_sigma[k] = sigmas[sigmas.size() / 2];
+  result.rms_reported_sigma[k] = finite > 0 ? std::sqrt(finite_sum2 / finite) : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
 void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
   const std::vector<Xi>& truths = result.truths;
   result.success.clear();
@@ -79,13 +105,8 @@ void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
       sum2 += e * e;
     }
     result.mean_error[k] = sum / n;
-    std::vector<double> sigmas;
-    for (const Xi& sigma : result.reported_sigma) sigmas.push_back(sigma[k]);
-    if (!sigmas.empty()) {
-      std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
-      result.median_reported_sigma[k] = sigmas[sigmas.size() / 2];
-    }
     result.std_error[k] = std::sqrt(std::max(0.0, sum2 / n - result.mean_error[k] * result.mean_error[k]));
+    summarise_sigmas(result, k);
   }
 }
 

@@ -4,11 +4,12 @@
 // as the estimate. Along a ridge (roll against t_x, t_z along walls) the curvature at the peak
 // is sharp across the ridge but the profile is flat along it; the profile sees that.
 //
-// Each parameter is stepped out both ways in doubling steps (0.25 .. 8 deg; 0.05 .. 1.6 m),
-// held there while the other free parameters are refined locally from the optimum; the interval
+// Each parameter is stepped out both ways in steps growing by sqrt(2) (0.25 .. 8 deg; 0.05 ..
+// 1.6 m), held there while the other free parameters are refined locally from the previous
+// step's solution on that side (continuation: the profile follows a ridge as it bends); the interval
 // ends halfway between the last step within the tolerance and the first beyond it, or at the
-// farther of the two largest steps (probed past the first failure) that is back within it -- a
-// separate basin as good as the optimum.
+// farthest step back within it (probed past the first failure at every other step and the
+// last) -- a separate basin as good as the optimum.
 #include <array>
 #include <functional>
 #include <vector>
@@ -22,7 +23,8 @@ struct ProfileOptions {
   double tolerance = 0.03;  // share of the peak objective
   double first_step_deg = 0.25;
   double first_step_m = 0.05;
-  int steps = 6;                    // doublings each way (0.25 .. 8 deg, 0.05 .. 1.6 m)
+  double growth = 1.4142135623730951;  // each step sqrt(2) the last
+  int steps = 11;                      // each way (0.25 .. 8 deg, 0.05 .. 1.6 m)
   int evaluations_per_point = 150;  // the local refinement at each step
 };
 
@@ -44,9 +46,10 @@ struct ProfileResult {
 };
 
 // One parameter's interval from `best_at(offset)`, the best objective with the parameter held at
-// that offset from the optimum: steps first_step * 2^i, i < steps, each way; `floor` is the
-// lowest objective still within the tolerance.
-ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor, int steps);
+// that offset from the optimum: steps first_step * growth^i, i < steps, each way; `floor` is
+// the lowest objective still within the tolerance.
+ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor, int steps,
+                                 double growth = 2.0);
 
 // The tolerance is twice the cost's own roughness at the peak (the curvature fit's residual RMS,
 // as a share of the peak), within 1% .. 5%: differences below it are noise, not information.

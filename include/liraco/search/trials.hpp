@@ -30,6 +30,11 @@ struct TrialsResult {
   std::vector<bool> success;  // against the reference, free parameters only
   std::array<double, 6> mean_error{}, std_error{};
   std::array<double, 6> median_reported_sigma{};
+  // Root mean square of the finite reported sigmas (the sigma whose square is their mean
+  // variance: what compares with std_error) and how many trials have |error - mean_error| within
+  // twice their own sigma (95% of them if the sigmas describe a Gaussian spread).
+  std::array<double, 6> rms_reported_sigma{};
+  std::array<int, 6> within_two_sigma{};
   int successes() const;
 };
 
