@@ -13,6 +13,7 @@ struct SimulateCli {
   std::string rig = "boreas";
   std::string scene = "urban";
   int frames = 8;
+  double frame_spacing_m = 12.0;
   std::string truth_xi;
   std::string drive;
   std::uint64_t seed = 1;
@@ -41,8 +42,10 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--rig", cli->rig, "boreas (Alpha-Prime + CIR304-H) or orr (HDL-32E + CTS350-X)")->capture_default_str();
   command->add_option("--scene", cli->scene, "urban or open-road")->capture_default_str();
   command->add_option("--frames", cli->frames, "radar sweeps")->capture_default_str();
+  command->add_option("--frame-spacing", cli->frame_spacing_m, "distance between stationary frames along the route [m]")
+      ->capture_default_str();
   command->add_option("--truth-xi", cli->truth_xi, "ground truth roll,pitch,yaw [deg],x,y,z [m] around the rig's mount (default: Boreas' published values / ORR's SDK values)");
-  command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames");
+  command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames, weaving along the street (the yaw rate switches sign every 2 s)");
   command->add_option("--seed", cli->seed, "scene, noise and poses")->capture_default_str();
   command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
   command->add_option("--out", cli->out, "dataset folder to write")->required();
@@ -53,6 +56,9 @@ CommandRunner add_simulate_command(CLI::App& app) {
     options.scene = scene_kind_from_name(cli->scene);
     if (cli->frames < 1) throw std::invalid_argument("--frames must be at least 1");
     options.frames = cli->frames;
+    if (!(cli->frame_spacing_m > 0.0 && cli->frame_spacing_m <= 1000.0))
+      throw std::invalid_argument("--frame-spacing must be in (0, 1000] m");
+    options.frame_spacing_m = cli->frame_spacing_m;
     options.truth_xi = cli->truth_xi.empty()
                            ? (cli->rig == "orr" ? Xi{-0.2865, 0.4584, 0.4518, 0.1034, -0.4608, 0.2819} : Xi{0, 0, -2.25, 0, 0, 0.21})
                            : parse_xi(cli->truth_xi);

@@ -171,11 +171,39 @@ Eigen::Isometry3d planar_pose(double x, double y, double heading_rad) {
   return T;
 }
 
-// Constant speed and yaw rate from the origin heading +x, starting at start_us.
+// The drive weaves along the street: constant speed, the yaw rate +-yaw_rate_degps switching
+// sign every kWeaveHalfPeriodS (a whole number of sweeps, so each sweep's twist is constant),
+// from a heading of -yaw_rate * kWeaveHalfPeriodS / 2, so the heading swings symmetrically about
+// +x and the path stays in its lane (a constant 5 deg/s turn at 10 m/s leaves a street of
+// facades 7 m off within 4 s).
+constexpr double kWeaveHalfPeriodS = 2.0;
+
+double driving_yaw_rate_radps(const SyntheticDatasetOptions& o, double t_s) {
+  const auto segment = static_cast<long long>(std::floor(t_s / kWeaveHalfPeriodS));
+  return (segment % 2 == 0 ? 1.0 : -1.0) * deg_to_rad(o.yaw_rate_degps);
+}
+
 Eigen::Isometry3d driving_vehicle_pose(const SyntheticDatasetOptions& o, std::int64_t start_us, std::int64_t time_us) {
-  const double t = static_cast<double>(time_us - start_us) * 1e-6, w = deg_to_rad(o.yaw_rate_degps);
-  if (std::abs(w) < 1e-9) return planar_pose(o.speed_mps * t, 0.0, 0.0);
-  return planar_pose(o.speed_mps / w * std::sin(w * t), o.speed_mps / w * (1.0 - std::cos(w * t)), w * t);
+  const double t = static_cast<double>(time_us - start_us) * 1e-6, v = o.speed_mps;
+  double x = 0.0, y = 0.0, heading = -0.5 * deg_to_rad(o.yaw_rate_degps) * kWeaveHalfPeriodS;
+  const auto arc = [&](double duration_s, double rate_radps) {  // exact for either sign of duration
+    if (std::abs(rate_radps) < 1e-12) {
+      x += v * duration_s * std::cos(heading);
+      y += v * duration_s * std::sin(heading);
+      return;
+    }
+    const double next = heading + rate_radps * duration_s;
+    x += v / rate_radps * (std::sin(next) - std::sin(heading));
+    y += v / rate_radps * (std::cos(heading) - std::cos(next));
+    heading = next;
+  };
+  if (t < 0.0) arc(t, driving_yaw_rate_radps(o, 0.0));  // before the start: the first arc backwards
+  for (double done = 0.0; done < t;) {
+    const double duration = std::min(kWeaveHalfPeriodS, t - done);
+    arc(duration, driving_yaw_rate_radps(o, done));
+    done += duration;
+  }
+  return planar_pose(x, y, heading);
 }
 
 struct Stop {
@@ -287,7 +315,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       out.radar(sweep, name_us);
       out.ego_motion(name_us, middle_us, driving_vehicle_pose(options, epoch_us, middle_us),
                      radar_at(previous_middle_us).inverse() * radar_at(middle_us), options.speed_mps,
-                     deg_to_rad(options.yaw_rate_degps));
+                     driving_yaw_rate_radps(options, static_cast<double>(middle_us - epoch_us) * 1e-6));
       previous_middle_us = middle_us;
     }
     const std::int64_t scan_period_us = static_cast<std::int64_t>(std::llround(1e6 / lidar.rate_hz));

@@ -55,7 +55,7 @@ struct SyntheticDatasetOptions {
   SceneKind scene = SceneKind::kUrban;
   int frames = 8;
   Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
-  double frame_spacing_m = 12.0;
+  double frame_spacing_m = 12.0;  // stationary frames along the route
   int lidar_beams = 0;  // 0: the model's own (HDL-32E for ORR, Alpha-Prime for Boreas)
   double lidar_azimuth_step_deg = 0.0;  // 0: the model's own
   std::uint64_t seed = 1;
@@ -63,7 +63,7 @@ struct SyntheticDatasetOptions {
   // otherwise stationary frames at distinct places along the route.
   bool driving = false;
   double speed_mps = 10.0;
-  double yaw_rate_degps = 0.0;
+  double yaw_rate_degps = 0.0;  // its magnitude: the sign switches every 2 s, weaving along the street
 };
 
 // Writes the dataset with ego-motion in the layout's own files. Returns the ground-truth
