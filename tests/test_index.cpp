@@ -117,6 +117,25 @@ TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
       }
     }
     EXPECT_GT(contained, 100) << "the test must exercise containment";
+    // The batch form (the cost kernel's) gives the same weights, the row left to the index or
+    // given; a point marked out of band (bin -1) weighs 0.
+    std::vector<double> xs{1.0}, ys{1.0}, zs{0.0};
+    std::vector<std::int32_t> bins{-1}, unknown_rows{BandSample::kRowUnknown}, given_rows{0};
+    std::vector<float> expected{0.0f};
+    for (const Point& p : random_points(seed * 7, grid, 20000)) {
+      const BandSample sample = band_sample(grid, p.x, p.y, p.z);
+      if (!sample.in_band) continue;
+      xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z), bins.push_back(sample.bin);
+      unknown_rows.push_back(BandSample::kRowUnknown);
+      given_rows.push_back(polar_index_applies(grid) ? regular_row_of(grid, p.x, p.y) : BandSample::kRowUnknown);
+      expected.push_back(test::reference_locate(grid, p.x, p.y, p.z).weight);
+    }
+    for (const auto& index : indexes)
+      for (const auto* rows : {&unknown_rows, &given_rows}) {
+        std::vector<float> weight(xs.size(), -1.0f);
+        index->locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows->data(), xs.size(), weight.data());
+        ASSERT_EQ(weight, expected) << index->name();
+      }
   }
 }
 

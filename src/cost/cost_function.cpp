@@ -240,20 +240,22 @@ void for_each_batch(const PreparedFrame& frame, std::size_t begin, std::size_t e
   }
 }
 
-// Frusta as recorded: `weight_of(batch, k)` is the index's answer for in-band survivor k.
-template <typename WeightOf>
+// Frusta as recorded: `weights_of(batch, survivors, weight)` fills the index's answer for every
+// in-band survivor.
+template <typename WeightsOf>
 CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightOf& weight_of) {
+                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightsOf& weights_of) {
   CostValue sum;
+  float weight[kChunkPoints];
   for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+    weights_of(batch, survivors, weight);
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
       const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
       ++sum.band_points;
-      const float weight = weight_of(batch, k);
-      if (weight == 0.0f) continue;
-      sum.phi += h * weight;
+      if (weight[k] == 0.0f) continue;
+      sum.phi += h * weight[k];
       ++sum.contained_points;
     }
   });
@@ -282,21 +284,24 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
 }
 
 // The polar lookup: the batch's row, or the exact row where the fast angle was near an edge.
-float polar_weight(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t k) {
-  const int row = batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
-  return row < 0 ? 0.0f : grid.weight_at(row, batch.bin[k]);
+void polar_weights(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t survivors, float* weight) {
+  for (std::size_t k = 0; k < survivors; ++k) {
+    if (batch.bin[k] < 0) continue;
+    const int row =
+        batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
+    weight[k] = row < 0 ? 0.0f : grid.weight_at(row, batch.bin[k]);
+  }
 }
 
-// Any index (the Embree point query) locates the in-band survivor.
-float index_weight(const OccupancyGrid& grid, const ContainmentIndex& index, const SurvivorBatch& batch, std::size_t k) {
-  const double x = batch.x[k], y = batch.y[k], z = batch.z[k];
-  BandSample sample;
-  sample.in_band = true;
-  sample.bin = batch.bin[k];
-  sample.z_m = z;
-  sample.half_height_m = std::sqrt(x * x + y * y) * grid.tan_half_vertical;
-  if (grid.regular_azimuths) sample.regular_row = batch.row[k];  // -2 (near an edge) is kRowUnknown
-  return index.locate(x, y, z, sample).weight;
+// Any index (the Embree point query) locates the in-band survivors; on a regular sweep it is
+// given each point's row (-2, near an edge, is BandSample::kRowUnknown).
+void index_weights(const OccupancyGrid& grid, const ContainmentIndex& index, const SurvivorBatch& batch,
+                   std::size_t survivors, float* weight) {
+  static_assert(BandSample::kRowUnknown == -2);
+  std::int32_t unknown_row[kChunkPoints];
+  if (!grid.regular_azimuths) std::fill(unknown_row, unknown_row + survivors, BandSample::kRowUnknown);
+  index.locate_weights(batch.x, batch.y, batch.z, batch.bin, grid.regular_azimuths ? batch.row : unknown_row,
+                       survivors, weight);
 }
 
 }  // namespace
@@ -330,10 +335,10 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
   if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer);
   if (dynamic_cast<const PolarIndex*>(frame.index.get()) != nullptr)
     return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
-                      [&grid](const SurvivorBatch& b, std::size_t k) { return polar_weight(grid, b, k); });
+                      [&grid](const SurvivorBatch& b, std::size_t n, float* w) { polar_weights(grid, b, n, w); });
   const ContainmentIndex& index = *frame.index;
   return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
-                    [&grid, &index](const SurvivorBatch& b, std::size_t k) { return index_weight(grid, index, b, k); });
+                    [&grid, &index](const SurvivorBatch& b, std::size_t n, float* w) { index_weights(grid, index, b, n, w); });
 }
 
 Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,

@@ -10,7 +10,7 @@ struct QueryState {
   const OccupancyGrid* grid;
   const std::vector<FrustumRun>* runs;
   double x, y, z;
-  const BandSample* sample;
+  int bin;              // the point's range bin (its band sample's)
   bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold the point
   int regular_row;      // BandSample::kRowUnknown: not yet computed
   Containment best;
@@ -32,7 +32,7 @@ void EmbreeIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
 bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<QueryState*>(args->userPtr);
   const FrustumRun& run = (*state->runs)[args->primID];
-  const int bin = state->sample->bin;
+  const int bin = state->bin;
   if (bin < run.bin_begin || bin >= run.bin_end) return false;
   const OccupancyGrid& grid = *state->grid;
   bool inside = false;
@@ -49,9 +49,22 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
 }
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
-  QueryState state{&grid_, &runs_, x, y, z, &sample, exclusive_rows_, sample.regular_row, {}};
-  scene_.query(x, y, z, &state);
+  QueryState state{&grid_, &runs_, x, y, z, sample.bin, exclusive_rows_, sample.regular_row, {}};
+  EmbreeUserScene::Query query;
+  scene_.query(query, x, y, z, &state);
   return state.best;
+}
+
+void EmbreeIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                                 const std::int32_t* regular_row, std::size_t n, float* weight) const {
+  EmbreeUserScene::Query query;
+  for (std::size_t k = 0; k < n; ++k) {
+    weight[k] = 0.0f;
+    if (bin[k] < 0) continue;
+    QueryState state{&grid_, &runs_, x[k], y[k], z[k], bin[k], exclusive_rows_, regular_row[k], {}};
+    scene_.query(query, x[k], y[k], z[k], &state);
+    weight[k] = state.best.weight;
+  }
 }
 
 }  // namespace liraco

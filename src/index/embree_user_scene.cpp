@@ -40,16 +40,14 @@ EmbreeUserScene::~EmbreeUserScene() {
   rtcReleaseDevice(device_);
 }
 
-void EmbreeUserScene::query(double x, double y, double z, void* state) const {
+void EmbreeUserScene::query(Query& query, double x, double y, double z, void* state) const {
   RTCPointQuery point{};
   point.x = static_cast<float>(x);
   point.y = static_cast<float>(y);
   point.z = static_cast<float>(z);
   point.radius = 0.0f;
   point.time = 0.0f;
-  RTCPointQueryContext context;
-  rtcInitPointQueryContext(&context);
-  rtcPointQuery(scene_, &point, &context, nullptr, state);
+  rtcPointQuery(scene_, &point, &query.context, nullptr, state);
 }
 
 }  // namespace liraco

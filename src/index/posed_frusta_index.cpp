@@ -90,7 +90,8 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
 
 PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
   QueryState state{this, x, y, z, {}};
-  scene_.query(x, y, z, &state);
+  EmbreeUserScene::Query query;
+  scene_.query(query, x, y, z, &state);
   return state.best;
 }
 

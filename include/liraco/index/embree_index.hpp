@@ -20,6 +20,8 @@ class EmbreeIndex final : public ContainmentIndex {
   EmbreeIndex& operator=(const EmbreeIndex&) = delete;
 
   Containment locate(double x, double y, double z, const BandSample& sample) const override;
+  void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                      const std::int32_t* regular_row, std::size_t n, float* weight) const override;
   const char* name() const override { return "embree"; }
 
  private:

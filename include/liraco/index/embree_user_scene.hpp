@@ -14,8 +14,13 @@ class EmbreeUserScene {
   EmbreeUserScene(const EmbreeUserScene&) = delete;
   EmbreeUserScene& operator=(const EmbreeUserScene&) = delete;
 
+  // A point query's context, set up once and reused for many points.
+  struct Query {
+    Query() { rtcInitPointQueryContext(&context); }
+    RTCPointQueryContext context;
+  };
   // Calls the query callback for every primitive whose box holds the point, with `state`.
-  void query(double x, double y, double z, void* state) const;
+  void query(Query& query, double x, double y, double z, void* state) const;
 
  private:
   RTCDevice device_ = nullptr;

@@ -15,6 +15,8 @@ class PolarIndex final : public ContainmentIndex {
     if (weight == 0.0f) return {};
     return {weight, row, sample.bin};
   }
+  void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                      const std::int32_t* regular_row, std::size_t n, float* weight) const override;
   const char* name() const override { return "polar"; }
 
  private:
