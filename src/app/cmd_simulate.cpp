@@ -18,6 +18,7 @@ struct SimulateCli {
   std::string drive;
   std::uint64_t seed = 1;
   int lidar_beams = 0;
+  bool lidar_uniform_beams = false;
   std::string out;
 };
 
@@ -48,6 +49,8 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames, weaving along the street (the yaw rate switches sign every 2 s)");
   command->add_option("--seed", cli->seed, "scene, noise and poses")->capture_default_str();
   command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
+  command->add_flag("--lidar-uniform-beams", cli->lidar_uniform_beams,
+                    "boreas rig: the Alpha-Prime's beams evenly spaced over -25..+15 deg instead of dense near 0");
   command->add_option("--out", cli->out, "dataset folder to write")->required();
   return [cli]() {
     SyntheticDatasetOptions options;
@@ -70,6 +73,8 @@ CommandRunner add_simulate_command(CLI::App& app) {
     }
     options.seed = cli->seed;
     options.lidar_beams = cli->lidar_beams;
+    if (cli->lidar_uniform_beams && cli->rig != "boreas") throw std::invalid_argument("--lidar-uniform-beams: boreas rig only");
+    options.lidar_uniform_beams = cli->lidar_uniform_beams;
     if (std::filesystem::exists(cli->out) && !std::filesystem::is_empty(cli->out))
       throw std::invalid_argument(cli->out + ": exists and is not empty (simulate writes a new dataset)");
     write_synthetic_dataset(cli->out, options);

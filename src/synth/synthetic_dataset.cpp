@@ -50,13 +50,13 @@ LidarModel hdl32e_model() {
   return model;
 }
 
-LidarModel alpha_prime_model(int beams) {
+LidarModel alpha_prime_model(int beams, bool uniform) {
   LidarModel model;
-  model.name = "Alpha-Prime";
+  model.name = uniform ? "Alpha-Prime-uniform" : "Alpha-Prime";
   // Dense near the horizon: elevation = 15 * s^3 below and above a warped uniform s.
   for (int b = 0; b < beams; ++b) {
     const double s = -1.0 + 2.0 * (b + 0.5) / beams;  // (-1, 1)
-    const double warped = 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
+    const double warped = uniform ? s : 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
     model.elevations_deg.push_back(warped >= 0.0 ? 15.0 * warped : 25.0 * warped);
   }
   model.azimuth_step_deg = 0.2;
@@ -280,7 +280,8 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
   const double route_m = options.driving ? options.speed_mps * options.frames * 0.25 + 20.0 : options.frames * options.frame_spacing_m;
   const BoxScene scene = make_box_scene(options.scene, route_m, options.seed);
-  LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128);
+  LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128,
+                                                                   options.lidar_uniform_beams);
   if (orr && options.lidar_beams > 0) lidar.elevations_deg = every_nth_beam(lidar.elevations_deg, options.lidar_beams);
   if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
   const RadarModel radar = orr ? cts350x_model() : cir304h_model();

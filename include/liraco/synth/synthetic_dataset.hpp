@@ -26,7 +26,9 @@ struct LidarModel {
   bool z_down = false;  // the sensor frame's z axis points down (ORR)
 };
 LidarModel hdl32e_model();                     // 32 beams, -30.67..+10.67 deg, 20 Hz
-LidarModel alpha_prime_model(int beams = 128); // non-uniform -25..+15 deg, dense near 0, 10 Hz
+// Non-uniform -25..+15 deg, dense near 0 (uniform: evenly spaced, to measure what the dense
+// horizon does to the cost), 10 Hz.
+LidarModel alpha_prime_model(int beams = 128, bool uniform = false);
 
 struct RadarModel {
   int rows = 400;
@@ -57,6 +59,7 @@ struct SyntheticDatasetOptions {
   Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
   double frame_spacing_m = 12.0;  // stationary frames along the route
   int lidar_beams = 0;  // 0: the model's own (HDL-32E for ORR, Alpha-Prime for Boreas)
+  bool lidar_uniform_beams = false;  // Boreas rig: the Alpha-Prime's beams evenly spaced
   double lidar_azimuth_step_deg = 0.0;  // 0: the model's own
   std::uint64_t seed = 1;
   // Continuous driving (back-to-back sweeps at 4 Hz, LiDAR scans at its rate) when set;
