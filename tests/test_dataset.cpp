@@ -7,6 +7,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/synth/synthetic_dataset.hpp"
 #include "test_support.hpp"
 
 using namespace liraco;
@@ -94,6 +95,20 @@ TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
   DatasetOptions stationary;
   stationary.stationary_only = true;
   EXPECT_EQ(load_dataset(dir, stationary).frames.size(), 2u);
+}
+
+TEST(SimulatedSensors, AlphaPrimeBeamsAreDenseNearTheHorizonOrEvenWhenAsked) {
+  const LidarModel dense = alpha_prime_model(128), even = alpha_prime_model(128, true);
+  ASSERT_EQ(dense.elevations_deg.size(), 128u);
+  ASSERT_EQ(even.elevations_deg.size(), 128u);
+  for (std::size_t b = 1; b < 128; ++b) EXPECT_NEAR(even.elevations_deg[b] - even.elevations_deg[b - 1], 40.0 / 128, 1e-12);
+  EXPECT_NEAR(even.elevations_deg.front(), -25.0 + 20.0 / 128, 1e-12);
+  EXPECT_NEAR(even.elevations_deg.back(), 15.0 - 20.0 / 128, 1e-12);
+  // The dense model's beams just above the horizon are 15 * 0.5 * 2 / 128 apart: a third of the
+  // even spacing, and its range still spans about -25..+15.
+  EXPECT_NEAR(dense.elevations_deg[65] - dense.elevations_deg[64], 15.0 * 0.5 * 2.0 / 128, 1e-3);
+  EXPECT_LT(dense.elevations_deg.front(), -24.0);
+  EXPECT_GT(dense.elevations_deg.back(), 14.0);
 }
 
 TEST(Dataset, SimulatedOrrLayoutReadsBack) {

@@ -53,10 +53,14 @@ LidarModel hdl32e_model() {
 LidarModel alpha_prime_model(int beams, bool uniform) {
   LidarModel model;
   model.name = uniform ? "Alpha-Prime-uniform" : "Alpha-Prime";
-  // Dense near the horizon: elevation = 15 * s^3 below and above a warped uniform s.
+  // Dense near the horizon: a warped uniform s in (-1, 1), scaled by 25 below and 15 above.
   for (int b = 0; b < beams; ++b) {
-    const double s = -1.0 + 2.0 * (b + 0.5) / beams;  // (-1, 1)
-    const double warped = uniform ? s : 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
+    if (uniform) {
+      model.elevations_deg.push_back(-25.0 + 40.0 * (b + 0.5) / beams);
+      continue;
+    }
+    const double s = -1.0 + 2.0 * (b + 0.5) / beams;
+    const double warped = 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
     model.elevations_deg.push_back(warped >= 0.0 ? 15.0 * warped : 25.0 * warped);
   }
   model.azimuth_step_deg = 0.2;
