@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "liraco/index/polar_index.hpp"
 #include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
@@ -61,8 +60,9 @@ struct SurvivorBatch {
   double restrainer[kChunkPoints];
   float weight[kChunkPoints];  // the points' own weights (1 when the frame has none)
   std::int32_t bin[kChunkPoints];  // -1: outside the band or the range limits
-  std::int32_t row[kChunkPoints];  // -1: between rows; -2: near a row edge, decide exactly
+  std::int32_t row[kChunkPoints];  // regular sweeps: -1 between rows; -2 near a row edge, decide exactly
 };
+static_assert(BandSample::kRowUnknown == -2, "the batch's near-edge row is the indexes' unknown row");
 
 struct BatchConstants {
   double tan_half, tan2, offset_m, inverse_resolution, centre_fraction, min_bin, max_bin;
@@ -240,15 +240,14 @@ void for_each_batch(const PreparedFrame& frame, std::size_t begin, std::size_t e
   }
 }
 
-// Frusta as recorded: `weights_of(batch, survivors, weight)` fills the index's answer for every
-// in-band survivor.
-template <typename WeightsOf>
+// Frusta as recorded: the index answers the in-band survivors of each batch at once.
 CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                     const Eigen::Vector3d& t, Restrainer restrainer, const WeightsOf& weights_of) {
+                     const Eigen::Vector3d& t, Restrainer restrainer) {
+  const ContainmentIndex& index = *frame.index;
   CostValue sum;
   float weight[kChunkPoints];
   for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
-    weights_of(batch, survivors, weight);
+    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, survivors, weight);
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
       const double h = batch.restrainer[k] * batch.weight[k];
@@ -283,27 +282,6 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
   return sum;
 }
 
-// The polar lookup: the batch's row, or the exact row where the fast angle was near an edge.
-void polar_weights(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t survivors, float* weight) {
-  for (std::size_t k = 0; k < survivors; ++k) {
-    if (batch.bin[k] < 0) continue;
-    const int row =
-        batch.row[k] == -2 ? regular_row_from_angle(grid, std::atan2(batch.y[k], batch.x[k])) : batch.row[k];
-    weight[k] = row < 0 ? 0.0f : grid.weight_at(row, batch.bin[k]);
-  }
-}
-
-// Any index (the Embree point query) locates the in-band survivors; on a regular sweep it is
-// given each point's row (-2, near an edge, is BandSample::kRowUnknown).
-void index_weights(const OccupancyGrid& grid, const ContainmentIndex& index, const SurvivorBatch& batch,
-                   std::size_t survivors, float* weight) {
-  static_assert(BandSample::kRowUnknown == -2);
-  std::int32_t unknown_row[kChunkPoints];
-  if (!grid.regular_azimuths) std::fill(unknown_row, unknown_row + survivors, BandSample::kRowUnknown);
-  index.locate_weights(batch.x, batch.y, batch.z, batch.bin, grid.regular_azimuths ? batch.row : unknown_row,
-                       survivors, weight);
-}
-
 }  // namespace
 
 void CostValue::add(const CostValue& other) {
@@ -331,14 +309,8 @@ std::size_t CostFunction::point_count() const {
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
-  const OccupancyGrid& grid = *frame.grid;
   if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer);
-  if (dynamic_cast<const PolarIndex*>(frame.index.get()) != nullptr)
-    return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
-                      [&grid](const SurvivorBatch& b, std::size_t n, float* w) { polar_weights(grid, b, n, w); });
-  const ContainmentIndex& index = *frame.index;
-  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer,
-                    [&grid, &index](const SurvivorBatch& b, std::size_t n, float* w) { index_weights(grid, index, b, n, w); });
+  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer);
 }
 
 Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,

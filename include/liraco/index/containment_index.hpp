@@ -22,8 +22,8 @@ class ContainmentIndex {
   // `sample` is band_sample(grid, x, y, z) and must be in band.
   virtual Containment locate(double x, double y, double z, const BandSample& sample) const = 0;
   // The cost kernel's batch: weight[k] = locate(x[k], y[k], z[k], its sample).weight for the
-  // points with bin[k] >= 0 (their band sample's bin; regular_row[k] as BandSample::regular_row),
-  // 0 for the others.
+  // points with bin[k] >= 0 (their band sample's bin), 0 for the others. regular_row[k] is as
+  // BandSample::regular_row and read only on regular sweeps.
   virtual void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                               const std::int32_t* regular_row, std::size_t n, float* weight) const = 0;
   virtual const char* name() const = 0;
