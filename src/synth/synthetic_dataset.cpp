@@ -11,6 +11,7 @@
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/lidar_bin.hpp"
 #include "liraco/io/radar_png.hpp"
+#include "liraco/motion/planar_motion.hpp"
 #include "liraco/util/seeded_random.hpp"
 
 namespace fs = std::filesystem;
@@ -188,26 +189,21 @@ double driving_yaw_rate_radps(const SyntheticDatasetOptions& o, double t_s) {
 }
 
 Eigen::Isometry3d driving_vehicle_pose(const SyntheticDatasetOptions& o, std::int64_t start_us, std::int64_t time_us) {
-  const double t = static_cast<double>(time_us - start_us) * 1e-6, v = o.speed_mps;
-  double x = 0.0, y = 0.0, heading = -0.5 * deg_to_rad(o.yaw_rate_degps) * kWeaveHalfPeriodS;
-  const auto arc = [&](double duration_s, double rate_radps) {  // exact for either sign of duration
-    if (std::abs(rate_radps) < 1e-12) {
-      x += v * duration_s * std::cos(heading);
-      y += v * duration_s * std::sin(heading);
-      return;
-    }
-    const double next = heading + rate_radps * duration_s;
-    x += v / rate_radps * (std::sin(next) - std::sin(heading));
-    y += v / rate_radps * (std::cos(heading) - std::cos(next));
-    heading = next;
+  const double t = static_cast<double>(time_us - start_us) * 1e-6;
+  const auto twist = [&](double t_s) {  // the vehicle's (x forward, z up) constant twist in force at t_s
+    EgoMotion motion;
+    motion.vx_mps = motion.speed_mps = o.speed_mps;
+    motion.yaw_rate_radps = driving_yaw_rate_radps(o, t_s);
+    return motion;
   };
-  if (t < 0.0) arc(t, driving_yaw_rate_radps(o, 0.0));  // before the start: the first arc backwards
+  Eigen::Isometry3d T = planar_pose(0.0, 0.0, -0.5 * deg_to_rad(o.yaw_rate_degps) * kWeaveHalfPeriodS);
+  if (t < 0.0) T = T * radar_pose_after(twist(0.0), t);  // before the start: the first arc backwards
   for (double done = 0.0; done < t;) {
     const double duration = std::min(kWeaveHalfPeriodS, t - done);
-    arc(duration, driving_yaw_rate_radps(o, done));
+    T = T * radar_pose_after(twist(done), duration);
     done += duration;
   }
-  return planar_pose(x, y, heading);
+  return T;
 }
 
 struct Stop {
