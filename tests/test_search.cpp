@@ -299,18 +299,18 @@ TEST(ProfileInterval, EndsWhereAnAnalyticProfileLeavesTheTolerance) {
   // best(d) = 100 - d^2: within a floor of 99 for |d| <= 1. Steps 0.25, 0.5, 1, 2, 4, 8:
   // 1 is the last within, 2 the first beyond, so the interval ends at 1.5 each way.
   const auto quadratic = [](double d) { return 100.0 - d * d; };
-  const ProfileInterval q = profile_interval(quadratic, 0.25, 99.0, 6);
+  const ProfileInterval q = profile_interval(quadratic, 0.25, 99.0, 6, 2.0);
   EXPECT_DOUBLE_EQ(q.lower_offset, -1.5);
   EXPECT_DOUBLE_EQ(q.upper_offset, 1.5);
   EXPECT_FALSE(q.open_lower || q.open_upper);
   // A second basin as good at +8 (the farthest step) widens the upper side to reach it.
   const auto two_basins = [](double d) { return std::max(100.0 - d * d, 100.0 - (d - 8.0) * (d - 8.0)); };
-  const ProfileInterval b = profile_interval(two_basins, 0.25, 99.0, 6);
+  const ProfileInterval b = profile_interval(two_basins, 0.25, 99.0, 6, 2.0);
   EXPECT_DOUBLE_EQ(b.upper_offset, 8.0);
   EXPECT_DOUBLE_EQ(b.lower_offset, -1.5);
   EXPECT_DOUBLE_EQ(b.half_width(), 4.75);
   // Flat: open on both sides at the last step.
-  const ProfileInterval f = profile_interval([](double) { return 100.0; }, 0.25, 99.0, 6);
+  const ProfileInterval f = profile_interval([](double) { return 100.0; }, 0.25, 99.0, 6, 2.0);
   EXPECT_TRUE(f.open_lower && f.open_upper);
   EXPECT_DOUBLE_EQ(f.upper_offset, 8.0);
 }

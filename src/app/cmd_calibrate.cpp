@@ -54,8 +54,8 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                   "[(-H)^-1]_ii), roughness = the fit's residual RMS. start_spread: half the range of the multi-start "
                   "optima whose objective is within near_optimal_tolerance of the best. profile_half_width: half the "
                   "interval over which the parameter can move, the others re-optimised step by step, with the "
-                  "objective within profile_tolerance of the fit's peak (fitted_peak; the best itself when lower): "
-                  "the roughness as a share of the best, doubled, 1% .. 5% (0: not computed, --no-profile)";
+                  "objective within profile_tolerance of the best (the roughness as a share of the best, doubled, "
+                  "1% .. 5%; 0: not computed, --no-profile). fitted_peak: the quadratic fit's value at the estimate";
   out["roughness"] = u.roughness;
   out["fitted_peak"] = u.peak;
   out["near_optimal_tolerance"] = reported.tolerance;

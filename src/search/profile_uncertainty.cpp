@@ -22,7 +22,7 @@ double profile_point(const CostFunction& cost, const MountRotation& mount, const
   local.initial_step_m = 0.5 * calibration.initial_step_m;
   Xi start = warm;
   start[k] = xi[k] + offset;
-  Xi lower = xi, upper = xi;  // the calibration's own box around the optimum
+  Xi lower, upper;  // the calibration's bounds around both the optimum and the start
   for (int i = 0; i < 6; ++i) {
     const double bound = xi_param_is_angle(i) ? calibration.bound_deg : calibration.bound_m;
     lower[i] = std::min(xi[i], start[i]) - bound;

@@ -49,7 +49,7 @@ struct ProfileResult {
 // that offset from the optimum: steps first_step * growth^i, i < steps, each way; `floor` is
 // the lowest objective still within the tolerance.
 ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor, int steps,
-                                 double growth = 2.0);
+                                 double growth);
 
 // The tolerance is twice the cost's own roughness at the peak (the curvature fit's residual RMS,
 // as a share of the peak), within 1% .. 5%: differences below it are noise, not information.
