@@ -11,7 +11,7 @@
 namespace liraco {
 namespace {
 
-constexpr std::size_t kBlockPoints = 4096;
+constexpr std::size_t kBlockPoints = 1024;
 
 constexpr std::size_t kChunkPoints = 1024;
 
@@ -330,7 +330,7 @@ CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, doub
   }
   std::vector<CostValue> partial(blocks_.size());
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
     partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
   CostValue total;
