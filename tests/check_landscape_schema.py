@@ -27,7 +27,7 @@ for group in ["curves", "slices", "grids"]:
         if [p.decode() if isinstance(p, bytes) else p for p in sweep.attrs["parameters"]] != parameters:
             problems.append(f"{group}/{name}: parameters attribute does not match the name")
         shape = tuple(len(sweep[f"axis{k}"]) for k in range(len(parameters)))
-        for dataset in ["phi", "normalised", "contained_points"]:
+        for dataset in ["phi", "normalised", "objective", "contained_points"]:
             d = sweep[dataset]
             if d.shape != shape:
                 problems.append(f"{group}/{name}/{dataset}: shape {d.shape}, axes {shape}")

@@ -15,7 +15,7 @@ CostFunction synthetic_cost(int threads = 0) {
   const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 6, 32, 8, kTruth);
   const Dataset dataset = load_dataset(dir, DatasetOptions{});
   return CostFunction(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m),
-                      {Restrainer::kParabolic, false, threads});
+                      {Restrainer::kParabolic, Objective::kPhi, {}, threads});
 }
 
 Xi perturbed(const Xi& xi, const Xi& delta) {

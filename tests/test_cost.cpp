@@ -103,7 +103,7 @@ TEST(Cost, MatchesABruteForcePerPointSum) {
   const std::vector<PreparedFrame> frames = synthetic_frames(IndexKind::kAuto);
   const Eigen::Isometry3d T = T_from_xi(kTruth, mount_from_name("rx180"));
   for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
-    const CostValue value = CostFunction(frames, {restrainer, false, 0}).evaluate(T);
+    const CostValue value = CostFunction(frames, {restrainer, Objective::kPhi, {}, 0}).evaluate(T);
     double phi = 0.0, band = 0.0;
     std::int64_t contained = 0;
     for (const PreparedFrame& frame : frames) {
@@ -139,8 +139,8 @@ TEST(Cost, IdenticalForOneAndTwoThreads) {
     Xi xi = kTruth;
     for (double& v : xi) v += random.uniform(-0.5, 0.5);
     const Eigen::Isometry3d T = T_from_xi(xi, mount_from_name("rx180"));
-    const CostValue one = CostFunction(frames, {Restrainer::kParabolic, false, 1}).evaluate(T);
-    const CostValue two = CostFunction(frames, {Restrainer::kParabolic, false, 2}).evaluate(T);
+    const CostValue one = CostFunction(frames, {Restrainer::kParabolic, Objective::kPhi, {}, 1}).evaluate(T);
+    const CostValue two = CostFunction(frames, {Restrainer::kParabolic, Objective::kPhi, {}, 2}).evaluate(T);
     EXPECT_EQ(one.phi, two.phi);  // bitwise: fixed-order reduction
     EXPECT_EQ(one.band_weight, two.band_weight);
     EXPECT_EQ(one.contained_points, two.contained_points);
@@ -148,7 +148,7 @@ TEST(Cost, IdenticalForOneAndTwoThreads) {
 }
 
 TEST(Cost, AnalyticCornerPeaksAtTheTruth) {
-  const CostFunction cost({corner_frame()}, {Restrainer::kParabolic, false, 0});
+  const CostFunction cost({corner_frame()}, {Restrainer::kParabolic, Objective::kPhi, {}, 0});
   const MountRotation identity = mount_from_name("identity");
   const double at_truth = cost.objective(T_from_xi({0, 0, 0, 0, 0, 0}, identity));
   EXPECT_GT(at_truth, 100.0);

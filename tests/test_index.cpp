@@ -179,8 +179,8 @@ TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
   }
   SeededRandom random(9);
   for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
-    const CostFunction polar_cost({polar_frame}, {restrainer, false, 2});
-    const CostFunction embree_cost({embree_frame}, {restrainer, false, 2});
+    const CostFunction polar_cost({polar_frame}, {restrainer, Objective::kPhi, {}, 2});
+    const CostFunction embree_cost({embree_frame}, {restrainer, Objective::kPhi, {}, 2});
     for (int trial = 0; trial < 5; ++trial) {
       const Xi xi{random.uniform(-2, 2), random.uniform(-2, 2), random.uniform(-5, 5),
                   random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-0.3, 0.3)};

@@ -176,7 +176,7 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
   const Hdf5File whole = Hdf5File::open_read_only(dir + "/whole.h5"), resumed = Hdf5File::open_read_only(dir + "/resumed.h5");
   for (const std::string group : {"curves", "slices", "grids"})
     for (const std::string& name : whole.children("/" + group))
-      for (const std::string dataset : {"phi", "normalised", "contained_points", "axis0"}) {
+      for (const std::string dataset : {"phi", "normalised", "objective", "contained_points", "axis0"}) {
         const std::string path = "/" + group + "/" + name + "/" + dataset;
         EXPECT_EQ(whole.read_doubles(path), resumed.read_doubles(path)) << path;
       }

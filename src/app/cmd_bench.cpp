@@ -63,7 +63,7 @@ nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads
   prepare.motion.compensate = which == BenchIndex::kPosed;
   const auto build_start = std::chrono::steady_clock::now();
   const CostFunction cost(prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m),
-                          {Restrainer::kParabolic, false, threads});
+                          {Restrainer::kParabolic, Objective::kPhi, {}, threads});
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
   const Xi centre = workload.dataset.T_radar_lidar_truth ? xi_from_T(*workload.dataset.T_radar_lidar_truth, workload.dataset.mount) : Xi{};
   SeededRandom random(7);

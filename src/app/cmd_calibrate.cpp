@@ -83,6 +83,13 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
   return out;
 }
 
+nlohmann::json cost_to_json(const CostValue& value, const CostOptions& options) {
+  return {{"phi", value.phi},
+          {"normalised", value.normalised()},
+          {"objective_value", value.objective(options)},
+          {"contained_points", value.contained_points}};
+}
+
 nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, const MountRotation& mount,
                            const CalibrationResult& result, const CostFunction& cost, const std::string& init_source,
                            double seconds, const Uncertainty& uncertainty, const ReportedUncertainty& reported) {
@@ -98,9 +105,9 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
   out["initial_guess"]["source"] = init_source;
   const CostValue at_start = cost.evaluate(T_from_xi(result.initial_xi, mount));
   const CostValue at_end = cost.evaluate(T_from_xi(result.xi, mount));
-  out["cost"] = {{"objective", cost.options().normalised ? "normalised" : "phi"},
-                 {"initial", {{"phi", at_start.phi}, {"normalised", at_start.normalised()}, {"contained_points", at_start.contained_points}}},
-                 {"estimate", {{"phi", at_end.phi}, {"normalised", at_end.normalised()}, {"contained_points", at_end.contained_points}}}};
+  out["cost"] = {{"objective", objective_name(cost.options().objective)},
+                 {"initial", cost_to_json(at_start, cost.options())},
+                 {"estimate", cost_to_json(at_end, cost.options())}};
   out["evaluations"] = result.evaluations;
   out["seconds"] = seconds;
   out["seed"] = cli.calibration.seed;
@@ -140,8 +147,11 @@ void print_summary(const nlohmann::json& out) {
   std::cout << std::setprecision(6) << "cost (" << out["cost"]["objective"].get<std::string>() << " objective): phi "
             << out["cost"]["initial"]["phi"].get<double>() << " -> " << out["cost"]["estimate"]["phi"].get<double>()
             << ", normalised " << out["cost"]["initial"]["normalised"].get<double>() << " -> "
-            << out["cost"]["estimate"]["normalised"].get<double>() << '\n';
-  std::cout << std::setw(10) << "param" << std::setw(12) << "initial" << std::setw(12) << "estimate" << std::setw(12)
+            << out["cost"]["estimate"]["normalised"].get<double>();
+  if (out["cost"]["objective"] == "coverage")
+    std::cout << ", coverage " << out["cost"]["initial"]["objective_value"].get<double>() << " -> "
+              << out["cost"]["estimate"]["objective_value"].get<double>();
+  std::cout << '\n' << std::setw(10) << "param" << std::setw(12) << "initial" << std::setw(12) << "estimate" << std::setw(12)
             << "~sigma";
   const bool truth = out.contains("ground_truth");
   if (truth) std::cout << std::setw(12) << "truth" << std::setw(12) << "error";

@@ -50,6 +50,8 @@ CommandRunner add_cost_command(CLI::App& app) {
                             {"contained_points", value.contained_points},
                             {"band_points", value.band_points},
                             {"band_weight", value.band_weight},
+                            {"objective", objective_name(cost.options().objective)},
+                            {"objective_value", value.objective(cost.options())},
                             {"frames", cost.frames().size()},
                             {"lidar_points", cost.point_count()},
                             {"index", index},
@@ -58,7 +60,8 @@ CommandRunner add_cost_command(CLI::App& app) {
     } else {
       std::cout << std::setprecision(10) << "xi " << format_xi(xi) << " (mount " << mount.name << ")\nphi "
                 << value.phi << "\ncontained_points " << value.contained_points << "\nnormalised "
-                << value.normalised() << "\nband_points " << value.band_points << "\nframes "
+                << value.normalised() << "\nband_points " << value.band_points << "\nobjective "
+                << objective_name(cost.options().objective) << ' ' << value.objective(cost.options()) << "\nframes "
                 << cost.frames().size() << ", lidar points " << cost.point_count() << ", index " << index << '\n';
     }
     return 0;

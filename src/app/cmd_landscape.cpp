@@ -36,7 +36,6 @@ LandscapeMetadata metadata_of(const LandscapeCli& cli, const Dataset& dataset, c
             {"dataset", dataset.root},
             {"layout", dataset_layout_name(dataset.layout)},
             {"pairing", cli.dataset.pairing},
-            {"objective", cli.engine.cost.normalised ? "normalised" : "phi"},
             {"index", cost.frames().front().index_name()},
             {"ground_removal", cli.engine.prepare.lidar.ground.enabled ? "on" : "off"},
             {"centre_source", cli.centre}};

@@ -119,7 +119,7 @@ void write_settings(Hdf5File& file, const TrialsCli& cli, const Dataset& dataset
   file.set_attribute("/", "algorithm", cli.trials.calibration.algorithm);
   file.set_attribute("/", "random_starts", static_cast<std::int64_t>(cli.trials.calibration.random_starts));
   file.set_attribute("/", "restrainer", cli.engine.restrainer);
-  file.set_attribute("/", "objective", std::string(cli.engine.cost.normalised ? "normalised" : "phi"));
+  file.set_attribute("/", "objective", std::string(objective_name(cli.engine.cost.objective)));
   file.set_attribute("/", "v_threshold", cli.engine.prepare.occupancy.v_threshold);
   file.set_attribute("/", "w_threshold", cli.engine.prepare.occupancy.w_threshold);
   file.set_attribute("/", "success_tolerance",

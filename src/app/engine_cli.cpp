@@ -16,7 +16,15 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_option("--max-range", occ.max_range_m, "radar crop [m]")->capture_default_str();
   command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
   command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper or box")->capture_default_str();
-  command.add_flag("--normalised", cost.normalised, "divide phi by the restrainer-weighted in-band point count");
+  command.add_option("--objective", objective,
+                     "what the searches maximise: phi (the paper's), normalised (phi / in-band weight) or coverage "
+                     "(occupied radar cells covered minus empty ones covered)")
+      ->capture_default_str();
+  command.add_flag("--normalised", normalised, "the same as --objective normalised");
+  command.add_option("--coverage-saturation", cost.coverage.saturation_weight,
+                     "coverage: a cell holding LiDAR weight S counts 1 - exp(-S / this)")->capture_default_str();
+  command.add_option("--false-alarm-weight", cost.coverage.false_alarm_weight,
+                     "coverage: the cost of a covered empty cell against an occupied one")->capture_default_str();
   command.add_option("--lidar-min-range", prepare.lidar.min_range_m, "drop LiDAR points nearer than this [m]")->capture_default_str();
   command.add_option("--lidar-max-range", prepare.lidar.max_range_m, "drop LiDAR points farther than this [m]");
   command.add_flag("--no-ground-removal", no_ground_removal, "keep ground points");
@@ -34,6 +42,12 @@ void EngineCli::add_to(CLI::App& command) {
 
 void EngineCli::resolve() {
   cost.restrainer = restrainer_from_name(restrainer);
+  cost.objective = objective_from_name(objective);
+  if (normalised) {
+    if (cost.objective == Objective::kCoverage) throw std::invalid_argument("--normalised contradicts --objective coverage");
+    cost.objective = Objective::kNormalised;
+  }
+  cost.coverage.validate();
   prepare.index = index_kind_from_name(index);
   prepare.lidar.ground.enabled = !no_ground_removal;
   if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
@@ -60,7 +74,9 @@ nlohmann::json EngineCli::to_json() const {
           {"max_range_m", occ.max_range_m},
           {"min_range_m", occ.min_range_m ? nlohmann::json(*occ.min_range_m) : nlohmann::json("dataset default")},
           {"restrainer", restrainer},
-          {"normalised", cost.normalised},
+          {"objective", objective_name(cost.objective)},
+          {"coverage_saturation", cost.coverage.saturation_weight},
+          {"false_alarm_weight", cost.coverage.false_alarm_weight},
           {"ground_removal", prepare.lidar.ground.enabled},
           {"beam_density_weighting", prepare.lidar.beam_density_weighting},
           {"lidar_min_range_m", prepare.lidar.min_range_m},

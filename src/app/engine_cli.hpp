@@ -13,6 +13,8 @@ struct EngineCli {
   PrepareOptions prepare;
   CostOptions cost;
   std::string restrainer = "parabolic";
+  std::string objective = "phi";
+  bool normalised = false;
   std::string index = "auto";
   double min_range_m = -1.0;
   bool no_ground_removal = false;

@@ -282,6 +282,72 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
   return sum;
 }
 
+// Coverage cells of a frame: cell (row, bin) is row * bins + bin; in-band points no occupied
+// frustum holds but whose cell the frame cannot name exactly (posed frusta, irregular rows) go
+// to a bucket of the same shape after those, numbered by their nominal row in the reference
+// frame. Buckets are never occupied.
+struct CoverageCells {
+  std::size_t bins, cells;
+  std::size_t cell(int row, int bin) const { return static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(bin); }
+  std::size_t bucket(int row, int bin) const { return cells + cell(row, bin); }
+};
+
+// The nominal row of an in-band batch point (-1: between rows).
+int batch_row(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t k) {
+  return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid, batch.x[k], batch.y[k]) : batch.row[k];
+}
+
+// One whole frame, on one thread: phi and the band counts as accumulate / accumulate_posed
+// compute them, and each in-band or contained point's weight added to its cell.
+CostValue accumulate_coverage(const PreparedFrame& frame, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                              const CostOptions& options, CellCoverage& coverage) {
+  const OccupancyGrid& grid = *frame.grid;
+  const CoverageCells numbering{static_cast<std::size_t>(grid.num_bins),
+                                static_cast<std::size_t>(grid.num_rows) * static_cast<std::size_t>(grid.num_bins)};
+  coverage.reset(2 * numbering.cells);
+  const bool rows_exact = !frame.posed && polar_index_applies(grid);
+  CostValue sum;
+  for_each_batch(frame, 0, frame.size(), R, t, options.restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+    for (std::size_t k = 0; k < survivors; ++k) {
+      const bool in_band = batch.bin[k] >= 0;
+      const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+      if (in_band) {
+        sum.band_weight += h;
+        ++sum.band_points;
+      }
+      Containment found;
+      double contained_value = 0.0;  // H * I * the point's weight
+      if (frame.posed) {
+        const PosedContainment posed = frame.posed->locate(batch.x[k], batch.y[k], batch.z[k]);
+        found = {posed.weight, posed.row, posed.bin};
+        contained_value = posed.value * batch.weight[k];
+      } else if (in_band) {
+        BandSample sample;
+        sample.in_band = true;
+        sample.bin = batch.bin[k];
+        sample.regular_row = batch.row[k];
+        found = frame.index->locate(batch.x[k], batch.y[k], batch.z[k], sample);
+        contained_value = h * found.weight;
+      }
+      if (found.weight > 0.0f) {
+        sum.phi += contained_value;
+        ++sum.contained_points;
+        coverage.add(numbering.cell(found.row, found.bin), contained_value / found.weight);
+        continue;
+      }
+      if (!in_band) continue;
+      const int row = batch_row(grid, batch, k);
+      if (row < 0) continue;
+      coverage.add(rows_exact ? numbering.cell(row, batch.bin[k]) : numbering.bucket(row, batch.bin[k]), h);
+    }
+  });
+  sum.coverage_sums = coverage.take(options.coverage.saturation_weight, [&](std::uint32_t cell) -> double {
+    if (cell >= numbering.cells) return 0.0;
+    return grid.weight_at(static_cast<int>(cell / numbering.bins), static_cast<int>(cell % numbering.bins));
+  });
+  return sum;
+}
+
 }  // namespace
 
 void CostValue::add(const CostValue& other) {
@@ -289,6 +355,17 @@ void CostValue::add(const CostValue& other) {
   band_weight += other.band_weight;
   contained_points += other.contained_points;
   band_points += other.band_points;
+  coverage_sums.occupied += other.coverage_sums.occupied;
+  coverage_sums.empty += other.coverage_sums.empty;
+}
+
+double CostValue::objective(const CostOptions& options) const {
+  switch (options.objective) {
+    case Objective::kPhi: return phi;
+    case Objective::kNormalised: return normalised();
+    case Objective::kCoverage: return coverage(options.coverage);
+  }
+  return phi;
 }
 
 CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options)
@@ -328,13 +405,28 @@ CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, doub
     R[f] = T.linear();
     t[f] = T.translation();
   }
-  std::vector<CostValue> partial(blocks_.size());
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
+  if (options_.objective == Objective::kCoverage) return evaluate_coverage(R, t, threads);
+  std::vector<CostValue> partial(blocks_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
     partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
   CostValue total;
   for (const CostValue& value : partial) total.add(value);
+  return total;
+}
+
+// Coverage needs each frame's cells whole: one frame per task, added in frame order.
+CostValue CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
+                                          int threads) const {
+  std::vector<CostValue> per_frame(frames_.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
+    thread_local CellCoverage coverage;
+    per_frame[f] = accumulate_coverage(frames_[f], R[f], t[f], options_, coverage);
+  }
+  CostValue total;
+  for (const CostValue& value : per_frame) total.add(value);
   return total;
 }
 

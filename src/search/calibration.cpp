@@ -43,7 +43,7 @@ struct FreeParameters {
   }
 };
 
-struct Objective {
+struct NloptObjective {
   const CostFunction* cost;
   const MountRotation* mount;
   FreeParameters parameters;
@@ -54,7 +54,7 @@ struct Objective {
 
 double negative_cost(const std::vector<double>& x, std::vector<double>& gradient, void* data) {
   (void)gradient;  // derivative-free algorithms only
-  auto* objective = static_cast<Objective*>(data);
+  auto* objective = static_cast<NloptObjective*>(data);
   ++objective->evaluations;
   const double value = objective->cost->objective(T_from_xi(objective->parameters.expand(x), *objective->mount));
   if (value > objective->best) {
@@ -113,7 +113,7 @@ std::array<bool, 6> parse_locked_parameters(const std::string& text) {
 namespace {
 
 // One NLopt run from `x` (free parameters); returns the status. `objective` keeps the best.
-std::string run_nlopt(Objective& objective, std::vector<double>& x, const Xi& lower, const Xi& upper,
+std::string run_nlopt(NloptObjective& objective, std::vector<double>& x, const Xi& lower, const Xi& upper,
                       const CalibrationOptions& options, double step_scale, int budget) {
   const std::vector<int>& free = objective.parameters.free;
   nlopt::opt optimiser(algorithm_from_name(options.algorithm), static_cast<unsigned>(free.size()));
@@ -148,7 +148,7 @@ std::string run_nlopt(Objective& objective, std::vector<double>& x, const Xi& lo
 
 LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
                            const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
-  Objective objective{&cost, &mount, {start, {}}, 0, -1e300, {}};
+  NloptObjective objective{&cost, &mount, {start, {}}, 0, -1e300, {}};
   for (int i = 0; i < 6; ++i)
     if (!options.locked[i]) objective.parameters.free.push_back(i);
   LocalResult result;

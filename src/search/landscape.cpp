@@ -85,6 +85,7 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const LandscapeSp
   }
   file.create_double_dataset(path + "/phi", dims);
   file.create_double_dataset(path + "/normalised", dims);
+  file.create_double_dataset(path + "/objective", dims);
   file.create_int64_dataset(path + "/contained_points", dims);
   file.set_attribute(path, "parameters", names);
   file.set_attribute(path, "units", units);
@@ -92,7 +93,8 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const LandscapeSp
 
 // Evaluates one row (the last axis) of a sweep; row is the flattened index of the other axes.
 void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeSweep& sweep, std::size_t row,
-                  std::vector<double>& phi, std::vector<double>& normalised, std::vector<std::int64_t>& contained) {
+                  std::vector<double>& phi, std::vector<double>& normalised, std::vector<double>& objective,
+                  std::vector<std::int64_t>& contained) {
   std::array<double, 7> point{};  // xi, then the time offset [ms]
   std::copy(spec.centre.begin(), spec.centre.end(), point.begin());
   point[kTimeOffsetParameter] = spec.centre_time_offset_ms;
@@ -105,6 +107,7 @@ void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const Lan
   const LandscapeAxis& last = sweep.axes.back();
   phi.clear();
   normalised.clear();
+  objective.clear();
   contained.clear();
   for (double offset : last.offsets) {
     point[last.parameter] = centre_of(spec, last.parameter) + offset;
@@ -113,6 +116,7 @@ void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const Lan
     const CostValue value = cost.evaluate_at(T_from_xi(xi, spec.mount), point[kTimeOffsetParameter] * 1e-3);
     phi.push_back(value.phi);
     normalised.push_back(value.normalised());
+    objective.push_back(value.objective(cost.options()));
     contained.push_back(value.contained_points);
   }
 }
@@ -180,11 +184,13 @@ void write_final(const std::string& path, const Hdf5File& partial, const Landsca
     const std::size_t row_length = sweep.axes.back().offsets.size();
     const std::vector<double> phi = partial.read_doubles(base + "/phi");
     const std::vector<double> normalised = partial.read_doubles(base + "/normalised");
+    const std::vector<double> objective = partial.read_doubles(base + "/objective");
     const std::vector<double> contained = partial.read_doubles(base + "/contained_points");
     for (std::size_t row = 0; row < rows_of(sweep); ++row) {
       const auto begin = static_cast<std::ptrdiff_t>(row * row_length), end = begin + static_cast<std::ptrdiff_t>(row_length);
       file.write_double_row(base + "/phi", row, std::vector<double>(phi.begin() + begin, phi.begin() + end));
       file.write_double_row(base + "/normalised", row, std::vector<double>(normalised.begin() + begin, normalised.begin() + end));
+      file.write_double_row(base + "/objective", row, std::vector<double>(objective.begin() + begin, objective.begin() + end));
       std::vector<std::int64_t> counts;
       for (auto it = contained.begin() + begin; it != contained.begin() + end; ++it) counts.push_back(static_cast<std::int64_t>(*it));
       file.write_int64_row(base + "/contained_points", row, counts);
@@ -306,15 +312,16 @@ LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& sp
     info.rows_resumed += progress.rows_done[path_of(sweep)];
   }
   std::size_t rows_done = info.rows_resumed, rows_this_run = 0;
-  std::vector<double> phi, normalised;
+  std::vector<double> phi, normalised, objective;
   std::vector<std::int64_t> contained;
   for (const LandscapeSweep& sweep : spec.sweeps) {
     const std::string path = path_of(sweep);
     for (std::size_t row = progress.rows_done[path]; row < rows_of(sweep); ++row) {
       if (stop_after_rows > 0 && rows_this_run >= stop_after_rows) return info;
-      evaluate_row(cost, spec, sweep, row, phi, normalised, contained);
+      evaluate_row(cost, spec, sweep, row, phi, normalised, objective, contained);
       file.write_double_row(path + "/phi", row, phi);
       file.write_double_row(path + "/normalised", row, normalised);
+      file.write_double_row(path + "/objective", row, objective);
       file.write_int64_row(path + "/contained_points", row, contained);
       file.flush();
       progress.rows_done[path] = row + 1;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "liraco/cost/cell_coverage.hpp"
+#include "liraco/cost/objective.hpp"
 #include "liraco/cost/prepared_frame.hpp"
 #include "liraco/cost/restrainer.hpp"
 
@@ -13,7 +15,8 @@ namespace liraco {
 
 struct CostOptions {
   Restrainer restrainer = Restrainer::kParabolic;
-  bool normalised = false;  // phi / (restrainer-weighted count of in-band, in-range points)
+  Objective objective = Objective::kPhi;
+  CoverageOptions coverage;  // used when objective is kCoverage
   int num_threads = 0;      // 0: OpenMP's default
   // The LiDAR scans were taken this long after their stamps, in the radar's clock: each frame's
   // points are moved by the sweep's ego-motion over it (frames without ego-motion are not).
@@ -25,8 +28,12 @@ struct CostValue {
   double band_weight = 0.0;  // sum of H over points in the height band and range limits
   std::int64_t contained_points = 0;
   std::int64_t band_points = 0;
+  CoverageSums coverage_sums;  // filled only when the objective is kCoverage
   double normalised() const { return band_weight > 0.0 ? phi / band_weight : 0.0; }
-  double objective(bool use_normalised) const { return use_normalised ? normalised() : phi; }
+  double coverage(const CoverageOptions& options) const {
+    return coverage_sums.occupied - options.false_alarm_weight * coverage_sums.empty;
+  }
+  double objective(const CostOptions& options) const;
   void add(const CostValue& other);
 };
 
@@ -39,7 +46,7 @@ class CostFunction {
   // As evaluate, with this LiDAR time offset instead of the configured one.
   CostValue evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const;
   double objective(const Eigen::Isometry3d& T_radar_lidar) const {
-    return evaluate(T_radar_lidar).objective(options_.normalised);
+    return evaluate(T_radar_lidar).objective(options_);
   }
   const CostOptions& options() const { return options_; }
   void set_lidar_time_offset_s(double offset_s) { options_.lidar_time_offset_s = offset_s; }
@@ -54,6 +61,8 @@ class CostFunction {
     std::size_t frame, begin, end;
   };
   CostValue evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const;
+  CostValue evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
+                              int threads) const;
 
   std::vector<PreparedFrame> frames_;
   CostOptions options_;
