@@ -10,6 +10,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/index/polar_index.hpp"
 #include "liraco/io/dataset.hpp"
+#include "liraco/search/calibration.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
 
@@ -37,7 +38,8 @@ int reference_row(const OccupancyGrid& grid, double x, double y) {
 
 // Per frame, every in-band point's weight H summed in its cell, then sum over cells of
 // I * (1 - exp(-S / s0)) (occupied) and of (1 - exp(-S / s0)) (empty).
-CoverageSums reference_coverage(const std::vector<PreparedFrame>& frames, const Eigen::Isometry3d& T, double s0) {
+CoverageSums reference_coverage(const std::vector<PreparedFrame>& frames, const Eigen::Isometry3d& T,
+                                double s0) {
   CoverageSums sums;
   for (const PreparedFrame& frame : frames) {
     const OccupancyGrid& grid = *frame.grid;
@@ -80,7 +82,9 @@ struct Face {
   double z_low, z_high;   // the LiDAR points' heights [m]
 };
 
-bool crosses_band(const Face& face, double half_height_m) { return face.z_low < half_height_m && face.z_high > -half_height_m; }
+bool crosses_band(const Face& face, double half_height_m) {
+  return face.z_low < half_height_m && face.z_high > -half_height_m;
+}
 
 // Range along azimuth a to the segment, or a negative number when it misses.
 double range_to(const Face& face, double a) {
@@ -147,8 +151,10 @@ TEST(Coverage, MatchesABruteForcePerCellSum) {
       const CoverageSums reference = reference_coverage(frames, T, cost.options().coverage.saturation_weight);
       EXPECT_GT(reference.occupied, 100.0);
       EXPECT_GT(reference.empty, 10.0);
-      EXPECT_NEAR(value.coverage_sums.occupied, reference.occupied, 1e-9 * reference.occupied) << index_kind_name(kind);
-      EXPECT_NEAR(value.coverage_sums.empty, reference.empty, 1e-9 * reference.empty) << index_kind_name(kind);
+      EXPECT_NEAR(value.coverage_sums.occupied, reference.occupied, 1e-9 * reference.occupied)
+          << index_kind_name(kind);
+      EXPECT_NEAR(value.coverage_sums.empty, reference.empty, 1e-9 * reference.empty)
+          << index_kind_name(kind);
       EXPECT_EQ(value.objective(cost.options()), value.coverage_sums.occupied - value.coverage_sums.empty);
       // phi and the band counts are the plain kernel's.
       const CostValue plain = CostFunction(frames, {}).evaluate(T);
@@ -173,7 +179,8 @@ TEST(Coverage, IdenticalForOneAndTwoThreadsAlsoWithPosedFrusta) {
   for (bool compensate : {false, true}) {
     PrepareOptions prepare;
     prepare.motion.compensate = compensate;
-    const std::vector<PreparedFrame> frames = prepare_frames(dataset.frames, prepare, dataset.radar_min_range_m);
+    const std::vector<PreparedFrame> frames =
+        prepare_frames(dataset.frames, prepare, dataset.radar_min_range_m);
     const CostValue one = CostFunction(frames, coverage_options(1)).evaluate(truth);
     const CostValue two = CostFunction(frames, coverage_options(2)).evaluate(truth);
     EXPECT_GT(one.coverage_sums.occupied, 100.0);
@@ -192,19 +199,22 @@ TEST(Coverage, IdenticalForOneAndTwoThreadsAlsoWithPosedFrusta) {
 // coverage loses either way: lifting covers the car's empty cells, lowering the canopy's.
 TEST(Coverage, PeaksAtTheTruthWherePhiIsPulledByAnEdgeInTheBand) {
   const std::vector<Face> faces = {
-      {12.0, -6.0, 12.0, 6.0, -0.6, 0.6},   // wall ahead
-      {0.5, 9.0, 12.0, 9.0, -0.6, 0.6},     // wall to the left
-      {2.0, -9.0, 10.0, -9.0, -0.6, 0.05},  // hedge to the right, top inside the band
+      {12.0, -6.0, 12.0, 6.0, -0.6, 0.6},    // wall ahead
+      {0.5, 9.0, 12.0, 9.0, -0.6, 0.6},      // wall to the left
+      {2.0, -9.0, 10.0, -9.0, -0.6, 0.05},   // hedge to the right, top inside the band
       {-8.0, -4.0, -8.0, 4.0, -0.8, -0.17},  // car behind, roof below the band (half-height 0.13-0.14 m)
       {-8.5, -4.0, -8.5, 4.0, 0.17, 1.2},    // canopy behind, bottom above the band
   };
   const CostFunction phi({faces_frame(faces)}, {});
   const CostFunction coverage({faces_frame(faces)}, coverage_options(0));
   const MountRotation identity = mount_from_name("identity");
-  auto at_tz = [&](const CostFunction& cost, double tz) { return cost.objective(T_from_xi({0, 0, 0, 0, 0, tz}, identity)); };
+  auto at_tz = [&](const CostFunction& cost, double tz) {
+    return cost.objective(T_from_xi({0, 0, 0, 0, 0, tz}, identity));
+  };
   EXPECT_GT(at_tz(phi, 0.08), 1.01 * at_tz(phi, 0.0));  // phi prefers the hedge lifted
   const double at_truth = at_tz(coverage, 0.0);
-  for (double tz : {-0.2, -0.15, -0.1, 0.1, 0.15, 0.2}) EXPECT_LT(at_tz(coverage, tz), at_truth) << "t_z " << tz;
+  for (double tz : {-0.2, -0.15, -0.1, 0.1, 0.15, 0.2})
+    EXPECT_LT(at_tz(coverage, tz), at_truth) << "t_z " << tz;
 }
 
 TEST(Coverage, ObjectiveNamesAndBadOptions) {
@@ -217,4 +227,25 @@ TEST(Coverage, ObjectiveNamesAndBadOptions) {
   bad = {};
   bad.false_alarm_weight = std::nan("");
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+// The same scene calibrated in t_z alone: phi settles with the hedge lifted, coverage (climbing
+// phi first, then coverage from there) returns to the truth.
+TEST(Coverage, StagedCalibrationReturnsToTheTruthWherePhiStaysOff) {
+  const std::vector<Face> faces = {
+      {12.0, -6.0, 12.0, 6.0, -0.6, 0.6},    {0.5, 9.0, 12.0, 9.0, -0.6, 0.6},   {2.0, -9.0, 10.0, -9.0, -0.6, 0.05},
+      {-8.0, -4.0, -8.0, 4.0, -0.8, -0.17}, {-8.5, -4.0, -8.5, 4.0, 0.17, 1.2},
+  };
+  const MountRotation identity = mount_from_name("identity");
+  CalibrationOptions options;
+  options.locked = {true, true, true, true, true, false};
+  options.random_starts = 0;
+  options.initial_step_m = 0.05;
+  const Xi start{0, 0, 0, 0, 0, 0.12};
+  const CalibrationResult phi = calibrate(CostFunction({faces_frame(faces)}, {}), identity, start, options);
+  const CalibrationResult coverage =
+      calibrate(CostFunction({faces_frame(faces)}, coverage_options(0)), identity, start, options);
+  EXPECT_GT(phi.xi[5], 0.06) << phi.xi[5];
+  EXPECT_LT(std::abs(coverage.xi[5]), 0.045) << "phi ended at " << phi.xi[5] << ", coverage at " << coverage.xi[5];  // the plateau: car roof and canopy 4.4 cm outside
+  EXPECT_GT(coverage.evaluations, coverage.starts.front().evaluations - 1);
 }

@@ -27,7 +27,7 @@ struct CalibrateCli {
   std::string estimate_range_offset;  // "RANGE_M:STEP_M" around the dataset's range offset
 };
 
-// --algorithm, --max-evals, --initial-step-deg/-m and --starts: every command that calibrates.
+// --algorithm, --max-evals, --initial-step-deg/-m, --starts and --no-phi-stage: every command that calibrates.
 void add_optimiser_options(CLI::App& command, CalibrationOptions& calibration);
 
 // Loads, calibrates, writes DIR/calibration.json and DIR/T_radar_lidar.txt, prints a summary.

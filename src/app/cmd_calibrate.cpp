@@ -126,7 +126,7 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
                     {"algorithm", c.algorithm}, {"bound_deg", c.bound_deg}, {"bound_m", c.bound_m},
                     {"initial_step_deg", c.initial_step_deg}, {"initial_step_m", c.initial_step_m},
                     {"xtol_deg", c.xtol_deg}, {"xtol_m", c.xtol_m}, {"max_evaluations_per_start", c.max_evaluations},
-                    {"random_starts", c.random_starts}, {"start_spread_deg", c.start_spread_deg},
+                    {"random_starts", c.random_starts}, {"phi_stage", c.phi_stage}, {"polish_rounds", c.polish_rounds}, {"start_spread_deg", c.start_spread_deg},
                     {"start_spread_m", c.start_spread_m}, {"locked", locked},
                     {"pairing", cli.dataset.pairing},
                     {"lidar_stamp", cli.dataset.lidar_stamp},
@@ -358,6 +358,11 @@ void add_optimiser_options(CLI::App& command, CalibrationOptions& c) {
   command.add_option("--initial-step-deg", c.initial_step_deg, "NLopt's first step for angles [deg]")->capture_default_str();
   command.add_option("--initial-step-m", c.initial_step_m, "NLopt's first step for translations [m]")->capture_default_str();
   command.add_option("--starts", c.random_starts, "random starts besides the guess")->capture_default_str();
+  command.add_option("--polish-rounds", c.polish_rounds,
+                     "objectives other than phi: rounds of climbs from the best moved +-0.5 deg / 0.05 m per parameter")
+      ->capture_default_str();
+  command.add_flag("!--no-phi-stage", c.phi_stage,
+                   "objectives other than phi: climb the configured objective directly, not from phi's optimum");
 }
 
 CommandRunner add_calibrate_command(CLI::App& app) {

@@ -120,6 +120,10 @@ void write_settings(Hdf5File& file, const TrialsCli& cli, const Dataset& dataset
   file.set_attribute("/", "random_starts", static_cast<std::int64_t>(cli.trials.calibration.random_starts));
   file.set_attribute("/", "restrainer", cli.engine.restrainer);
   file.set_attribute("/", "objective", std::string(objective_name(cli.engine.cost.objective)));
+  file.set_attribute("/", "coverage_saturation", cli.engine.cost.coverage.saturation_weight);
+  file.set_attribute("/", "false_alarm_weight", cli.engine.cost.coverage.false_alarm_weight);
+  file.set_attribute("/", "phi_stage", static_cast<std::int64_t>(cli.trials.calibration.phi_stage));
+  file.set_attribute("/", "polish_rounds", static_cast<std::int64_t>(cli.trials.calibration.polish_rounds));
   file.set_attribute("/", "v_threshold", cli.engine.prepare.occupancy.v_threshold);
   file.set_attribute("/", "w_threshold", cli.engine.prepare.occupancy.w_threshold);
   file.set_attribute("/", "success_tolerance",

@@ -398,6 +398,17 @@ Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::
 }
 
 CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const {
+  return evaluate_with(T_radar_lidar, lidar_time_offset_s, options_.objective);
+}
+
+double CostFunction::objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const {
+  CostOptions options = options_;
+  options.objective = objective;
+  return evaluate_with(T_radar_lidar, options_.lidar_time_offset_s, objective).objective(options);
+}
+
+CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s,
+                                      Objective objective) const {
   std::vector<Eigen::Matrix3d> R(frames_.size());
   std::vector<Eigen::Vector3d> t(frames_.size());
   for (std::size_t f = 0; f < frames_.size(); ++f) {
@@ -406,7 +417,7 @@ CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, doub
     t[f] = T.translation();
   }
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
-  if (options_.objective == Objective::kCoverage) return evaluate_coverage(R, t, threads);
+  if (objective == Objective::kCoverage) return evaluate_coverage(R, t, threads);
   std::vector<CostValue> partial(blocks_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)

@@ -14,9 +14,12 @@ Objective objective_from_name(const std::string& name) {
 
 const char* objective_name(Objective objective) {
   switch (objective) {
-    case Objective::kPhi: return "phi";
-    case Objective::kNormalised: return "normalised";
-    case Objective::kCoverage: return "coverage";
+    case Objective::kPhi:
+      return "phi";
+    case Objective::kNormalised:
+      return "normalised";
+    case Objective::kCoverage:
+      return "coverage";
   }
   return "?";
 }

@@ -45,6 +45,7 @@ struct FreeParameters {
 
 struct NloptObjective {
   const CostFunction* cost;
+  Objective maximised;
   const MountRotation* mount;
   FreeParameters parameters;
   int evaluations = 0;
@@ -56,7 +57,8 @@ double negative_cost(const std::vector<double>& x, std::vector<double>& gradient
   (void)gradient;  // derivative-free algorithms only
   auto* objective = static_cast<NloptObjective*>(data);
   ++objective->evaluations;
-  const double value = objective->cost->objective(T_from_xi(objective->parameters.expand(x), *objective->mount));
+  const double value =
+      objective->cost->objective_as(T_from_xi(objective->parameters.expand(x), *objective->mount), objective->maximised);
   if (value > objective->best) {
     objective->best = value;
     objective->best_x = x;
@@ -78,6 +80,8 @@ void CalibrationOptions::validate() const {
   if (!(initial_step_deg > 0.0) || !(initial_step_m > 0.0)) throw std::invalid_argument("initial steps must be positive");
   if (max_evaluations < 1) throw std::invalid_argument("the evaluation budget must be at least 1");
   if (random_starts < 0) throw std::invalid_argument("the number of random starts must not be negative");
+  if (polish_rounds < 0 || !(polish_step_deg > 0.0) || !(polish_step_m > 0.0))
+    throw std::invalid_argument("--polish-rounds must not be negative and the polish steps must be positive");
   if (start_spread_deg > bound_deg || start_spread_m > bound_m)
     throw std::invalid_argument("random starts must lie inside the bounds (spread <= bound)");
   if (std::all_of(locked.begin(), locked.end(), [](bool b) { return b; }))
@@ -146,9 +150,11 @@ std::string run_nlopt(NloptObjective& objective, std::vector<double>& x, const X
 
 }  // namespace
 
-LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
-                           const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
-  NloptObjective objective{&cost, &mount, {start, {}}, 0, -1e300, {}};
+namespace {
+
+LocalResult refine_objective(const CostFunction& cost, Objective maximised, const MountRotation& mount, const Xi& start,
+                             const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
+  NloptObjective objective{&cost, maximised, &mount, {start, {}}, 0, -1e300, {}};
   for (int i = 0; i < 6; ++i)
     if (!options.locked[i]) objective.parameters.free.push_back(i);
   LocalResult result;
@@ -172,6 +178,57 @@ LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount,
   result.evaluations = objective.evaluations;
   return result;
 }
+
+}  // namespace
+
+LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+                           const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
+  const Objective target = cost.options().objective;
+  if (!options.phi_stage || target == Objective::kPhi) return refine_objective(cost, target, mount, start, lower, upper, options);
+  const LocalResult first = refine_objective(cost, Objective::kPhi, mount, start, lower, upper, options);
+  LocalResult result = refine_objective(cost, target, mount, first.xi, lower, upper, options);
+  result.start = start;
+  result.objective_start = cost.objective(T_from_xi(start, mount));
+  result.evaluations += first.evaluations + 1;
+  return result;
+}
+
+namespace {
+
+// Basin hopping around the best optimum: the configured objective climbed directly from the best
+// moved one polish step down and up each free parameter in turn; the first better end becomes the
+// best and the next round starts from it. Coverage's optima near the truth lie along ridges (roll
+// against t_z on a street) with small bumps a single climb stops at.
+void polish(const CostFunction& cost, const MountRotation& mount, const Xi& lower, const Xi& upper,
+            const CalibrationOptions& options, CalibrationResult& result) {
+  CalibrationOptions direct = options;
+  direct.phi_stage = false;
+  direct.initial_step_deg = 0.5 * options.polish_step_deg;
+  direct.initial_step_m = 0.5 * options.polish_step_m;
+  for (int round = 0; round < options.polish_rounds; ++round) {
+    const LocalResult best = result.starts[result.best_start];
+    bool improved = false;
+    for (int i = 0; i < 6 && !improved; ++i) {
+      if (options.locked[i]) continue;
+      for (double sign : {-1.0, 1.0}) {
+        Xi start = best.xi;
+        start[i] += sign * (xi_param_is_angle(i) ? options.polish_step_deg : options.polish_step_m);
+        LocalResult hop = refine_objective(cost, cost.options().objective, mount, start, lower, upper, direct);
+        hop.nlopt_status = "polish: " + hop.nlopt_status;
+        result.evaluations += hop.evaluations;
+        result.starts.push_back(hop);
+        if (hop.objective > result.starts[result.best_start].objective) {
+          result.best_start = result.starts.size() - 1;
+          improved = true;
+          break;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+}
+
+}  // namespace
 
 CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
                             const CalibrationOptions& options) {
@@ -199,6 +256,7 @@ CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount
   result.objective_initial = result.starts.front().objective_start;
   for (std::size_t s = 0; s < result.starts.size(); ++s)
     if (result.starts[s].objective > result.starts[result.best_start].objective) result.best_start = s;
+  if (options.polish_rounds > 0 && cost.options().objective != Objective::kPhi) polish(cost, mount, lower, upper, options, result);
   result.xi = result.starts[result.best_start].xi;
   result.objective = result.starts[result.best_start].objective;
   return result;

@@ -48,6 +48,8 @@ class CostFunction {
   double objective(const Eigen::Isometry3d& T_radar_lidar) const {
     return evaluate(T_radar_lidar).objective(options_);
   }
+  // The value of another objective than the configured one (the staged search's first stage).
+  double objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const;
   const CostOptions& options() const { return options_; }
   void set_lidar_time_offset_s(double offset_s) { options_.lidar_time_offset_s = offset_s; }
   // T_radar_lidar as applied to one frame's points (with the time offset's motion).
@@ -60,6 +62,7 @@ class CostFunction {
   struct Block {
     std::size_t frame, begin, end;
   };
+  CostValue evaluate_with(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s, Objective objective) const;
   CostValue evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const;
   CostValue evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
                               int threads) const;

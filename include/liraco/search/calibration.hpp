@@ -22,6 +22,14 @@ struct CalibrationOptions {
   double xtol_m = 1e-4;
   int max_evaluations = 1500;  // per start
   int refinement_rounds = 4;   // reruns from the incumbent with halved initial steps
+  // Objectives other than phi: each start climbs phi first (smooth and never rewarding an empty
+  // band, so robust far from the optimum), then the configured objective from there.
+  bool phi_stage = true;
+  // Objectives other than phi, after the starts: rounds of climbs from the best moved +- one
+  // polish step along each free parameter, while one of them ends higher (0: none).
+  int polish_rounds = 3;
+  double polish_step_deg = 0.5;
+  double polish_step_m = 0.05;
   int random_starts = 4;       // besides the guess (the paper: 2; 4 on evidence, docs/accuracy.md)
   double start_spread_deg = 5.0;  // random starts: uniform within guess +- these
   double start_spread_m = 1.0;
@@ -58,7 +66,8 @@ struct CalibrationResult {
   std::vector<LocalResult> starts;
 };
 
-// Maximises the cost's objective from `start` within the box [lower, upper].
+// Maximises the cost's objective from `start` within the box [lower, upper] (through phi's
+// optimum first when options.phi_stage and the objective is not phi; evaluations count both).
 LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
                            const Xi& lower, const Xi& upper, const CalibrationOptions& options);
 
