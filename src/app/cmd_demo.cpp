@@ -19,6 +19,7 @@ struct DemoCli {
   std::string perturbation = "2,-2,3,0.5,0.5,0.3";
   std::string layout = "boreas";
   int starts = 2;
+  std::string objective = "coverage";  // phi pulls roll, pitch and t_z on this rig (docs/design.md)
 };
 
 }  // namespace
@@ -34,6 +35,7 @@ CommandRunner add_demo_command(CLI::App& app) {
   command->add_option("--perturbation", cli->perturbation, "initial guess = truth + this")->capture_default_str();
   command->add_option("--layout", cli->layout, "boreas or orr")->capture_default_str();
   command->add_option("--starts", cli->starts, "random starts besides the guess")->capture_default_str();
+  command->add_option("--objective", cli->objective, "phi, normalised or coverage")->capture_default_str();
   return [cli]() {
     if (cli->frames < 1 || cli->lidar_beams < 4) throw std::invalid_argument("--frames >= 1 and --lidar-beams >= 4");
     SyntheticDatasetOptions sim;
@@ -57,6 +59,7 @@ CommandRunner add_demo_command(CLI::App& app) {
     calibrate.out_dir = cli->out_dir;
     calibrate.calibration.seed = cli->seed;
     calibrate.calibration.random_starts = cli->starts;
+    calibrate.engine.objective = cli->objective;
     std::cout << "initial guess = truth + (" << cli->perturbation << ")\n";
     return run_calibrate(calibrate);
   };
