@@ -30,6 +30,10 @@ expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data
 expect_one_line_error "bad xi" "must have 6" "$liraco" cost "$data" --xi 1,2,3
 expect_one_line_error "unknown restrainer" "unknown restrainer" "$liraco" cost "$data" --restrainer cubic
 expect_one_line_error "unknown index" "unknown index" "$liraco" cost "$data" --index kd
+expect_one_line_error "unknown objective" "unknown objective" "$liraco" cost "$data" --objective likelihood
+expect_one_line_error "zero coverage saturation" "must be a positive number" "$liraco" cost "$data" --objective coverage --coverage-saturation 0
+expect_one_line_error "normalised and coverage at once" "contradicts" "$liraco" cost "$data" --normalised --objective coverage
+expect_one_line_error "negative polish rounds" "polish" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --polish-rounds -1 --out "$tmp/r"
 expect_one_line_error "unknown algorithm" "unknown algorithm" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --algorithm newton --out "$tmp/r"
 expect_one_line_error "bounds exclude the random starts" "inside the bounds" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-m 0.5 --out "$tmp/r"
 expect_one_line_error "zero bounds" "bounds must be positive" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-deg 0 --out "$tmp/r"
