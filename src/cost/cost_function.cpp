@@ -240,9 +240,18 @@ void for_each_batch(const PreparedFrame& frame, std::size_t begin, std::size_t e
   }
 }
 
+// Where the accumulations report each point's cell: nowhere for phi and the normalised cost
+// (compiled away); CoverageSink for the coverage objective.
+struct NoCells {
+  void contained(const SurvivorBatch&, std::size_t, double) {}
+  void contained_in(int, int, double) {}
+  void empty(const SurvivorBatch&, std::size_t, double) {}
+};
+
 // Frusta as recorded: the index answers the in-band survivors of each batch at once.
+template <typename Cells>
 CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                     const Eigen::Vector3d& t, Restrainer restrainer) {
+                     const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const ContainmentIndex& index = *frame.index;
   CostValue sum;
   float weight[kChunkPoints];
@@ -253,9 +262,13 @@ CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t 
       const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
       ++sum.band_points;
-      if (weight[k] == 0.0f) continue;
+      if (weight[k] == 0.0f) {
+        cells.empty(batch, k, h);
+        continue;
+      }
       sum.phi += h * weight[k];
       ++sum.contained_points;
+      cells.contained(batch, k, h);
     }
   });
   return sum;
@@ -263,51 +276,12 @@ CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t 
 
 // Motion-compensated: the band weight (the normalised cost's denominator) is counted in the
 // reference frame; containment and the restrainer come from the posed frustum's own frame.
+template <typename Cells>
 CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                           const Eigen::Vector3d& t, Restrainer restrainer) {
+                           const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
   for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
-    for (std::size_t k = 0; k < survivors; ++k) {
-      if (batch.bin[k] >= 0) {
-        sum.band_weight += batch.restrainer[k] * batch.weight[k];
-        ++sum.band_points;
-      }
-      const PosedContainment found = posed.locate(batch.x[k], batch.y[k], batch.z[k]);
-      if (found.value == 0.0) continue;
-      sum.phi += found.value * batch.weight[k];
-      ++sum.contained_points;
-    }
-  });
-  return sum;
-}
-
-// Coverage cells of a frame: cell (row, bin) is row * bins + bin; in-band points no occupied
-// frustum holds but whose cell the frame cannot name exactly (posed frusta, irregular rows) go
-// to a bucket of the same shape after those, numbered by their nominal row in the reference
-// frame. Buckets are never occupied.
-struct CoverageCells {
-  std::size_t bins, cells;
-  std::size_t cell(int row, int bin) const { return static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(bin); }
-  std::size_t bucket(int row, int bin) const { return cells + cell(row, bin); }
-};
-
-// The nominal row of an in-band batch point (-1: between rows).
-int batch_row(const OccupancyGrid& grid, const SurvivorBatch& batch, std::size_t k) {
-  return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid, batch.x[k], batch.y[k]) : batch.row[k];
-}
-
-// One whole frame, on one thread: phi and the band counts as accumulate / accumulate_posed
-// compute them, and each in-band or contained point's weight added to its cell.
-CostValue accumulate_coverage(const PreparedFrame& frame, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                              const CostOptions& options, CellCoverage& coverage) {
-  const OccupancyGrid& grid = *frame.grid;
-  const CoverageCells numbering{static_cast<std::size_t>(grid.num_bins),
-                                static_cast<std::size_t>(grid.num_rows) * static_cast<std::size_t>(grid.num_bins)};
-  coverage.reset(2 * numbering.cells);
-  const bool rows_exact = !frame.posed && polar_index_applies(grid);
-  CostValue sum;
-  for_each_batch(frame, 0, frame.size(), R, t, options.restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
     for (std::size_t k = 0; k < survivors; ++k) {
       const bool in_band = batch.bin[k] >= 0;
       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
@@ -315,36 +289,80 @@ CostValue accumulate_coverage(const PreparedFrame& frame, const Eigen::Matrix3d&
         sum.band_weight += h;
         ++sum.band_points;
       }
-      Containment found;
-      double contained_value = 0.0;  // H * I * the point's weight
-      if (frame.posed) {
-        const PosedContainment posed = frame.posed->locate(batch.x[k], batch.y[k], batch.z[k]);
-        found = {posed.weight, posed.row, posed.bin};
-        contained_value = posed.value * batch.weight[k];
-      } else if (in_band) {
-        BandSample sample;
-        sample.in_band = true;
-        sample.bin = batch.bin[k];
-        sample.regular_row = batch.row[k];
-        found = frame.index->locate(batch.x[k], batch.y[k], batch.z[k], sample);
-        contained_value = h * found.weight;
-      }
-      if (found.weight > 0.0f) {
-        sum.phi += contained_value;
-        ++sum.contained_points;
-        coverage.add(numbering.cell(found.row, found.bin), contained_value / found.weight);
+      const PosedContainment found = posed.locate(batch.x[k], batch.y[k], batch.z[k]);
+      if (found.value == 0.0) {
+        if (in_band) cells.empty(batch, k, h);
         continue;
       }
-      if (!in_band) continue;
-      const int row = batch_row(grid, batch, k);
-      if (row < 0) continue;
-      coverage.add(rows_exact ? numbering.cell(row, batch.bin[k]) : numbering.bucket(row, batch.bin[k]), h);
+      sum.phi += found.value * batch.weight[k];
+      ++sum.contained_points;
+      cells.contained_in(found.row, found.bin, found.value / found.weight * batch.weight[k]);
     }
   });
-  sum.coverage_sums = coverage.take(options.coverage.saturation_weight, [&](std::uint32_t cell) -> double {
-    if (cell >= numbering.cells) return 0.0;
-    return grid.weight_at(static_cast<int>(cell / numbering.bins), static_cast<int>(cell % numbering.bins));
-  });
+  return sum;
+}
+
+// The coverage objective's cells of one frame: cell (row, bin) is row * bins + bin. In-band
+// points no occupied frustum holds, where the frame cannot name their cell exactly (posed
+// frusta, irregular rows), go to a bucket of the same shape after those, numbered by their
+// nominal row in the reference frame; buckets are never occupied.
+class CoverageSink {
+ public:
+  CoverageSink(const PreparedFrame& frame, CellCoverage& coverage)
+      : frame_(frame),
+        grid_(*frame.grid),
+        bins_(static_cast<std::size_t>(grid_.num_bins)),
+        cells_(static_cast<std::size_t>(grid_.num_rows) * bins_),
+        rows_exact_(!frame.posed && polar_index_applies(grid_)),
+        coverage_(coverage) {
+    coverage_.reset(2 * cells_);
+  }
+  // A contained point of frusta as recorded: its cell is its row's on a regular sweep, else the
+  // index's answer.
+  void contained(const SurvivorBatch& batch, std::size_t k, double h) {
+    if (rows_exact_) {
+      coverage_.add(cell(nominal_row(batch, k), batch.bin[k]), h);
+      return;
+    }
+    BandSample sample;
+    sample.in_band = true;
+    sample.bin = batch.bin[k];
+    const Containment found = frame_.index->locate(batch.x[k], batch.y[k], batch.z[k], sample);
+    coverage_.add(cell(found.row, found.bin), h);
+  }
+  void contained_in(int row, int bin, double h) { coverage_.add(cell(row, bin), h); }
+  void empty(const SurvivorBatch& batch, std::size_t k, double h) {
+    const int row = nominal_row(batch, k);
+    if (row < 0) return;  // between rows
+    coverage_.add(rows_exact_ ? cell(row, batch.bin[k]) : cells_ + cell(row, batch.bin[k]), h);
+  }
+  CoverageSums take(double saturation_weight) {
+    return coverage_.take(saturation_weight, [&](std::uint32_t id) -> double {
+      if (id >= cells_) return 0.0;
+      return grid_.weight_at(static_cast<int>(id / bins_), static_cast<int>(id % bins_));
+    });
+  }
+
+ private:
+  std::size_t cell(int row, int bin) const { return static_cast<std::size_t>(row) * bins_ + static_cast<std::size_t>(bin); }
+  int nominal_row(const SurvivorBatch& batch, std::size_t k) const {
+    return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, batch.x[k], batch.y[k]) : batch.row[k];
+  }
+
+  const PreparedFrame& frame_;
+  const OccupancyGrid& grid_;
+  std::size_t bins_, cells_;
+  bool rows_exact_;
+  CellCoverage& coverage_;
+};
+
+// One whole frame on one thread (a cell's sum must be complete before it saturates).
+CostValue accumulate_coverage(const PreparedFrame& frame, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                              const CostOptions& options, CellCoverage& coverage) {
+  CoverageSink cells(frame, coverage);
+  CostValue sum = frame.posed ? accumulate_posed(frame, 0, frame.size(), R, t, options.restrainer, cells)
+                              : accumulate(frame, 0, frame.size(), R, t, options.restrainer, cells);
+  sum.coverage_sums = cells.take(options.coverage.saturation_weight);
   return sum;
 }
 
@@ -386,8 +404,9 @@ std::size_t CostFunction::point_count() const {
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
-  if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer);
-  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer);
+  NoCells cells;
+  if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer, cells);
+  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer, cells);
 }
 
 Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
