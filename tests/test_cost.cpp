@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "liraco/cost/cost_function.hpp"
-#include "liraco/index/polar_index.hpp"
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/lidar/beam_density.hpp"
@@ -44,28 +43,10 @@ bool hits_corner(double azimuth_rad, double& range_m) {
 }
 
 PreparedFrame corner_frame() {
-  RadarSweep sweep;
-  sweep.num_rows = 400;
-  sweep.num_bins = 400;
-  sweep.range = {0.1, 0.0, 0.5};
-  sweep.power.assign(400 * 400, 0);
-  for (int r = 0; r < 400; ++r) {
-    sweep.encoder_count.push_back(static_cast<std::uint16_t>(r * 14));
-    sweep.encoder_angle_rad.push_back(r * 14 * 2 * kPi / 5600);
-    sweep.row_time_us.push_back(r);
-    sweep.row_flag.push_back(255);
-    sweep.row_valid.push_back(true);
-    for (double da : {-0.4, -0.2, 0.0, 0.2, 0.4}) {  // the wall across the row's 0.9 deg
-      double range = 0;
-      if (!hits_corner(sweep.encoder_angle_rad[r] + deg_to_rad(da), range)) continue;
-      const int bin = static_cast<int>(std::floor(range / 0.1));
-      if (bin < 400) sweep.power[static_cast<std::size_t>(r) * 400 + bin] = 200;
-    }
-  }
-  PreparedFrame frame;
-  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(sweep, OccupancyOptions{}, 0.0));
-  frame.index = std::make_shared<PolarIndex>(*grid);
-  frame.grid = grid;
+  PreparedFrame frame = test::polar_frame_of_walls([](double azimuth_rad) {
+    double range = 0;
+    return hits_corner(azimuth_rad, range) ? std::vector<double>{range} : std::vector<double>{};
+  });
   SeededRandom random(2);
   for (int i = 0; i < 40000; ++i) {  // LiDAR points on the walls, heights in [-0.6, 0.6] m
     const double z = random.uniform(-0.6, 0.6);

@@ -8,7 +8,6 @@
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/geometry/rotation.hpp"
-#include "liraco/index/polar_index.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/util/seeded_random.hpp"
@@ -98,30 +97,15 @@ double range_to(const Face& face, double a) {
 }
 
 PreparedFrame faces_frame(const std::vector<Face>& faces) {
-  RadarSweep sweep;
-  sweep.num_rows = 400;
-  sweep.num_bins = 400;
-  sweep.range = {0.1, 0.0, 0.5};
-  sweep.power.assign(400 * 400, 0);
   const double tan_half = std::tan(deg_to_rad(0.9));
-  for (int r = 0; r < 400; ++r) {
-    sweep.encoder_count.push_back(static_cast<std::uint16_t>(r * 14));
-    sweep.encoder_angle_rad.push_back(r * 14 * 2 * kPi / 5600);
-    sweep.row_time_us.push_back(r);
-    sweep.row_flag.push_back(255);
-    sweep.row_valid.push_back(true);
-    for (double da : {-0.4, -0.2, 0.0, 0.2, 0.4})
-      for (const Face& face : faces) {
-        const double range = range_to(face, sweep.encoder_angle_rad[r] + deg_to_rad(da));
-        if (range <= 0.0 || !crosses_band(face, range * tan_half)) continue;
-        const int bin = static_cast<int>(std::floor(range / 0.1));
-        if (bin < 400) sweep.power[static_cast<std::size_t>(r) * 400 + bin] = 200;
-      }
-  }
-  PreparedFrame frame;
-  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(sweep, OccupancyOptions{}, 0.0));
-  frame.index = std::make_shared<PolarIndex>(*grid);
-  frame.grid = grid;
+  PreparedFrame frame = test::polar_frame_of_walls([&](double azimuth_rad) {
+    std::vector<double> ranges;
+    for (const Face& face : faces) {
+      const double range = range_to(face, azimuth_rad);
+      if (range > 0.0 && crosses_band(face, range * tan_half)) ranges.push_back(range);
+    }
+    return ranges;
+  });
   SeededRandom random(2);
   for (const Face& face : faces) {
     const double length = std::hypot(face.x1 - face.x0, face.y1 - face.y0);

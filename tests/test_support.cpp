@@ -8,6 +8,9 @@
 #include <map>
 #include <mutex>
 
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/index/polar_index.hpp"
+
 namespace fs = std::filesystem;
 
 namespace liraco::test {
@@ -63,6 +66,31 @@ Containment reference_locate(const OccupancyGrid& grid, double x, double y, doub
     if (cell.weight > best.weight) best = {cell.weight, cell.row, cell.bin};
   }
   return best;
+}
+
+PreparedFrame polar_frame_of_walls(const std::function<std::vector<double>(double azimuth_rad)>& ranges_hit) {
+  RadarSweep sweep;
+  sweep.num_rows = 400;
+  sweep.num_bins = 400;
+  sweep.range = {0.1, 0.0, 0.5};
+  sweep.power.assign(400 * 400, 0);
+  for (int r = 0; r < 400; ++r) {
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(r * 14));
+    sweep.encoder_angle_rad.push_back(r * 14 * 2 * kPi / 5600);
+    sweep.row_time_us.push_back(r);
+    sweep.row_flag.push_back(255);
+    sweep.row_valid.push_back(true);
+    for (double da : {-0.4, -0.2, 0.0, 0.2, 0.4})
+      for (double range : ranges_hit(sweep.encoder_angle_rad[r] + deg_to_rad(da))) {
+        const int bin = static_cast<int>(std::floor(range / 0.1));
+        if (bin < 400) sweep.power[static_cast<std::size_t>(r) * 400 + bin] = 200;
+      }
+  }
+  PreparedFrame frame;
+  auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(sweep, OccupancyOptions{}, 0.0));
+  frame.index = std::make_shared<PolarIndex>(*grid);
+  frame.grid = grid;
+  return frame;
 }
 
 }  // namespace liraco::test

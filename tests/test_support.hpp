@@ -1,6 +1,10 @@
 #pragma once
 // Helpers shared by the tests: where the real data is, scratch folders, small simulated sets.
+#include <functional>
 #include <string>
+#include <vector>
+
+#include "liraco/cost/prepared_frame.hpp"
 
 #include "liraco/index/containment_index.hpp"
 #include "liraco/io/dataset.hpp"
@@ -20,6 +24,11 @@ std::string scratch_dir(const std::string& label);
 // A small simulated dataset (few LiDAR beams, few frames), written once per process per key.
 std::string small_synthetic_dataset(DatasetLayout layout, int frames, int lidar_beams, std::uint64_t seed,
                                     const Xi& truth_xi);
+
+// A frame over a 400 x 400 sweep (0.1 m bins, rows 0.9 deg apart), with the polar index and
+// no LiDAR points: each row's cell is set to 200 at every range `ranges_hit(azimuth_rad)` gives
+// for five rays across the row's 0.9 deg.
+PreparedFrame polar_frame_of_walls(const std::function<std::vector<double>(double azimuth_rad)>& ranges_hit);
 
 // Independent reference: every occupied frustum tested on its own, in long double; the
 // largest weight of the frusta that hold the point.

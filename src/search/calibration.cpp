@@ -148,10 +148,6 @@ std::string run_nlopt(NloptObjective& objective, std::vector<double>& x, const X
   }
 }
 
-}  // namespace
-
-namespace {
-
 LocalResult refine_objective(const CostFunction& cost, Objective maximised, const MountRotation& mount, const Xi& start,
                              const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
   NloptObjective objective{&cost, maximised, &mount, {start, {}}, 0, -1e300, {}};
@@ -178,22 +174,6 @@ LocalResult refine_objective(const CostFunction& cost, Objective maximised, cons
   result.evaluations = objective.evaluations;
   return result;
 }
-
-}  // namespace
-
-LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
-                           const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
-  const Objective target = cost.options().objective;
-  if (!options.phi_stage || target == Objective::kPhi) return refine_objective(cost, target, mount, start, lower, upper, options);
-  const LocalResult first = refine_objective(cost, Objective::kPhi, mount, start, lower, upper, options);
-  LocalResult result = refine_objective(cost, target, mount, first.xi, lower, upper, options);
-  result.start = start;
-  result.objective_start = cost.objective(T_from_xi(start, mount));
-  result.evaluations += first.evaluations + 1;
-  return result;
-}
-
-namespace {
 
 // Basin hopping around the best optimum: the configured objective climbed directly from the best
 // moved one polish step down and up each free parameter in turn; the first better end becomes the
@@ -229,6 +209,18 @@ void polish(const CostFunction& cost, const MountRotation& mount, const Xi& lowe
 }
 
 }  // namespace
+
+LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+                           const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
+  const Objective target = cost.options().objective;
+  if (!options.phi_stage || target == Objective::kPhi) return refine_objective(cost, target, mount, start, lower, upper, options);
+  const LocalResult first = refine_objective(cost, Objective::kPhi, mount, start, lower, upper, options);
+  LocalResult result = refine_objective(cost, target, mount, first.xi, lower, upper, options);
+  result.start = start;
+  result.objective_start = cost.objective(T_from_xi(start, mount));
+  result.evaluations += first.evaluations + 1;
+  return result;
+}
 
 CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
                             const CalibrationOptions& options) {
