@@ -24,6 +24,11 @@ expect_one_line_error() {  # description, expected fragment, command...
 data="$tmp/demo/data"
 mkdir -p "$tmp/unknown/images"
 
+printf '{"name": "x", "layout": "street", "mater' >"$tmp/truncated-scene.json"
+expect_one_line_error "unknown scene" "unknown scene 'mars'" "$liraco" simulate --scene mars --frames 1 --out "$tmp/s1"
+expect_one_line_error "truncated scene file" "truncated-scene.json" "$liraco" simulate --scene "$tmp/truncated-scene.json" --frames 1 --out "$tmp/s2"
+expect_one_line_error "a radar model as the LiDAR" "not a lidar model" "$liraco" simulate --lidar "$PWD/data/sensors/navtech-cts350x.json" --frames 1 --out "$tmp/s3"
+expect_one_line_error "unknown radar model" "unknown radar model" "$liraco" simulate --radar navtech-ciao --frames 1 --out "$tmp/s4"
 expect_one_line_error "missing folder" "not a folder" "$liraco" inspect "$tmp/nope"
 expect_one_line_error "unknown layout" "unknown dataset layout" "$liraco" inspect "$tmp/unknown"
 expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data" --v-th 90 --w-th 80

@@ -7,6 +7,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/synth/sensor_models.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
 #include "test_support.hpp"
 
@@ -98,7 +99,7 @@ TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
 }
 
 TEST(SimulatedSensors, AlphaPrimeBeamsAreDenseNearTheHorizonOrEvenWhenAsked) {
-  const LidarModel dense = alpha_prime_model(128), even = alpha_prime_model(128, true);
+  const LidarModel dense = load_lidar_model("velodyne-alpha-prime"), even = load_lidar_model("velodyne-alpha-prime", 0, true);
   ASSERT_EQ(dense.elevations_deg.size(), 128u);
   ASSERT_EQ(even.elevations_deg.size(), 128u);
   for (std::size_t b = 1; b < 128; ++b) EXPECT_NEAR(even.elevations_deg[b] - even.elevations_deg[b - 1], 40.0 / 128, 1e-12);

@@ -41,7 +41,7 @@ double peak_rss_mib() {
 }
 
 Workload boreas_sized_workload(const BenchCli& cli) {
-  const std::string dir = (std::filesystem::path(cli.work_dir) / ("boreas-sized-v2-" + std::to_string(cli.boreas_frames))).string();
+  const std::string dir = (std::filesystem::path(cli.work_dir) / ("boreas-sized-v3-" + std::to_string(cli.boreas_frames))).string();
   if (!std::filesystem::exists(dir + "/calib/T_radar_lidar.txt")) {
     std::cerr << "simulating the Boreas-sized workload (" << cli.boreas_frames << " frames, 128 beams) into " << dir << '\n';
     std::filesystem::remove_all(dir);

@@ -17,6 +17,8 @@ struct SimulateCli {
   std::string truth_xi;
   std::string drive;
   std::uint64_t seed = 1;
+  std::string lidar_model, radar_model;
+  bool radar_multipath = false;
   int lidar_beams = 0;
   bool lidar_uniform_beams = false;
   std::string out;
@@ -41,7 +43,13 @@ CommandRunner add_simulate_command(CLI::App& app) {
   auto cli = std::make_shared<SimulateCli>();
   CLI::App* command = app.add_subcommand("simulate", "simulate a rig in a procedural scene, written in a real layout");
   command->add_option("--rig", cli->rig, "boreas (Alpha-Prime + CIR304-H) or orr (HDL-32E + CTS350-X)")->capture_default_str();
-  command->add_option("--scene", cli->scene, "urban or open-road")->capture_default_str();
+  command->add_option("--scene", cli->scene, "urban, suburban, parking-lot, open-road (data/scenes) or a scene .json file")
+      ->capture_default_str();
+  command->add_option("--lidar", cli->lidar_model,
+                      "LiDAR model: velodyne-hdl32e, velodyne-alpha-prime (data/sensors) or a .json file (default: the rig's)");
+  command->add_option("--radar", cli->radar_model,
+                      "radar model: navtech-cts350x, navtech-cir304h (data/sensors) or a .json file (default: the rig's)");
+  command->add_flag("--radar-multipath", cli->radar_multipath, "add multipath ghosts behind smooth surfaces");
   command->add_option("--frames", cli->frames, "radar sweeps")->capture_default_str();
   command->add_option("--frame-spacing", cli->frame_spacing_m, "distance between stationary frames along the route [m]")
       ->capture_default_str();
@@ -50,13 +58,16 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--seed", cli->seed, "scene, noise and poses")->capture_default_str();
   command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
   command->add_flag("--lidar-uniform-beams", cli->lidar_uniform_beams,
-                    "boreas rig: the Alpha-Prime's beams evenly spaced over -25..+15 deg instead of dense near 0");
+                    "the LiDAR's beams evenly spaced over its span (the Alpha-Prime's -25..+15 deg instead of dense near 0)");
   command->add_option("--out", cli->out, "dataset folder to write")->required();
   return [cli]() {
     SyntheticDatasetOptions options;
     if (cli->rig != "boreas" && cli->rig != "orr") throw std::invalid_argument("--rig: boreas or orr");
     options.layout = cli->rig == "orr" ? DatasetLayout::kOrr : DatasetLayout::kBoreas;
-    options.scene = scene_kind_from_name(cli->scene);
+    options.scene = cli->scene;
+    options.lidar_model = cli->lidar_model;
+    options.radar_model = cli->radar_model;
+    options.radar_multipath = cli->radar_multipath;
     if (cli->frames < 1) throw std::invalid_argument("--frames must be at least 1");
     options.frames = cli->frames;
     if (!(cli->frame_spacing_m > 0.0 && cli->frame_spacing_m <= 1000.0))
@@ -73,7 +84,6 @@ CommandRunner add_simulate_command(CLI::App& app) {
     }
     options.seed = cli->seed;
     options.lidar_beams = cli->lidar_beams;
-    if (cli->lidar_uniform_beams && cli->rig != "boreas") throw std::invalid_argument("--lidar-uniform-beams: boreas rig only");
     options.lidar_uniform_beams = cli->lidar_uniform_beams;
     if (std::filesystem::exists(cli->out) && !std::filesystem::is_empty(cli->out))
       throw std::invalid_argument(cli->out + ": exists and is not empty (simulate writes a new dataset)");

@@ -12,6 +12,9 @@
 #include "liraco/io/lidar_bin.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "liraco/motion/planar_motion.hpp"
+#include "liraco/synth/procedural_scene.hpp"
+#include "liraco/synth/scene_ray_caster.hpp"
+#include "liraco/synth/sensor_simulation.hpp"
 #include "liraco/util/seeded_random.hpp"
 
 namespace fs = std::filesystem;
@@ -22,143 +25,7 @@ namespace {
 constexpr std::int64_t kBoreasEpochUs = 1606400000LL * 1000000LL;  // 2020-11-26: CIR304-H era
 constexpr std::int64_t kOrrEpochUs = 1547131046LL * 1000000LL;
 
-Eigen::Vector3d beam_direction(double elevation_rad, double azimuth_rad, bool z_down) {
-  const double c = std::cos(elevation_rad);
-  return {c * std::cos(azimuth_rad), c * std::sin(azimuth_rad), (z_down ? -1.0 : 1.0) * std::sin(elevation_rad)};
-}
-
-std::uint8_t radar_power(const RayHit& hit, double beam_weight) {
-  const double power = 40.0 + 215.0 * hit.radar_reflectivity * std::sqrt(hit.cos_incidence) * beam_weight;
-  return static_cast<std::uint8_t>(std::clamp(power, 0.0, 255.0));
-}
-
-void deposit(RadarSweep& sweep, int row, int bin, std::uint8_t power) {
-  if (bin < 0 || bin >= sweep.num_bins) return;
-  std::uint8_t& cell = sweep.power[static_cast<std::size_t>(row) * sweep.num_bins + bin];
-  cell = std::max(cell, power);
-}
-
 }  // namespace
-
-LidarModel hdl32e_model() {
-  LidarModel model;
-  model.name = "HDL-32E";
-  for (int b = 0; b < 32; ++b) model.elevations_deg.push_back(-30.67 + b * (41.34 / 31.0));
-  model.azimuth_step_deg = 0.33;  // ~1090 firings per turn at 20 Hz: the real sample has ~21k points
-  model.rate_hz = 20.0;
-  model.max_range_m = 100.0;
-  model.z_down = true;
-  return model;
-}
-
-LidarModel alpha_prime_model(int beams, bool uniform) {
-  LidarModel model;
-  model.name = uniform ? "Alpha-Prime-uniform" : "Alpha-Prime";
-  // Dense near the horizon: a warped uniform s in (-1, 1), scaled by 25 below and 15 above.
-  for (int b = 0; b < beams; ++b) {
-    if (uniform) {
-      model.elevations_deg.push_back(-25.0 + 40.0 * (b + 0.5) / beams);
-      continue;
-    }
-    const double s = -1.0 + 2.0 * (b + 0.5) / beams;
-    const double warped = 0.5 * s + 0.5 * s * s * s;  // slope 0.5 at 0: twice as dense there
-    model.elevations_deg.push_back(warped >= 0.0 ? 15.0 * warped : 25.0 * warped);
-  }
-  model.azimuth_step_deg = 0.2;
-  model.rate_hz = 10.0;
-  return model;
-}
-
-RadarModel cir304h_model() { return RadarModel{}; }
-
-RadarModel cts350x_model() {
-  RadarModel model;
-  model.bins = 3768;
-  model.range = {0.0432, -0.31, 0.5};  // as the loader reads ORR by default (docs/accuracy.md)
-  model.azimuth_reading = AzimuthReading::kStart;
-  model.first_encoder_count = 13;
-  model.flag = 255;
-  return model;
-}
-
-LidarScan simulate_lidar_scan(const BoxScene& scene, const PoseAtTime& T_world_lidar_at, const LidarModel& model,
-                              std::int64_t time_us, std::uint64_t seed) {
-  const int columns = static_cast<int>(std::lround(360.0 / model.azimuth_step_deg));
-  const int beams = static_cast<int>(model.elevations_deg.size());
-  std::vector<LidarScan> per_column(columns);
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < columns; ++c) {
-    SeededRandom random(seed * 1000003ULL + static_cast<std::uint64_t>(c));
-    const double azimuth = deg_to_rad(c * model.azimuth_step_deg) - kPi;
-    const float column_time_s = static_cast<float>((azimuth + kPi) / (2.0 * kPi * model.rate_hz) - 0.5 / model.rate_hz);
-    const Eigen::Isometry3d T_world_lidar = T_world_lidar_at(time_us + static_cast<std::int64_t>(std::llround(column_time_s * 1e6)));
-    LidarScan& out = per_column[c];
-    for (int b = 0; b < beams; ++b) {
-      const Eigen::Vector3d d_lidar = beam_direction(deg_to_rad(model.elevations_deg[b]), azimuth, model.z_down);
-      RayHit hit;
-      if (!cast_ray(scene, T_world_lidar.translation(), T_world_lidar.linear() * d_lidar, model.max_range_m, hit))
-        continue;
-      if (random.uniform01() < model.dropout_probability * (1.0 + hit.range_m / model.max_range_m)) continue;
-      const double range = hit.range_m + model.range_noise_m * random.normal();
-      out.x_m.push_back(static_cast<float>(range * d_lidar.x()));
-      out.y_m.push_back(static_cast<float>(range * d_lidar.y()));
-      out.z_m.push_back(static_cast<float>(range * d_lidar.z()));
-      out.intensity.push_back(static_cast<float>(100.0 * hit.lidar_reflectivity * hit.cos_incidence));
-      out.ring.push_back(static_cast<std::uint16_t>(b));
-      out.point_time_s.push_back(column_time_s);
-    }
-  }
-  LidarScan scan;
-  scan.time_us = time_us;
-  for (const LidarScan& column : per_column) {
-    scan.x_m.insert(scan.x_m.end(), column.x_m.begin(), column.x_m.end());
-    scan.y_m.insert(scan.y_m.end(), column.y_m.begin(), column.y_m.end());
-    scan.z_m.insert(scan.z_m.end(), column.z_m.begin(), column.z_m.end());
-    scan.intensity.insert(scan.intensity.end(), column.intensity.begin(), column.intensity.end());
-    scan.ring.insert(scan.ring.end(), column.ring.begin(), column.ring.end());
-    scan.point_time_s.insert(scan.point_time_s.end(), column.point_time_s.begin(), column.point_time_s.end());
-  }
-  return scan;
-}
-
-RadarSweep simulate_radar_sweep(const BoxScene& scene, const PoseAtTime& T_world_radar_at, const RadarModel& model,
-                                std::int64_t first_row_time_us, std::uint64_t seed) {
-  RadarSweep sweep;
-  sweep.num_rows = model.rows;
-  sweep.num_bins = model.bins;
-  sweep.range = model.range;
-  sweep.power.resize(static_cast<std::size_t>(model.rows) * model.bins);
-  SeededRandom noise(seed);
-  for (auto& p : sweep.power) p = static_cast<std::uint8_t>(noise.below(36));  // noise floor below V_th
-  const int step = sweep.encoder_size / model.rows;
-  const double row_period_us = 1e6 / (model.rate_hz * model.rows);
-  for (int row = 0; row < model.rows; ++row) {
-    const int count = (model.first_encoder_count + row * step) % sweep.encoder_size;
-    sweep.encoder_count.push_back(static_cast<std::uint16_t>(count));
-    sweep.encoder_angle_rad.push_back(count * 2.0 * kPi / sweep.encoder_size);
-    sweep.row_time_us.push_back(first_row_time_us + static_cast<std::int64_t>(std::llround(row * row_period_us)));
-    sweep.row_flag.push_back(model.flag);
-    sweep.row_valid.push_back(true);
-    const Eigen::Isometry3d T_world_radar = T_world_radar_at(sweep.row_time_us.back());
-    const double centre_rad = sweep.encoder_angle_rad[row] +
-                              (model.azimuth_reading == AzimuthReading::kStart ? kPi / model.rows : 0.0);
-    for (double da : {-0.3, 0.0, 0.3}) {
-      for (double el : {-0.75, -0.25, 0.25, 0.75}) {
-        const double weight = (da == 0.0 ? 1.0 : 0.8) * (std::abs(el) < 0.5 ? 1.0 : 0.8);
-        const Eigen::Vector3d d = beam_direction(deg_to_rad(el), centre_rad + deg_to_rad(da), false);
-        RayHit hit;
-        if (!cast_ray(scene, T_world_radar.translation(), T_world_radar.linear() * d, model.max_range_m, hit)) continue;
-        const int bin = static_cast<int>(std::lround((hit.range_m - model.range.offset_m) / model.range.resolution_m -
-                                                     model.range.bin_centre_fraction));
-        const std::uint8_t power = radar_power(hit, weight);
-        deposit(sweep, row, bin, power);
-        deposit(sweep, row, bin - 1, static_cast<std::uint8_t>(power * 0.7));
-        deposit(sweep, row, bin + 1, static_cast<std::uint8_t>(power * 0.7));
-      }
-    }
-  }
-  return sweep;
-}
 
 namespace {
 
@@ -211,26 +78,21 @@ struct Stop {
   std::int64_t first_row_time_us;
 };
 
-std::vector<Stop> stationary_stops(const SyntheticDatasetOptions& options, std::int64_t epoch_us) {
+std::vector<Stop> stationary_stops(const SyntheticDatasetOptions& options, const Terrain& terrain, std::int64_t epoch_us) {
   SeededRandom random(options.seed ^ 0x5eedULL);
   std::vector<Stop> stops;
   for (int k = 0; k < options.frames; ++k) {
     const double heading = deg_to_rad(random.uniform(-4.0, 4.0));
-    stops.push_back({planar_pose(k * options.frame_spacing_m, random.uniform(-0.8, 0.8), heading),
+    stops.push_back({terrain.vehicle_pose(k * options.frame_spacing_m, random.uniform(-0.8, 0.8), heading),
                      epoch_us + static_cast<std::int64_t>(k) * 10'000'000LL});
   }
   return stops;
 }
 
-// `count` beams spread evenly over the model's, the top one always kept.
-std::vector<double> every_nth_beam(const std::vector<double>& elevations_deg, int count) {
-  if (count >= static_cast<int>(elevations_deg.size())) return elevations_deg;
-  std::vector<double> kept;
-  const double stride = static_cast<double>(elevations_deg.size()) / count;
-  for (int k = 0; k < count; ++k)
-    kept.push_back(elevations_deg[elevations_deg.size() - 1 - static_cast<std::size_t>(k * stride)]);
-  std::reverse(kept.begin(), kept.end());
-  return kept;
+// The planar path's pose put on the ground: the wheels follow the terrain's height and slope.
+Eigen::Isometry3d on_terrain(const Terrain& terrain, const Eigen::Isometry3d& T_planar) {
+  const Eigen::Vector3d p = T_planar.translation();
+  return terrain.vehicle_pose(p.x(), p.y(), rpy_from_rotation(T_planar.linear()).yaw_rad);
 }
 
 void write_text(const fs::path& path, const std::string& text) { write_file_atomically(path.string(), text); }
@@ -264,10 +126,11 @@ struct Writer {
       motion << middle_us << ',' << middle_us - 250000 << ',' << t.x() << ',' << t.y() << ',' << t.z() << ','
              << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ',' << name_us << ',' << name_us - 250000 << '\n';
     } else {
-      const double heading = rpy_from_rotation(T_world_vehicle.linear()).yaw_rad;
+      const RollPitchYaw rpy = rpy_from_rotation(T_world_vehicle.linear());
       const Eigen::Vector3d p = T_world_vehicle.translation();
-      motion << name_us << ',' << p.x() << ',' << p.y() << ",0," << speed_mps * std::cos(heading) << ','
-             << speed_mps * std::sin(heading) << ",0,0,0," << heading << ',' << -yaw_rate_radps << ",0,0\n";
+      motion << name_us << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << speed_mps * std::cos(rpy.yaw_rad) << ','
+             << speed_mps * std::sin(rpy.yaw_rad) << ",0," << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ','
+             << -yaw_rate_radps << ",0,0\n";
     }
   }
 };
@@ -279,12 +142,14 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const MountRotation mount = mount_from_name(orr ? "rz180" : "rx180");
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
   const double route_m = options.driving ? options.speed_mps * options.frames * 0.25 + 20.0 : options.frames * options.frame_spacing_m;
-  const BoxScene scene = make_box_scene(options.scene, route_m, options.seed);
-  LidarModel lidar = orr ? hdl32e_model() : alpha_prime_model(options.lidar_beams > 0 ? options.lidar_beams : 128,
-                                                                   options.lidar_uniform_beams);
-  if (orr && options.lidar_beams > 0) lidar.elevations_deg = every_nth_beam(lidar.elevations_deg, options.lidar_beams);
+  LidarModel lidar = load_lidar_model(
+      !options.lidar_model.empty() ? options.lidar_model : orr ? "velodyne-hdl32e" : "velodyne-alpha-prime",
+      options.lidar_beams, options.lidar_uniform_beams);
   if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
-  const RadarModel radar = orr ? cts350x_model() : cir304h_model();
+  RadarModel radar = load_radar_model(!options.radar_model.empty() ? options.radar_model : orr ? "navtech-cts350x" : "navtech-cir304h");
+  if (options.radar_multipath) radar.power.multipath = true;
+  const SimulatedWorld world = make_world(load_scene_preset(options.scene), route_m, options.seed);
+  const SceneRayCaster scene(world.mesh);
   Writer out{orr, fs::path(out_dir), fs::path(out_dir) / "radar", fs::path(out_dir) / (orr ? "velodyne_left" : "lidar"), {}, {}, {}};
   fs::create_directories(out.radar_dir);
   fs::create_directories(out.lidar_dir);
@@ -293,7 +158,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const std::int64_t epoch_us = orr ? kOrrEpochUs : kBoreasEpochUs;
   const Eigen::Isometry3d T_vehicle_radar = vehicle_to_radar();
   if (!options.driving) {
-    const std::vector<Stop> stops = stationary_stops(options, epoch_us);
+    const std::vector<Stop> stops = stationary_stops(options, world.terrain, epoch_us);
     for (std::size_t k = 0; k < stops.size(); ++k) {
       const Eigen::Isometry3d T_world_radar = stops[k].T_world_vehicle * T_vehicle_radar;
       const PoseAtTime radar_at = [&](std::int64_t) { return T_world_radar; };
@@ -306,7 +171,8 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       out.ego_motion(name_us, middle_us, stops[k].T_world_vehicle, Eigen::Isometry3d::Identity(), 0.0, 0.0);
     }
   } else {
-    const PoseAtTime radar_at = [&](std::int64_t t) { return driving_vehicle_pose(options, epoch_us, t) * T_vehicle_radar; };
+    const auto vehicle_at = [&](std::int64_t t) { return on_terrain(world.terrain, driving_vehicle_pose(options, epoch_us, t)); };
+    const PoseAtTime radar_at = [&](std::int64_t t) { return vehicle_at(t) * T_vehicle_radar; };
     const PoseAtTime lidar_at = [&](std::int64_t t) { return radar_at(t) * T_radar_lidar; };
     std::int64_t previous_middle_us = epoch_us - 125000;
     for (int k = 0; k < options.frames; ++k) {
@@ -314,7 +180,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
       const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
       out.radar(sweep, name_us);
-      out.ego_motion(name_us, middle_us, driving_vehicle_pose(options, epoch_us, middle_us),
+      out.ego_motion(name_us, middle_us, vehicle_at(middle_us),
                      radar_at(previous_middle_us).inverse() * radar_at(middle_us), options.speed_mps,
                      driving_yaw_rate_radps(options, static_cast<double>(middle_us - epoch_us) * 1e-6));
       previous_middle_us = middle_us;
