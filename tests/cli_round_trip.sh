@@ -75,3 +75,20 @@ with h5py.File(sys.argv[1], "r") as f:
     assert len(axis) == 9 and abs(axis[phi.argmax()]) <= 5.0, (axis, phi)
 PY
 echo "ok: the time offset maps as a landscape curve peaking at the truth"
+# The open road has almost nothing at the radar's height: calibrate must not print a confident
+# wrong answer -- every parameter off by more than the simulator issue's bar is flagged.
+"$liraco" simulate --rig boreas --scene open-road --frames 6 --lidar-beams 32 --truth-xi 0.6,-0.4,-1.8,0.05,-0.08,0.25 --seed 5 \
+  --out "$tmp/open" >/dev/null
+"$liraco" calibrate "$tmp/open" --init-xi 2.6,-2.4,0.2,0.55,0.32,0.45 --no-figures --out "$tmp/open-cal" >"$tmp/open-cal.log"
+grep -q "POORLY CONSTRAINED" "$tmp/open-cal.log"
+python3 - "$tmp/open-cal/calibration.json" <<'PY'
+import json, sys
+result = json.load(open(sys.argv[1]))
+bars = {"roll_deg": 0.3, "pitch_deg": 0.3, "yaw_deg": 0.1, "tx_m": 0.03, "ty_m": 0.03, "tz_m": 0.05}
+per = result["uncertainty"]["parameters"]
+err = result["error_vs_truth"]["estimate"]
+confident_and_wrong = [p for p, bar in bars.items() if abs(err[p]) > bar and not per[p]["poorly_constrained"]]
+assert not confident_and_wrong, (confident_and_wrong, err)
+assert sum(per[p]["poorly_constrained"] for p in bars) >= 3, per
+PY
+echo "ok: the open road's result is flagged as poorly constrained"

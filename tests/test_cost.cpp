@@ -8,6 +8,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/lidar/beam_density.hpp"
+#include "liraco/lidar/ground_removal.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
 
@@ -165,6 +166,53 @@ TEST(Cost, GroundRemovalOnTheRealOrrSample) {
   // ... and with it removed, the ground-lift positions fall far below the truth.
   for (double tz : {-1.6, -1.8, -2.0}) EXPECT_LT(at_tz(removed, tz), 0.5 * truth_removed) << "t_z " << tz;
   EXPECT_NEAR(truth_removed, truth_kept, 0.01 * truth_kept);  // the ground is not in the band at the truth
+}
+
+// A crowned road with curbs and sloped pavements, a wall behind the pavement, and a dense disc of
+// points through the sensor (what a ring of beams at 0 deg elevation returns): the disc is not
+// the ground, the whole ground is removed, and the wall is kept from 0.3 m above its foot.
+TEST(GroundRemoval, IgnoresTheDiscOfAHorizontalBeamAndFollowsTheCurbs) {
+  const auto ground_z = [](double y) {
+    const double across = std::abs(y);
+    return across < 4.5 ? -2.0 - 0.02 * across : -2.09 + 0.12 + 0.02 * std::min(across - 4.5, 3.0);
+  };
+  LidarScan scan;
+  const auto add = [&](double x, double y, double z) {
+    scan.x_m.push_back(static_cast<float>(x));
+    scan.y_m.push_back(static_cast<float>(y));
+    scan.z_m.push_back(static_cast<float>(z));
+    scan.intensity.push_back(10.0f);
+    scan.ring.push_back(0);
+    scan.point_time_s.push_back(0.0f);
+  };
+  for (double x = -30.0; x <= 30.0; x += 0.25)
+    for (double y = -10.5; y <= 10.5; y += 0.25) add(x, y, ground_z(y));
+  const std::size_t ground_points = scan.size();
+  for (int k = 0; k < 40000; ++k) {  // the disc: 40k points at z = 0 between 3 and 38 m
+    const double r = 3.0 + 35.0 * (k % 1000) / 1000.0, a = 2.0 * kPi * (k / 1000) / 40.0 + 0.001 * k;
+    add(r * std::cos(a), r * std::sin(a), 0.0);
+  }
+  std::size_t wall_above_foot = 0;
+  for (double x = -20.0; x <= 20.0; x += 0.25)
+    for (double z = ground_z(-11.0); z <= 3.0; z += 0.1) {
+      add(x, -11.0, z);
+      wall_above_foot += z >= ground_z(-11.0) + 0.35 ? 1 : 0;
+    }
+  const std::size_t total = scan.size();
+  GroundRemovalOptions options;
+  const std::size_t removed = remove_ground(scan, options);
+  std::size_t disc = 0, wall = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    disc += scan.z_m[i] == 0.0f && std::abs(scan.y_m[i] + 11.0f) > 1e-3f ? 1 : 0;
+    wall += std::abs(scan.y_m[i] + 11.0f) < 1e-3f ? 1 : 0;
+    ASSERT_FALSE(std::abs(scan.z_m[i] - ground_z(scan.y_m[i])) < 0.01 && std::abs(scan.y_m[i] + 11.0f) > 1e-3f)
+        << "a ground point survived at y " << scan.y_m[i];
+  }
+  EXPECT_GE(removed, ground_points);
+  EXPECT_EQ(disc, 40000u);
+  EXPECT_GE(wall, wall_above_foot);
+  EXPECT_LE(wall, wall_above_foot + 2 * 161u);  // at most the two rows nearest the 0.3 m line
+  EXPECT_EQ(total - removed, scan.size());
 }
 
 TEST(BeamDensity, WeightsFollowTheRingSpacing) {

@@ -12,7 +12,7 @@ namespace {
 
 struct DemoCli {
   std::string out_dir = "results";
-  int frames = 8;
+  int frames = 16;
   int lidar_beams = 64;
   std::uint64_t seed = 1;
   std::string truth_xi = "0.6,-0.4,-2.25,0.05,-0.08,0.21";

@@ -1,5 +1,7 @@
 #include "liraco/lidar/ground_removal.hpp"
 
+#include <unordered_map>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <vector>
@@ -26,8 +28,10 @@ std::vector<Eigen::Vector3d> fit_candidates(const LidarScan& scan, const GroundR
 }
 
 // Plane through three points with its normal turned towards the sensor (origin).
+// Planes nearer the sensor than min_height_m are rejected: a dense ring of beams near 0 deg
+// elevation is itself a flat disc of points through the sensor.
 std::optional<GroundPlane> plane_through(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                         const Eigen::Vector3d& c, double min_cos_tilt) {
+                                         const Eigen::Vector3d& c, double min_cos_tilt, double min_height_m) {
   Eigen::Vector3d normal = (b - a).cross(c - a);
   const double norm = normal.norm();
   if (norm < 1e-9) return std::nullopt;
@@ -39,6 +43,7 @@ std::optional<GroundPlane> plane_through(const Eigen::Vector3d& a, const Eigen::
     normal = -normal;
     plane.offset_m = -plane.offset_m;
   }
+  if (plane.offset_m < min_height_m) return std::nullopt;
   plane.normal = normal;
   return plane;
 }
@@ -80,7 +85,7 @@ std::optional<GroundPlane> fit_ground_plane(const LidarScan& scan, const GroundR
     const auto& a = points[random.below(points.size())];
     const auto& b = points[random.below(points.size())];
     const auto& c = points[random.below(points.size())];
-    auto plane = plane_through(a, b, c, min_cos_tilt);
+    auto plane = plane_through(a, b, c, min_cos_tilt, options.min_sensor_height_m);
     if (!plane) continue;
     plane->inliers = count_inliers(*plane, points, options.inlier_distance_m);
     if (!best || plane->inliers > best->inliers) best = plane;
@@ -93,12 +98,31 @@ std::size_t remove_ground(LidarScan& scan, const GroundRemovalOptions& options) 
   if (!options.enabled || scan.empty()) return 0;
   const auto plane = fit_ground_plane(scan, options);
   if (!plane) return 0;
+  // Two axes in the plane, for the cells.
+  const Eigen::Vector3d n = plane->normal;
+  const Eigen::Vector3d u = (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
+  const Eigen::Vector3d v = n.cross(u);
+  const auto cell_of = [&](const Eigen::Vector3d& p) {
+    const auto a = static_cast<std::int64_t>(std::floor(u.dot(p) / options.local_cell_m));
+    const auto b = static_cast<std::int64_t>(std::floor(v.dot(p) / options.local_cell_m));
+    return (a << 32) ^ (b & 0xffffffffLL);
+  };
+  std::vector<double> height(scan.size());
+  std::vector<std::int64_t> cell(scan.size());
+  std::unordered_map<std::int64_t, double> floor_m;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d p(scan.x_m[i], scan.y_m[i], scan.z_m[i]);
+    height[i] = n.dot(p) + plane->offset_m;
+    cell[i] = cell_of(p);
+    const auto [it, inserted] = floor_m.try_emplace(cell[i], height[i]);
+    if (!inserted) it->second = std::min(it->second, height[i]);
+  }
   std::vector<bool> keep(scan.size());
   std::size_t removed = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const double height = plane->normal.x() * scan.x_m[i] + plane->normal.y() * scan.y_m[i] +
-                          plane->normal.z() * scan.z_m[i] + plane->offset_m;
-    keep[i] = height >= options.clearance_m;
+    const double local = floor_m[cell[i]];
+    const double ground = std::abs(local) <= options.max_local_step_m ? local : 0.0;
+    keep[i] = height[i] >= ground + options.clearance_m;
     removed += keep[i] ? 0 : 1;
   }
   scan.keep_if(keep);

@@ -106,9 +106,10 @@ void add_tree(Placer& p, double x, double y) {
   const double base = p.ground_m(x, y) - kSink;
   const double radius = p.draw("tree.canopy_radius_m"), bottom = p.draw("tree.canopy_bottom_m");
   const double height = p.draw("tree.canopy_height_m");
-  p.mesh().add_cylinder(x, y, 0.15, base, base + kSink + bottom + 0.5 * height, 6, p.material("trunk"));
-  p.mesh().add_ellipsoid({x, y, base + kSink + bottom + 0.5 * height}, {radius, radius * p.uniform(0.8, 1.2), 0.5 * height}, 6,
-                         10, 0.15, p.next_seed(), p.material("canopy"));
+  const double floor = base + kSink + bottom;  // the crown's pruned underside
+  p.mesh().add_cylinder(x, y, 0.15, base, floor + 0.35 * height, 6, p.material("trunk"));
+  p.mesh().add_ellipsoid({x, y, floor + 0.35 * height}, {radius, radius * p.uniform(0.8, 1.2), 0.65 * height}, 8, 10, 0.15,
+                         p.next_seed(), p.material("canopy"), floor);
 }
 
 // A wall-like object along x from x0, `length` long, centred at y, thickness 2 half_y.

@@ -78,16 +78,16 @@ void SceneMesh::add_cylinder(double x_m, double y_m, double radius_m, double z_b
 }
 
 void SceneMesh::add_ellipsoid(const Eigen::Vector3d& centre_m, const Eigen::Vector3d& radii_m, int rings, int segments,
-                              double roughness, std::uint64_t seed, std::uint32_t material) {
+                              double roughness, std::uint64_t seed, std::uint32_t material, double floor_z_m) {
   SeededRandom random(seed);
   const auto at = [&](double polar, double azimuth) {
     const double scale = 1.0 + roughness * random.uniform(-1.0, 1.0);
     return add_vertex(centre_m.x() + scale * radii_m.x() * std::sin(polar) * std::cos(azimuth),
                       centre_m.y() + scale * radii_m.y() * std::sin(polar) * std::sin(azimuth),
-                      centre_m.z() + scale * radii_m.z() * std::cos(polar));
+                      std::max(floor_z_m, centre_m.z() + scale * radii_m.z() * std::cos(polar)));
   };
   const std::uint32_t north = add_vertex(centre_m.x(), centre_m.y(), centre_m.z() + radii_m.z());
-  const std::uint32_t south = add_vertex(centre_m.x(), centre_m.y(), centre_m.z() - radii_m.z());
+  const std::uint32_t south = add_vertex(centre_m.x(), centre_m.y(), std::max(floor_z_m, centre_m.z() - radii_m.z()));
   std::vector<std::vector<std::uint32_t>> ring(rings - 1);
   for (int r = 1; r < rings; ++r)
     for (int k = 0; k < segments; ++k) ring[r - 1].push_back(at(kPi * r / rings, 2.0 * kPi * k / segments));

@@ -26,8 +26,9 @@ TerrainOptions parse_terrain(const json& j) {
   t.road_half_width_m = number(j, "road_half_width_m", t.road_half_width_m);
   t.curb_height_m = number(j, "curb_height_m", t.curb_height_m);
   t.pavement_slope = number(j, "pavement_slope", t.pavement_slope);
-  if (!(t.grade_period_m > 0.0) || !(t.road_half_width_m > 0.0) || t.curb_height_m < 0.0 || std::abs(t.grade_max) > 0.2)
-    throw std::invalid_argument("terrain: needs grade_period_m > 0, road_half_width_m > 0, curb_height_m >= 0, |grade_max| <= 0.2");
+  t.pavement_width_m = number(j, "pavement_width_m", t.pavement_width_m);
+  if (!(t.grade_period_m > 0.0) || !(t.road_half_width_m > 0.0) || t.curb_height_m < 0.0 || t.pavement_width_m < 0.0 || std::abs(t.grade_max) > 0.2)
+    throw std::invalid_argument("terrain: needs grade_period_m > 0, road_half_width_m > 0, curb_height_m >= 0, pavement_width_m >= 0, |grade_max| <= 0.2");
   return t;
 }
 

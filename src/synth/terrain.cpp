@@ -1,5 +1,6 @@
 #include "liraco/synth/terrain.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "liraco/geometry/rotation.hpp"
@@ -19,7 +20,7 @@ double Terrain::height_m(double x_m, double y_m) const {
   const double across = std::abs(y_m);
   if (across < options_.road_half_width_m) return longitudinal_m(x_m) - options_.crown_slope * across;
   return road_edge_height_m(x_m) + options_.curb_height_m +
-         options_.pavement_slope * (across - options_.road_half_width_m);
+         options_.pavement_slope * std::min(across - options_.road_half_width_m, options_.pavement_width_m);
 }
 
 Eigen::Isometry3d Terrain::vehicle_pose(double x_m, double y_m, double heading_rad) const {

@@ -1,7 +1,11 @@
 #pragma once
 // Removes ground points: a robust (RANSAC, then least-squares) plane fit per scan, among
-// planes whose normal is near the LiDAR's vertical axis; points within `clearance_m` above the
-// plane, and all below it, are dropped. The sensor is taken to be above the ground.
+// planes whose normal is near the LiDAR's vertical axis, levels the scan; then, in cells of
+// `local_cell_m` on that plane, the lowest point is the local ground where it lies within
+// `max_local_step_m` of the plane (crowned roads, curbs, pavements and slopes are not one
+// plane), and points within `clearance_m` above it are dropped. A cell whose lowest point is
+// higher (the ground hidden under a car or a canopy) keeps the plane as its ground. The sensor
+// is taken to be at least min_sensor_height_m above the ground.
 #include <cstdint>
 #include <optional>
 
@@ -14,8 +18,11 @@ namespace liraco {
 struct GroundRemovalOptions {
   bool enabled = true;
   double inlier_distance_m = 0.15;  // RANSAC inlier band
-  double clearance_m = 0.3;         // dropped when less than this above the plane
+  double clearance_m = 0.3;         // dropped when less than this above the local ground
+  double local_cell_m = 2.0;        // the local ground's cells on the plane
+  double max_local_step_m = 0.5;    // the local ground lies within this of the plane
   double max_tilt_deg = 20.0;       // plane normal vs the LiDAR z axis
+  double min_sensor_height_m = 0.8;  // the ground lies at least this far below the sensor
   double fit_min_range_m = 2.0;
   double fit_max_range_m = 40.0;
   int iterations = 200;

@@ -41,9 +41,10 @@ class SceneMesh {
   void add_cylinder(double x_m, double y_m, double radius_m, double z_bottom_m, double z_top_m, int sides,
                     std::uint32_t material);
   // A closed ellipsoid (tree canopy) of `rings` x `segments` facets, its vertices moved radially
-  // by up to `roughness` of the radius with the given seed (foliage is not smooth).
+  // by up to `roughness` of the radius with the given seed (foliage is not smooth), and none
+  // below floor_z_m (a street tree's crown is pruned flat underneath to clear traffic).
   void add_ellipsoid(const Eigen::Vector3d& centre_m, const Eigen::Vector3d& radii_m, int rings, int segments,
-                     double roughness, std::uint64_t seed, std::uint32_t material);
+                     double roughness, std::uint64_t seed, std::uint32_t material, double floor_z_m = -1e9);
   // The ground over x0..x1, |y| <= half_width, sampled every step_m (and on both sides of each
   // curb, so curbs are vertical faces): road material between the curbs, verge beyond.
   void add_terrain(const Terrain& terrain, double x0_m, double x1_m, double half_width_m, double step_m,

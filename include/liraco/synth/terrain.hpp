@@ -12,7 +12,8 @@ struct TerrainOptions {
   double crown_slope = 0.02;       // the road falls 2% from its centre line to each curb
   double road_half_width_m = 4.5;  // the curbs' distance from the centre line
   double curb_height_m = 0.12;     // 0: no curbs (a verge at the road's level)
-  double pavement_slope = 0.02;    // behind the curbs the ground rises away from the road
+  double pavement_slope = 0.02;    // behind the curbs the pavement rises away from the road ...
+  double pavement_width_m = 3.0;   // ... over this width; beyond it the ground is level across
 };
 
 class Terrain {
