@@ -48,7 +48,7 @@ Workload boreas_sized_workload(const BenchCli& cli) {
     SyntheticDatasetOptions options;
     options.frames = cli.boreas_frames;
     options.frame_spacing_m = 6.0;
-    options.lidar_azimuth_step_deg = 0.15;  // ~220k points per scan, as the Alpha-Prime gives
+    options.lidar_azimuth_step_deg = 0.18;  // ~220k points per scan, as the Alpha-Prime gives
     write_synthetic_dataset(dir, options);
   }
   return {"boreas-sized (simulated, " + std::to_string(cli.boreas_frames) + " frames)", load_dataset(dir, DatasetOptions{})};
