@@ -154,7 +154,7 @@ TEST(Presets, BadFilesGiveOneLineNamingTheFileAndTheProblem) {
   const std::string radar_as_lidar = write("radar.json", embedded_presets().at("sensors/navtech-cts350x.json"));
   EXPECT_NE(message([&] { load_lidar_model(radar_as_lidar); }).find("not a lidar model"), std::string::npos);
   EXPECT_NE(message([&] { load_scene_preset("mars"); }).find("unknown scene 'mars'"), std::string::npos);
-  EXPECT_NE(message([&] { load_radar_model(dir + "/absent.json"); }).find("absent.json: no such sensor file"), std::string::npos);
+  EXPECT_NE(message([&] { load_radar_model(dir + "/absent.json"); }).find("absent.json: no such radar model file"), std::string::npos);
   const std::string bad_rows = write("rows.json", R"({"type": "radar", "name": "r", "rows": 399, "bins": 100, "resolution_m": 0.05})");
   EXPECT_NE(message([&] { load_radar_model(bad_rows); }).find("rows must divide"), std::string::npos);
   std::filesystem::remove_all(dir);

@@ -2,56 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "liraco/io/file_bytes.hpp"
-#include "liraco/synth/embedded_presets.hpp"
+#include "liraco/synth/preset_json.hpp"
 
 namespace liraco {
 namespace {
 
 using nlohmann::json;
 
-struct PresetText {
-  std::string text, source;
-};
-
-PresetText find_preset(const std::string& name_or_path, const char* kind) {
-  const auto embedded = embedded_presets().find("sensors/" + name_or_path + ".json");
-  if (embedded != embedded_presets().end()) return {embedded->second, "data/sensors/" + name_or_path + ".json"};
-  if (std::filesystem::path(name_or_path).extension() == ".json") {
-    if (!std::filesystem::is_regular_file(name_or_path)) throw std::invalid_argument(name_or_path + ": no such sensor file");
-    return {read_file_text(name_or_path), name_or_path};
-  }
-  std::string names;
-  for (const auto& [path, text] : embedded_presets())
-    if (path.rfind("sensors/", 0) == 0 && text.find(std::string("\"type\": \"") + kind + "\"") != std::string::npos)
-      names += (names.empty() ? "" : ", ") + path.substr(8, path.size() - 13);
-  throw std::invalid_argument(std::string("unknown ") + kind + " model '" + name_or_path + "' (expected " + names + ", or a .json file)");
-}
-
-double number(const json& object, const char* key, double fallback) {
-  if (!object.contains(key)) return fallback;
-  if (!object[key].is_number()) throw std::invalid_argument(std::string("'") + key + "' is not a number");
-  return object[key].get<double>();
-}
-
-std::vector<double> numbers(const json& object, const char* key, const std::vector<double>& fallback) {
-  if (!object.contains(key)) return fallback;
-  std::vector<double> out;
-  for (const json& v : object.at(key)) {
-    if (!v.is_number()) throw std::invalid_argument(std::string("'") + key + "' must be a list of numbers");
-    out.push_back(v.get<double>());
-  }
-  return out;
-}
+bool is_lidar(const std::string& text) { return text.find("\"type\": \"lidar\"") != std::string::npos; }
+bool is_radar(const std::string& text) { return text.find("\"type\": \"radar\"") != std::string::npos; }
 
 // Evenly from..to (both included); or, with horizon_density d, the cell centres s of (-1, 1)
 // warped to s / d + (1 - 1/d) s^3 and scaled by |from| below 0 and to above; or an explicit list.
 std::vector<double> parse_elevations(const json& j, bool uniform) {
-  if (j.contains("list_deg")) return numbers(j, "list_deg", {});
+  if (j.contains("list_deg")) return json_numbers(j, "list_deg", {});
   const double from = j.at("from_deg").get<double>(), to = j.at("to_deg").get<double>();
   const int count = j.at("count").get<int>();
   if (count < 1 || count > 512 || !(from < to)) throw std::invalid_argument("elevations: need 1..512 beams and from_deg < to_deg");
@@ -93,13 +60,13 @@ LidarModel parse_lidar(const json& j, int beams, bool uniform) {
   if (uniform) m.name += "-uniform";
   m.elevations_deg = parse_elevations(j.at("elevations"), uniform);
   if (beams > 0) m.elevations_deg = every_nth_beam(m.elevations_deg, beams);
-  m.azimuth_step_deg = number(j, "azimuth_step_deg", m.azimuth_step_deg);
-  m.rate_hz = number(j, "rate_hz", m.rate_hz);
-  m.range_noise_m = number(j, "range_noise_m", m.range_noise_m);
-  m.dropout_probability = number(j, "dropout_probability", m.dropout_probability);
-  m.grazing_dropout = number(j, "grazing_dropout", m.grazing_dropout);
-  m.min_return = number(j, "min_return", m.min_return);
-  m.max_range_m = number(j, "max_range_m", m.max_range_m);
+  m.azimuth_step_deg = json_number(j, "azimuth_step_deg", m.azimuth_step_deg);
+  m.rate_hz = json_number(j, "rate_hz", m.rate_hz);
+  m.range_noise_m = json_number(j, "range_noise_m", m.range_noise_m);
+  m.dropout_probability = json_number(j, "dropout_probability", m.dropout_probability);
+  m.grazing_dropout = json_number(j, "grazing_dropout", m.grazing_dropout);
+  m.min_return = json_number(j, "min_return", m.min_return);
+  m.max_range_m = json_number(j, "max_range_m", m.max_range_m);
   m.z_down = j.value("z_down", false);
   require(m.azimuth_step_deg >= 0.01 && m.azimuth_step_deg <= 10.0, "azimuth_step_deg must be in [0.01, 10]");
   require(m.rate_hz > 0.0 && m.rate_hz <= 100.0, "rate_hz must be in (0, 100]");
@@ -116,38 +83,38 @@ RadarModel parse_radar(const json& j) {
   m.rows = j.at("rows").get<int>();
   m.bins = j.at("bins").get<int>();
   m.range.resolution_m = j.at("resolution_m").get<double>();
-  m.range.offset_m = number(j, "range_offset_m", 0.0);
-  m.range.bin_centre_fraction = number(j, "bin_centre_fraction", 0.5);
+  m.range.offset_m = json_number(j, "range_offset_m", 0.0);
+  m.range.bin_centre_fraction = json_number(j, "bin_centre_fraction", 0.5);
   const std::string reading = j.value("azimuth_reading", std::string("centre"));
   require(reading == "centre" || reading == "start", "azimuth_reading must be centre or start");
   m.azimuth_reading = reading == "start" ? AzimuthReading::kStart : AzimuthReading::kCentre;
   m.first_encoder_count = j.value("first_encoder_count", 0);
-  m.rate_hz = number(j, "rate_hz", m.rate_hz);
-  m.max_range_m = number(j, "max_range_m", m.max_range_m);
+  m.rate_hz = json_number(j, "rate_hz", m.rate_hz);
+  m.max_range_m = json_number(j, "max_range_m", m.max_range_m);
   m.flag = static_cast<std::uint8_t>(j.value("flag", 0));
   require(m.rows >= 4 && m.rows <= 5600 && 5600 % m.rows == 0, "rows must divide the encoder's 5600 counts");
   require(m.bins >= 16 && m.bins <= 20000, "bins must be in [16, 20000]");
   require(m.range.resolution_m > 0.0 && m.range.resolution_m < 1.0, "resolution_m must be in (0, 1)");
   require(m.rate_hz > 0.0 && m.max_range_m > 0.0, "rate_hz and max_range_m must be positive");
   const json beam = j.value("beam", json::object());
-  m.beam.azimuth_fwhm_deg = number(beam, "azimuth_fwhm_deg", m.beam.azimuth_fwhm_deg);
-  m.beam.elevation_fwhm_deg = number(beam, "elevation_fwhm_deg", m.beam.elevation_fwhm_deg);
-  m.beam.azimuth_offsets_deg = numbers(beam, "azimuth_offsets_deg", m.beam.azimuth_offsets_deg);
-  m.beam.elevation_offsets_deg = numbers(beam, "elevation_offsets_deg", m.beam.elevation_offsets_deg);
-  m.beam.sidelobe_offsets_deg = numbers(beam, "sidelobe_offsets_deg", m.beam.sidelobe_offsets_deg);
-  m.beam.sidelobe_level_db = number(beam, "sidelobe_level_db", m.beam.sidelobe_level_db);
+  m.beam.azimuth_fwhm_deg = json_number(beam, "azimuth_fwhm_deg", m.beam.azimuth_fwhm_deg);
+  m.beam.elevation_fwhm_deg = json_number(beam, "elevation_fwhm_deg", m.beam.elevation_fwhm_deg);
+  m.beam.azimuth_offsets_deg = json_numbers(beam, "azimuth_offsets_deg", m.beam.azimuth_offsets_deg);
+  m.beam.elevation_offsets_deg = json_numbers(beam, "elevation_offsets_deg", m.beam.elevation_offsets_deg);
+  m.beam.sidelobe_offsets_deg = json_numbers(beam, "sidelobe_offsets_deg", m.beam.sidelobe_offsets_deg);
+  m.beam.sidelobe_level_db = json_number(beam, "sidelobe_level_db", m.beam.sidelobe_level_db);
   require(m.beam.azimuth_fwhm_deg > 0.0 && m.beam.elevation_fwhm_deg > 0.0, "beam widths must be positive");
   require(!m.beam.azimuth_offsets_deg.empty() && !m.beam.elevation_offsets_deg.empty(), "the beam needs rays");
   const json power = j.value("power", json::object());
-  m.power.pixels_per_db = number(power, "pixels_per_db", m.power.pixels_per_db);
-  m.power.noise_pixel = number(power, "noise_pixel", m.power.noise_pixel);
-  m.power.signal_db_at_20m = number(power, "signal_db_at_20m", m.power.signal_db_at_20m);
-  m.power.range_exponent = number(power, "range_exponent", m.power.range_exponent);
-  m.power.smooth_exponent = number(power, "smooth_exponent", m.power.smooth_exponent);
-  m.power.range_spread = numbers(power, "range_spread", m.power.range_spread);
+  m.power.pixels_per_db = json_number(power, "pixels_per_db", m.power.pixels_per_db);
+  m.power.noise_pixel = json_number(power, "noise_pixel", m.power.noise_pixel);
+  m.power.signal_db_at_20m = json_number(power, "signal_db_at_20m", m.power.signal_db_at_20m);
+  m.power.range_exponent = json_number(power, "range_exponent", m.power.range_exponent);
+  m.power.smooth_exponent = json_number(power, "smooth_exponent", m.power.smooth_exponent);
+  m.power.range_spread = json_numbers(power, "range_spread", m.power.range_spread);
   m.power.speckle = power.value("speckle", m.power.speckle);
   m.power.multipath = power.value("multipath", m.power.multipath);
-  m.power.multipath_loss_db = number(power, "multipath_loss_db", m.power.multipath_loss_db);
+  m.power.multipath_loss_db = json_number(power, "multipath_loss_db", m.power.multipath_loss_db);
   require(m.power.pixels_per_db > 0.0 && !m.power.range_spread.empty() && m.power.range_spread[0] > 0.0,
           "power: pixels_per_db and range_spread[0] must be positive");
   return m;
@@ -155,7 +122,8 @@ RadarModel parse_radar(const json& j) {
 
 template <typename Parse>
 auto load(const std::string& name_or_path, const char* kind, Parse parse) {
-  const PresetText preset = find_preset(name_or_path, kind);
+  const PresetText preset = find_preset("sensors", name_or_path, std::string(kind) + " model",
+                                        std::string(kind) == "lidar" ? is_lidar : is_radar);
   try {
     const json j = json::parse(preset.text);
     if (j.value("type", std::string()) != kind) throw std::invalid_argument(std::string("not a ") + kind + " model (\"type\")");
