@@ -2,6 +2,7 @@
 """Every analysis/ script on outputs these tests make (small simulated data): each image is
 written, non-blank and of the expected size; the report opens in headless Chromium and its
 screenshot is not blank."""
+import json
 import os
 import shutil
 import subprocess
@@ -77,10 +78,16 @@ try:
     run(liraco, "report", result)
     report = os.path.join(result, "report.html")
     text = open(report).read()
-    for needle in ["Estimate", "POORLY CONSTRAINED", "data:image/png;base64", "Local optima", "Intensity thresholds"]:
+    for needle in ["Estimate", "data:image/png;base64", "Local optima", "Intensity thresholds"]:
         if needle not in text:
             print(f"FAIL: report.html lacks '{needle}'")
             failures += 1
+    # The report flags exactly what calibrate flagged.
+    flagged = [name for name, p in json.load(open(os.path.join(result, "calibration.json")))["uncertainty"]["parameters"].items()
+               if p["poorly_constrained"]]
+    if ("POORLY CONSTRAINED" in text) != bool(flagged):
+        print(f"FAIL: report.html's POORLY CONSTRAINED does not match calibrate's flags {flagged}")
+        failures += 1
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     if chromium is None:
         print("FAIL: chromium is not installed (.ci/install-deps installs Debian's chromium)")
