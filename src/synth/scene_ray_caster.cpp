@@ -47,7 +47,7 @@ SceneRayCaster::~SceneRayCaster() {
 }
 
 bool SceneRayCaster::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range_m,
-                          RayHit& hit, double min_range_m) const {
+                          RayHit& hit) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit ray{};
@@ -57,7 +57,7 @@ bool SceneRayCaster::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& 
   ray.ray.dir_x = static_cast<float>(direction.x());
   ray.ray.dir_y = static_cast<float>(direction.y());
   ray.ray.dir_z = static_cast<float>(direction.z());
-  ray.ray.tnear = static_cast<float>(min_range_m);
+  ray.ray.tnear = 0.0f;
   ray.ray.tfar = static_cast<float>(max_range_m);
   ray.ray.mask = ~0u;
   ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;

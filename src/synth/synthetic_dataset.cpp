@@ -25,10 +25,6 @@ namespace {
 constexpr std::int64_t kBoreasEpochUs = 1606400000LL * 1000000LL;  // 2020-11-26: CIR304-H era
 constexpr std::int64_t kOrrEpochUs = 1547131046LL * 1000000LL;
 
-}  // namespace
-
-namespace {
-
 Eigen::Isometry3d vehicle_to_radar() {
   Eigen::Isometry3d T_vehicle_radar = Eigen::Isometry3d::Identity();
   T_vehicle_radar.linear() = rot_x(kPi);  // x forward, y right, z down, 1.9 m up

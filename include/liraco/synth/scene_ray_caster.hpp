@@ -24,9 +24,8 @@ class SceneRayCaster {
   SceneRayCaster(const SceneRayCaster&) = delete;
   SceneRayCaster& operator=(const SceneRayCaster&) = delete;
 
-  // The first hit along a unit direction within (min_range_m, max_range_m); false when none.
-  bool cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range_m, RayHit& hit,
-            double min_range_m = 0.0) const;
+  // The first hit along a unit direction within max_range_m; false when none.
+  bool cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range_m, RayHit& hit) const;
 
  private:
   std::vector<SurfaceMaterial> materials_;
