@@ -29,6 +29,8 @@ expect_one_line_error "unknown scene" "unknown scene 'mars'" "$liraco" simulate 
 expect_one_line_error "truncated scene file" "truncated-scene.json" "$liraco" simulate --scene "$tmp/truncated-scene.json" --frames 1 --out "$tmp/s2"
 expect_one_line_error "a radar model as the LiDAR" "not a lidar model" "$liraco" simulate --lidar "$PWD/data/sensors/navtech-cts350x.json" --frames 1 --out "$tmp/s3"
 expect_one_line_error "unknown radar model" "unknown radar model" "$liraco" simulate --radar navtech-ciao --frames 1 --out "$tmp/s4"
+expect_one_line_error "sweep spacing without a drive" "--sweep-spacing needs --drive" "$liraco" simulate --sweep-spacing 12 --frames 1 --out "$tmp/s5"
+expect_one_line_error "a drive at zero speed" "the speed must be positive" "$liraco" simulate --drive 0,5 --frames 1 --out "$tmp/s6"
 expect_one_line_error "missing folder" "not a folder" "$liraco" inspect "$tmp/nope"
 expect_one_line_error "unknown layout" "unknown dataset layout" "$liraco" inspect "$tmp/unknown"
 expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data" --v-th 90 --w-th 80

@@ -30,17 +30,26 @@ PY
 done
 # Driving data through liraco simulate: the loaders read the motion back.
 "$liraco" simulate --rig boreas --frames 3 --drive 10,5 --lidar-beams 8 --seed 3 --out "$tmp/drive-boreas" >/dev/null
-"$liraco" simulate --rig orr --frames 3 --drive 8,-3 --lidar-beams 8 --seed 3 --out "$tmp/drive-orr" >/dev/null
-for layout in boreas orr; do
+# 16 beams: with 8 the refined time offset sits one 10 ms grid step off (it trades against t_x).
+"$liraco" simulate --rig orr --frames 3 --drive 8,-3 --lidar-beams 16 --seed 3 --out "$tmp/drive-orr" >/dev/null
+# A thinned log: one sweep per 12 m (5 sweep periods at 10 m/s, 6 at 8 m/s), still read at its speed.
+"$liraco" simulate --rig boreas --frames 3 --drive 10,5 --sweep-spacing 12 --lidar-beams 8 --seed 3 --out "$tmp/drive-thin-boreas" >/dev/null
+"$liraco" simulate --rig orr --frames 3 --drive 8,-3 --sweep-spacing 12 --lidar-beams 8 --seed 3 --out "$tmp/drive-thin-orr" >/dev/null
+for layout in boreas orr thin-boreas thin-orr; do
   "$liraco" inspect "$tmp/drive-$layout" --pairing overlap --json >"$tmp/drive-$layout.json"
   python3 - "$tmp/drive-$layout.json" "$layout" <<'PY'
 import json, sys
 report = json.load(open(sys.argv[1]))
-expected = 10.0 if sys.argv[2] == "boreas" else 8.0
+boreas = sys.argv[2].endswith("boreas")
+expected = 10.0 if boreas else 8.0
 speeds = [f["speed_mps"] for f in report["frames"]]
 assert all(abs(s - expected) < 0.05 for s in speeds), speeds
 scans = [len(f["lidar_scans"]) for f in report["frames"]]
-assert min(scans) >= (2 if sys.argv[2] == "boreas" else 4), scans
+assert min(scans) >= (2 if boreas else 4), scans
+if sys.argv[2].startswith("thin"):
+    times = [f["middle_time_s"] for f in report["frames"]]
+    gaps = {round((b - a) * 1000) for a, b in zip(times, times[1:])}
+    assert gaps == {(5 if boreas else 6) * 250}, gaps
 assert report["stationary_frames"] == 0 and report["problems"] == [], report["problems"]
 PY
   echo "ok: $layout driving data reads back at its speed"

@@ -16,6 +16,7 @@ struct SimulateCli {
   double frame_spacing_m = 12.0;
   std::string truth_xi;
   std::string drive;
+  double drive_sweep_spacing_m = 0.0;
   std::uint64_t seed = 1;
   std::string lidar_model, radar_model;
   bool radar_multipath = false;
@@ -55,6 +56,10 @@ CommandRunner add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--truth-xi", cli->truth_xi, "ground truth roll,pitch,yaw [deg],x,y,z [m] around the rig's mount (default: Boreas' published values / ORR's SDK values)");
   command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames, weaving along the street (the yaw rate switches sign every 2 s)");
+  command->add_option("--sweep-spacing", cli->drive_sweep_spacing_m,
+                      "driving: keep one sweep (and its LiDAR scans) per this many metres of the drive, a thinned log "
+                      "covering more street (0: every sweep)")
+      ->capture_default_str();
   command->add_option("--seed", cli->seed, "scene, noise and poses")->capture_default_str();
   command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
   command->add_flag("--lidar-uniform-beams", cli->lidar_uniform_beams,
@@ -81,7 +86,12 @@ CommandRunner add_simulate_command(CLI::App& app) {
       options.driving = true;
       options.speed_mps = speed;
       options.yaw_rate_degps = yaw_rate;
+      if (!(speed > 0.0)) throw std::invalid_argument("--drive: the speed must be positive");
     }
+    if (!(cli->drive_sweep_spacing_m >= 0.0 && cli->drive_sweep_spacing_m <= 1000.0))
+      throw std::invalid_argument("--sweep-spacing must be in [0, 1000] m");
+    if (cli->drive_sweep_spacing_m > 0.0 && !options.driving) throw std::invalid_argument("--sweep-spacing needs --drive");
+    options.drive_sweep_spacing_m = cli->drive_sweep_spacing_m;
     options.seed = cli->seed;
     options.lidar_beams = cli->lidar_beams;
     options.lidar_uniform_beams = cli->lidar_uniform_beams;

@@ -93,6 +93,15 @@ Eigen::Isometry3d on_terrain(const Terrain& terrain, const Eigen::Isometry3d& T_
 
 void write_text(const fs::path& path, const std::string& text) { write_file_atomically(path.string(), text); }
 
+constexpr std::int64_t kSweepPeriodUs = 250000;  // 4 Hz
+
+// Time between the starts of kept driving sweeps: a whole number of sweep periods.
+std::int64_t kept_sweep_interval_us(const SyntheticDatasetOptions& o) {
+  if (!(o.drive_sweep_spacing_m > 0.0)) return kSweepPeriodUs;
+  const double sweeps = std::round(o.drive_sweep_spacing_m / o.speed_mps / (1e-6 * kSweepPeriodUs));
+  return kSweepPeriodUs * std::max<std::int64_t>(1, static_cast<std::int64_t>(sweeps));
+}
+
 }  // namespace
 
 namespace {
@@ -137,7 +146,9 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const bool orr = options.layout == DatasetLayout::kOrr;
   const MountRotation mount = mount_from_name(orr ? "rz180" : "rx180");
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
-  const double route_m = options.driving ? options.speed_mps * options.frames * 0.25 + 20.0 : options.frames * options.frame_spacing_m;
+  const std::int64_t sweep_interval_us = kept_sweep_interval_us(options);
+  const double route_m = options.driving ? options.speed_mps * options.frames * 1e-6 * static_cast<double>(sweep_interval_us) + 20.0
+                                         : options.frames * options.frame_spacing_m;
   LidarModel lidar = load_lidar_model(
       !options.lidar_model.empty() ? options.lidar_model : orr ? "velodyne-hdl32e" : "velodyne-alpha-prime",
       options.lidar_beams, options.lidar_uniform_beams);
@@ -170,20 +181,24 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
     const auto vehicle_at = [&](std::int64_t t) { return on_terrain(world.terrain, driving_vehicle_pose(options, epoch_us, t)); };
     const PoseAtTime radar_at = [&](std::int64_t t) { return vehicle_at(t) * T_vehicle_radar; };
     const PoseAtTime lidar_at = [&](std::int64_t t) { return radar_at(t) * T_radar_lidar; };
-    std::int64_t previous_middle_us = epoch_us - 125000;
     for (int k = 0; k < options.frames; ++k) {
-      const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, epoch_us + k * 250000LL, options.seed + 17 * static_cast<std::uint64_t>(k));
+      const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, epoch_us + k * sweep_interval_us,
+                                                    options.seed + 17 * static_cast<std::uint64_t>(k));
       const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
       const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
       out.radar(sweep, name_us);
       out.ego_motion(name_us, middle_us, vehicle_at(middle_us),
-                     radar_at(previous_middle_us).inverse() * radar_at(middle_us), options.speed_mps,
+                     radar_at(middle_us - kSweepPeriodUs).inverse() * radar_at(middle_us), options.speed_mps,
                      driving_yaw_rate_radps(options, static_cast<double>(middle_us - epoch_us) * 1e-6));
-      previous_middle_us = middle_us;
     }
+    // The scans of the continuous log that overlap a kept sweep (all of them when none is dropped).
     const std::int64_t scan_period_us = static_cast<std::int64_t>(std::llround(1e6 / lidar.rate_hz));
-    for (std::int64_t t = epoch_us; t <= epoch_us + options.frames * 250000LL; t += scan_period_us)
-      out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, t, options.seed + 31 * static_cast<std::uint64_t>(t / scan_period_us)));
+    for (std::int64_t t = epoch_us; t <= epoch_us + (options.frames - 1) * sweep_interval_us + kSweepPeriodUs; t += scan_period_us) {
+      const std::int64_t into_interval_us = (t - epoch_us) % sweep_interval_us;
+      const bool near_kept_sweep = into_interval_us <= kSweepPeriodUs + scan_period_us || into_interval_us >= sweep_interval_us - scan_period_us;
+      if (near_kept_sweep)
+        out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, t, options.seed + 31 * static_cast<std::uint64_t>(t / scan_period_us)));
+    }
   }
   const fs::path& root = out.root;
   if (orr) {

@@ -30,6 +30,10 @@ struct SyntheticDatasetOptions {
   bool driving = false;
   double speed_mps = 10.0;
   double yaw_rate_degps = 0.0;  // its magnitude: the sign switches every 2 s, weaving along the street
+  // Driving: keep one sweep (and the LiDAR scans around it) per this much of the route, rounded
+  // to a whole number of sweep periods -- a long log thinned so that a few sweeps cover as much
+  // street as stationary frames do. 0: every sweep.
+  double drive_sweep_spacing_m = 0.0;
 };
 
 // Writes the dataset with ego-motion in the layout's own files. Returns the ground-truth
