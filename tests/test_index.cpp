@@ -118,11 +118,18 @@ TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
     }
     EXPECT_GT(contained, 100) << "the test must exercise containment";
     // The batch form (the cost kernel's) gives the same weights, the row left to the index or
-    // given; a point marked out of band (bin -1) weighs 0.
+    // given; a point marked out of band (bin -1) weighs 0. Embree answers a batch with one ball
+    // query per group of neighbouring points, so the batch also holds clusters of neighbours
+    // (within 0.4 m, as consecutive scan points are).
+    std::vector<Point> batch_points = random_points(seed * 7, grid, 20000);
+    SeededRandom jitter(seed * 13);
+    for (const Point& p : random_points(seed * 11, grid, 3000))
+      for (int k = 0; k < 6; ++k)
+        batch_points.push_back({p.x + jitter.uniform(-0.4, 0.4), p.y + jitter.uniform(-0.4, 0.4), p.z + jitter.uniform(-0.05, 0.05)});
     std::vector<double> xs{1.0}, ys{1.0}, zs{0.0};
     std::vector<std::int32_t> bins{-1}, unknown_rows{BandSample::kRowUnknown}, given_rows{0};
     std::vector<float> expected{0.0f};
-    for (const Point& p : random_points(seed * 7, grid, 20000)) {
+    for (const Point& p : batch_points) {
       const BandSample sample = band_sample(grid, p.x, p.y, p.z);
       if (!sample.in_band) continue;
       xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z), bins.push_back(sample.bin);
@@ -157,6 +164,20 @@ TEST_P(IndexAgreement, PolarAndEmbreeAgreeOnEdges) {
     inside += a.weight > 0 ? 1 : 0;
   }
   EXPECT_GT(inside, 100);
+  // The same points as one batch, in which Embree groups neighbouring edge points into one ball
+  // query (a cell's edge points lie within centimetres of each other).
+  std::vector<double> xs, ys, zs;
+  std::vector<std::int32_t> bins, rows;
+  for (const Point& p : edge_points(grid)) {
+    const BandSample sample = band_sample(grid, p.x, p.y, p.z);
+    xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z);
+    bins.push_back(sample.in_band ? sample.bin : -1);
+    rows.push_back(sample.in_band ? sample.regular_row : BandSample::kRowUnknown);
+  }
+  std::vector<float> polar_weight(xs.size()), embree_weight(xs.size());
+  polar.locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows.data(), xs.size(), polar_weight.data());
+  embree.locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows.data(), xs.size(), embree_weight.data());
+  ASSERT_EQ(polar_weight, embree_weight);
 }
 
 TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {

@@ -189,6 +189,25 @@ TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
     }
     EXPECT_GT(contained, 1000);
     EXPECT_GT(seam, 10) << "the first and last rows, where the sweep's seam lies, must be exercised";
+    // As one batch (the cost kernel's call), where neighbouring points share a ball query: the
+    // posed centres above come in rows, and clusters of neighbours within 0.4 m are added.
+    SeededRandom jitter(3);
+    for (const Point& p : random_points(9, 2000, 60.0, grid.tan_half_vertical))
+      for (int k = 0; k < 6; ++k)
+        points.push_back({p.x + jitter.uniform(-0.4, 0.4), p.y + jitter.uniform(-0.4, 0.4), p.z * jitter.uniform(0.8, 1.0)});
+    std::vector<double> xs, ys, zs;
+    for (const Point& p : points) xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z);
+    std::vector<PosedContainment> batch(points.size());
+    posed.locate_all(xs.data(), ys.data(), zs.data(), points.size(), batch.data());
+    int batch_contained = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const PosedContainment expected =
+          locate_posed_brute_force(grid, poses, Restrainer::kPaper, points[k].x, points[k].y, points[k].z);
+      ASSERT_EQ(batch[k].value, expected.value) << k;
+      ASSERT_EQ(batch[k].row, expected.row) << k;
+      batch_contained += expected.value > 0;
+    }
+    EXPECT_GT(batch_contained, contained);
   }
 }
 

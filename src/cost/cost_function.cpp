@@ -281,7 +281,10 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
                            const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
+  std::vector<PosedContainment> containing;
   for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+    containing.resize(survivors);
+    posed.locate_all(batch.x, batch.y, batch.z, survivors, containing.data());
     for (std::size_t k = 0; k < survivors; ++k) {
       const bool in_band = batch.bin[k] >= 0;
       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
@@ -289,7 +292,7 @@ CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::s
         sum.band_weight += h;
         ++sum.band_points;
       }
-      const PosedContainment found = posed.locate(batch.x[k], batch.y[k], batch.z[k]);
+      const PosedContainment& found = containing[k];
       if (found.value == 0.0) {
         if (in_band) cells.empty(batch, k, h);
         continue;

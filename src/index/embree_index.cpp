@@ -1,19 +1,27 @@
 #include "liraco/index/embree_index.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <array>
+#include <bit>
+#include <cstdint>
+
+#include "liraco/index/ball_groups.hpp"
 
 namespace liraco {
 namespace {
 
-struct QueryState {
+// The points of one ball query, tested exactly by the callback against each primitive it meets.
+struct GroupState {
+  GroupState(const OccupancyGrid& grid_in, const std::vector<FrustumRun>& runs_in, bool exclusive_rows_in)
+      : grid(&grid_in), runs(&runs_in), exclusive_rows(exclusive_rows_in) {}
   const OccupancyGrid* grid;
   const std::vector<FrustumRun>* runs;
-  double x, y, z;
-  int bin;              // the point's range bin (its band sample's)
-  bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold the point
-  int regular_row;      // BandSample::kRowUnknown: not yet computed
-  Containment best;
+  bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold a point
+  int count = 0;
+  std::array<double, kMaxBallGroupPoints> x{}, y{};
+  std::array<std::int32_t, kMaxBallGroupPoints> bin{};  // the point's range bin (its band sample's)
+  std::array<std::int32_t, kMaxBallGroupPoints> row{};  // its regular row (exclusive rows only)
+  std::array<Containment, kMaxBallGroupPoints> best{};
 };
 
 }  // namespace
@@ -30,41 +38,53 @@ void EmbreeIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
 }
 
 bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* state = static_cast<QueryState*>(args->userPtr);
-  const FrustumRun& run = (*state->runs)[args->primID];
-  const int bin = state->bin;
-  if (bin < run.bin_begin || bin >= run.bin_end) return false;
-  const OccupancyGrid& grid = *state->grid;
-  bool inside = false;
-  if (state->exclusive_rows) {
-    if (state->regular_row == BandSample::kRowUnknown) state->regular_row = regular_row_of(grid, state->x, state->y);
-    inside = state->regular_row == run.row;
-  } else {
-    inside = azimuth_inside_row(grid, run.row, state->x, state->y);
+  auto* group = static_cast<GroupState*>(args->userPtr);
+  const FrustumRun& run = (*group->runs)[args->primID];
+  std::uint32_t in_run = 0;  // bit k: point k's bin lies in the run (and, for exclusive rows, its row is the run's)
+  for (int k = 0; k < group->count; ++k) {
+    const bool candidate = group->bin[k] >= run.bin_begin && group->bin[k] < run.bin_end &&
+                           (!group->exclusive_rows || group->row[k] == run.row);
+    in_run |= static_cast<std::uint32_t>(candidate) << k;
   }
-  if (!inside) return false;
-  const float weight = grid.weight_at(run.row, bin);  // 0 inside a bridged gap
-  if (weight > state->best.weight) state->best = {weight, run.row, bin};
+  const OccupancyGrid& grid = *group->grid;
+  for (; in_run != 0; in_run &= in_run - 1) {
+    const int k = std::countr_zero(in_run);
+    if (!group->exclusive_rows && !azimuth_inside_row(grid, run.row, group->x[k], group->y[k])) continue;
+    const float weight = grid.weight_at(run.row, group->bin[k]);  // 0 inside a bridged gap
+    if (weight > group->best[k].weight) group->best[k] = {weight, run.row, group->bin[k]};
+  }
   return false;
 }
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
-  QueryState state{&grid_, &runs_, x, y, z, sample.bin, exclusive_rows_, sample.regular_row, {}};
+  GroupState group(grid_, runs_, exclusive_rows_);
+  group.count = 1;
+  group.x[0] = x, group.y[0] = y, group.bin[0] = sample.bin;
+  group.row[0] = exclusive_rows_ && sample.regular_row == BandSample::kRowUnknown ? regular_row_of(grid_, x, y)
+                                                                                    : sample.regular_row;
   EmbreeUserScene::Query query;
-  scene_.query(query, x, y, z, &state);
-  return state.best;
+  scene_.query(query, x, y, z, &group);
+  return group.best[0];
 }
 
 void EmbreeIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                                  const std::int32_t* regular_row, std::size_t n, float* weight) const {
+  std::fill(weight, weight + n, 0.0f);
   EmbreeUserScene::Query query;
-  for (std::size_t k = 0; k < n; ++k) {
-    weight[k] = 0.0f;
-    if (bin[k] < 0) continue;
-    QueryState state{&grid_, &runs_, x[k], y[k], z[k], bin[k], exclusive_rows_, regular_row[k], {}};
-    scene_.query(query, x[k], y[k], z[k], &state);
-    weight[k] = state.best.weight;
-  }
+  GroupState state(grid_, runs_, exclusive_rows_);
+  const auto in_band = [&](std::size_t k) { return bin[k] >= 0; };
+  for_each_ball_group(x, y, z, n, in_band, [&](const BallGroup& group) {
+    state.count = group.count;
+    for (int j = 0; j < group.count; ++j) {
+      const std::size_t k = group.member[static_cast<std::size_t>(j)];
+      state.x[j] = x[k], state.y[j] = y[k], state.bin[j] = bin[k];
+      state.row[j] = exclusive_rows_ && regular_row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, x[k], y[k])
+                                                                                   : regular_row[k];
+      state.best[j] = {};
+    }
+    scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
+    for (int j = 0; j < group.count; ++j) weight[group.member[static_cast<std::size_t>(j)]] = state.best[j].weight;
+  });
 }
 
 }  // namespace liraco

@@ -1,5 +1,6 @@
 #include "liraco/index/embree_user_scene.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +47,17 @@ void EmbreeUserScene::query(Query& query, double x, double y, double z, void* st
   point.y = static_cast<float>(y);
   point.z = static_cast<float>(z);
   point.radius = 0.0f;
+  point.time = 0.0f;
+  rtcPointQuery(scene_, &point, &query.context, nullptr, state);
+}
+
+void EmbreeUserScene::query_ball(Query& query, double x, double y, double z, double radius, void* state) const {
+  RTCPointQuery point{};
+  point.x = static_cast<float>(x);
+  point.y = static_cast<float>(y);
+  point.z = static_cast<float>(z);
+  const double rounding = 1e-6 * (1.0 + std::abs(x) + std::abs(y) + std::abs(z));
+  point.radius = static_cast<float>((radius + rounding) * (1.0 + 1e-6));
   point.time = 0.0f;
   rtcPointQuery(scene_, &point, &query.context, nullptr, state);
 }

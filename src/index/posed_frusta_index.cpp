@@ -1,9 +1,11 @@
 #include "liraco/index/posed_frusta_index.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
+#include "liraco/index/ball_groups.hpp"
 #include "liraco/index/containment_index.hpp"
 #include "liraco/occupancy/polar_point.hpp"
 
@@ -60,7 +62,27 @@ RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
   return bounds;
 }
 
+std::vector<RTCBounds> posed_run_bounds(const OccupancyGrid& grid, const std::vector<FrustumRun>& runs,
+                                        const std::vector<RowPose>& row_pose) {
+  std::vector<RTCBounds> bounds;
+  bounds.reserve(runs.size());
+  for (const FrustumRun& run : runs) bounds.push_back(posed_bounds(frustum_run_bounds(grid, run), row_pose[run.row]));
+  return bounds;
+}
+
+bool inside_box(const RTCBounds& box, double x, double y, double z) {
+  return x >= box.lower_x && x <= box.upper_x && y >= box.lower_y && y <= box.upper_y && z >= box.lower_z && z <= box.upper_z;
+}
+
 }  // namespace
+
+// The points of one ball query; the callback tests each against every primitive the ball meets.
+struct PosedFrustaIndex::GroupState {
+  const PosedFrustaIndex* self;
+  int count = 0;
+  std::array<double, kMaxBallGroupPoints> x{}, y{}, z{};
+  std::array<PosedContainment, kMaxBallGroupPoints> best{};
+};
 
 PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
                                    int max_run_bins, int max_gap_bins)
@@ -68,31 +90,50 @@ PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPos
       row_pose_(checked_row_poses(grid, std::move(row_pose))),
       restrainer_(restrainer),
       runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
+      run_bounds_(posed_run_bounds(grid, runs_, row_pose_)),
       exclusive_rows_(polar_index_applies(grid)),
       max_shift_m_(largest_shift_m(row_pose_)),
       scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
 
 void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const PosedFrustaIndex*>(args->geometryUserPtr);
-  const FrustumRun& run = self->runs_[args->primID];
-  *args->bounds_o = posed_bounds(frustum_run_bounds(self->grid_, run), self->row_pose_[run.row]);
+  *args->bounds_o = self->run_bounds_[args->primID];
 }
 
 bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* state = static_cast<QueryState*>(args->userPtr);
-  const PosedFrustaIndex& self = *state->self;
+  auto* group = static_cast<GroupState*>(args->userPtr);
+  const PosedFrustaIndex& self = *group->self;
   const FrustumRun& run = self.runs_[args->primID];
-  const PosedContainment candidate = test_in_row(self.grid_, self.exclusive_rows_, self.row_pose_[run.row], self.restrainer_,
-                                                 run.row, run.bin_begin, run.bin_end, state->x, state->y, state->z);
-  if (better(candidate, state->best)) state->best = candidate;
+  const RTCBounds& box = self.run_bounds_[args->primID];
+  for (int k = 0; k < group->count; ++k) {
+    if (!inside_box(box, group->x[k], group->y[k], group->z[k])) continue;
+    const PosedContainment candidate = test_in_row(self.grid_, self.exclusive_rows_, self.row_pose_[run.row], self.restrainer_,
+                                                   run.row, run.bin_begin, run.bin_end, group->x[k], group->y[k], group->z[k]);
+    if (better(candidate, group->best[k])) group->best[k] = candidate;
+  }
   return false;
 }
 
 PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
-  QueryState state{this, x, y, z, {}};
+  PosedContainment out;
+  locate_all(&x, &y, &z, 1, &out);
+  return out;
+}
+
+void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
+                                  PosedContainment* out) const {
   EmbreeUserScene::Query query;
-  scene_.query(query, x, y, z, &state);
-  return state.best;
+  GroupState state{this};
+  for_each_ball_group(x, y, z, n, [](std::size_t) { return true; }, [&](const BallGroup& group) {
+    state.count = group.count;
+    for (int j = 0; j < group.count; ++j) {
+      const std::size_t k = group.member[static_cast<std::size_t>(j)];
+      state.x[j] = x[k], state.y[j] = y[k], state.z[j] = z[k];
+      state.best[j] = {};
+    }
+    scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
+    for (int j = 0; j < group.count; ++j) out[group.member[static_cast<std::size_t>(j)]] = state.best[j];
+  });
 }
 
 PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,

@@ -21,6 +21,9 @@ class EmbreeUserScene {
   };
   // Calls the query callback for every primitive whose box holds the point, with `state`.
   void query(Query& query, double x, double y, double z, void* state) const;
+  // The same for every primitive whose box meets the ball of `radius` [m] around the point
+  // (enlarged for the float rounding of its centre).
+  void query_ball(Query& query, double x, double y, double z, double radius, void* state) const;
 
  private:
   RTCDevice device_ = nullptr;

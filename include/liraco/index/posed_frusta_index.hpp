@@ -48,6 +48,8 @@ class PosedFrustaIndex {
   // The containing frustum with the largest H * I (a point near the sweep's seam can lie in the
   // first and the last rows at once); ties go to the lower row.
   PosedContainment locate(double x, double y, double z) const;
+  // out[k] = locate(x[k], y[k], z[k]) for a batch, neighbouring points sharing one ball query.
+  void locate_all(const double* x, const double* y, const double* z, std::size_t n, PosedContainment* out) const;
   // The farthest any row is moved [m]: a point in band in some row's frame is within this of
   // being in band in the reference frame.
   double max_shift_m() const { return max_shift_m_; }
@@ -55,11 +57,7 @@ class PosedFrustaIndex {
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
-  struct QueryState {
-    const PosedFrustaIndex* self;
-    double x, y, z;
-    PosedContainment best;
-  };
+  struct GroupState;
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
   static bool query_callback(RTCPointQueryFunctionArguments* args);
 
@@ -67,6 +65,7 @@ class PosedFrustaIndex {
   std::vector<RowPose> row_pose_;
   Restrainer restrainer_;
   std::vector<FrustumRun> runs_;
+  std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a group's far points cheaply
   bool exclusive_rows_;
   double max_shift_m_;
   EmbreeUserScene scene_;  // last: its build calls back into the members above
