@@ -3,6 +3,8 @@
 // zero-radius point query both Embree indexes run (owner of both handles; not copyable).
 #include <embree3/rtcore.h>
 
+#include "liraco/util/embree_scene_owner.hpp"
+
 namespace liraco {
 
 class EmbreeUserScene {
@@ -10,7 +12,6 @@ class EmbreeUserScene {
   // Builds with RTC_BUILD_QUALITY_HIGH (built once per sweep, queried millions of times); the
   // callbacks receive `user`. Throws std::runtime_error when Embree fails.
   EmbreeUserScene(unsigned primitives, void* user, RTCBoundsFunction bounds, RTCPointQueryFunction on_query);
-  ~EmbreeUserScene();
   EmbreeUserScene(const EmbreeUserScene&) = delete;
   EmbreeUserScene& operator=(const EmbreeUserScene&) = delete;
 
@@ -26,8 +27,7 @@ class EmbreeUserScene {
   void query_ball(Query& query, double x, double y, double z, double radius, void* state) const;
 
  private:
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  EmbreeSceneOwner owner_;
 };
 
 }  // namespace liraco

@@ -1,12 +1,13 @@
 #pragma once
 // A SceneMesh committed once into an Embree scene of triangles, then ray-cast by many threads
-// (owner of the device and scene; not copyable).
+// (not copyable).
 #include <embree3/rtcore.h>
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "liraco/synth/scene_mesh.hpp"
+#include "liraco/util/embree_scene_owner.hpp"
 
 namespace liraco {
 
@@ -20,7 +21,6 @@ struct RayHit {
 class SceneRayCaster {
  public:
   explicit SceneRayCaster(const SceneMesh& mesh);  // throws std::runtime_error when Embree fails
-  ~SceneRayCaster();
   SceneRayCaster(const SceneRayCaster&) = delete;
   SceneRayCaster& operator=(const SceneRayCaster&) = delete;
 
@@ -30,8 +30,7 @@ class SceneRayCaster {
  private:
   std::vector<SurfaceMaterial> materials_;
   std::vector<std::uint32_t> triangle_material_;
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  EmbreeSceneOwner owner_;
 };
 
 }  // namespace liraco
