@@ -21,8 +21,21 @@ struct GroupState {
   std::array<double, kMaxBallGroupPoints> x{}, y{};
   std::array<std::int32_t, kMaxBallGroupPoints> bin{};  // the point's range bin (its band sample's)
   std::array<std::int32_t, kMaxBallGroupPoints> row{};  // its regular row (exclusive rows only)
-  std::array<Containment, kMaxBallGroupPoints> best{};
+  std::array<Containment, kMaxBallGroupPoints> best{};  // frusta that are not exclusive: the heaviest holding each point
+  std::uint32_t in_some_run = 0;  // exclusive rows: bit k, point k's cell lies in a run (read after the query)
 };
+
+// After the query. Reading exclusive rows' weights here, one independent load per point, keeps
+// the callback free of cache misses that would stall the BVH traversal one at a time.
+void finish_group(GroupState& group) {
+  if (!group.exclusive_rows) return;
+  for (std::uint32_t found = group.in_some_run; found != 0; found &= found - 1) {
+    const int k = std::countr_zero(found);
+    const float weight = group.grid->weight_at(group.row[k], group.bin[k]);  // 0 inside a bridged gap
+    group.best[k] = weight > 0.0f ? Containment{weight, group.row[k], group.bin[k]} : Containment{};
+  }
+  group.in_some_run = 0;
+}
 
 }  // namespace
 
@@ -46,15 +59,20 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
                            (!group->exclusive_rows || group->row[k] == run.row);
     in_run |= static_cast<std::uint32_t>(candidate) << k;
   }
+  if (group->exclusive_rows) {
+    group->in_some_run |= in_run;  // the cell is (row[k], bin[k]): its weight is read once the query is done
+    return false;
+  }
   const OccupancyGrid& grid = *group->grid;
   for (; in_run != 0; in_run &= in_run - 1) {
     const int k = std::countr_zero(in_run);
-    if (!group->exclusive_rows && !azimuth_inside_row(grid, run.row, group->x[k], group->y[k])) continue;
+    if (!azimuth_inside_row(grid, run.row, group->x[k], group->y[k])) continue;
     const float weight = grid.weight_at(run.row, group->bin[k]);  // 0 inside a bridged gap
     if (weight > group->best[k].weight) group->best[k] = {weight, run.row, group->bin[k]};
   }
   return false;
 }
+
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
   GroupState group(grid_, runs_, exclusive_rows_);
@@ -64,6 +82,7 @@ Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& 
                                                                                     : sample.regular_row;
   EmbreeUserScene::Query query;
   scene_.query(query, x, y, z, &group);
+  finish_group(group);
   return group.best[0];
 }
 
@@ -83,6 +102,7 @@ void EmbreeIndex::locate_weights(const double* x, const double* y, const double*
       state.best[j] = {};
     }
     scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
+    finish_group(state);
     for (int j = 0; j < group.count; ++j) weight[group.member[static_cast<std::size_t>(j)]] = state.best[j].weight;
   });
 }
