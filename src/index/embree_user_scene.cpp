@@ -16,22 +16,20 @@ EmbreeUserScene::EmbreeUserScene(unsigned primitives, void* user, RTCBoundsFunct
 }
 
 void EmbreeUserScene::query(Query& query, double x, double y, double z, void* state) const {
-  RTCPointQuery point{};
-  point.x = static_cast<float>(x);
-  point.y = static_cast<float>(y);
-  point.z = static_cast<float>(z);
-  point.radius = 0.0f;
-  point.time = 0.0f;
-  rtcPointQuery(owner_.scene(), &point, &query.context, nullptr, state);
+  run(query, x, y, z, 0.0f, state);
 }
 
 void EmbreeUserScene::query_ball(Query& query, double x, double y, double z, double radius, void* state) const {
+  const double rounding = 1e-6 * (1.0 + std::abs(x) + std::abs(y) + std::abs(z));
+  run(query, x, y, z, static_cast<float>((radius + rounding) * (1.0 + 1e-6)), state);
+}
+
+void EmbreeUserScene::run(Query& query, double x, double y, double z, float radius, void* state) const {
   RTCPointQuery point{};
   point.x = static_cast<float>(x);
   point.y = static_cast<float>(y);
   point.z = static_cast<float>(z);
-  const double rounding = 1e-6 * (1.0 + std::abs(x) + std::abs(y) + std::abs(z));
-  point.radius = static_cast<float>((radius + rounding) * (1.0 + 1e-6));
+  point.radius = radius;
   point.time = 0.0f;
   rtcPointQuery(owner_.scene(), &point, &query.context, nullptr, state);
 }

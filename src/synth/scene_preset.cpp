@@ -12,13 +12,13 @@ using nlohmann::json;
 
 TerrainOptions parse_terrain(const json& j) {
   TerrainOptions t;
-  t.grade_max = json_number(j, "grade_max", t.grade_max);
-  t.grade_period_m = json_number(j, "grade_period_m", t.grade_period_m);
-  t.crown_slope = json_number(j, "crown_slope", t.crown_slope);
-  t.road_half_width_m = json_number(j, "road_half_width_m", t.road_half_width_m);
-  t.curb_height_m = json_number(j, "curb_height_m", t.curb_height_m);
-  t.pavement_slope = json_number(j, "pavement_slope", t.pavement_slope);
-  t.pavement_width_m = json_number(j, "pavement_width_m", t.pavement_width_m);
+  read_json_numbers(j, t, {{"grade_max", &TerrainOptions::grade_max},
+                           {"grade_period_m", &TerrainOptions::grade_period_m},
+                           {"crown_slope", &TerrainOptions::crown_slope},
+                           {"road_half_width_m", &TerrainOptions::road_half_width_m},
+                           {"curb_height_m", &TerrainOptions::curb_height_m},
+                           {"pavement_slope", &TerrainOptions::pavement_slope},
+                           {"pavement_width_m", &TerrainOptions::pavement_width_m}});
   if (!(t.grade_period_m > 0.0) || !(t.road_half_width_m > 0.0) || t.curb_height_m < 0.0 || t.pavement_width_m < 0.0 || std::abs(t.grade_max) > 0.2)
     throw std::invalid_argument("terrain: needs grade_period_m > 0, road_half_width_m > 0, curb_height_m >= 0, pavement_width_m >= 0, |grade_max| <= 0.2");
   return t;
@@ -27,9 +27,9 @@ TerrainOptions parse_terrain(const json& j) {
 SurfaceMaterial parse_material(const std::string& role, const json& j) {
   SurfaceMaterial m;
   m.name = role;
-  m.lidar_reflectivity = json_number(j, "lidar_reflectivity", m.lidar_reflectivity);
-  m.radar_reflectivity = json_number(j, "radar_reflectivity", m.radar_reflectivity);
-  m.radar_roughness = json_number(j, "radar_roughness", m.radar_roughness);
+  read_json_numbers(j, m, {{"lidar_reflectivity", &SurfaceMaterial::lidar_reflectivity},
+                           {"radar_reflectivity", &SurfaceMaterial::radar_reflectivity},
+                           {"radar_roughness", &SurfaceMaterial::radar_roughness}});
   for (double v : {m.lidar_reflectivity, m.radar_reflectivity, m.radar_roughness})
     if (!(v >= 0.0 && v <= 1.0)) throw std::invalid_argument("material '" + role + "': values must lie in [0, 1]");
   return m;

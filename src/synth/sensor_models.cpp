@@ -60,13 +60,13 @@ LidarModel parse_lidar(const json& j, int beams, bool uniform) {
   if (uniform) m.name += "-uniform";
   m.elevations_deg = parse_elevations(j.at("elevations"), uniform);
   if (beams > 0) m.elevations_deg = every_nth_beam(m.elevations_deg, beams);
-  m.azimuth_step_deg = json_number(j, "azimuth_step_deg", m.azimuth_step_deg);
-  m.rate_hz = json_number(j, "rate_hz", m.rate_hz);
-  m.range_noise_m = json_number(j, "range_noise_m", m.range_noise_m);
-  m.dropout_probability = json_number(j, "dropout_probability", m.dropout_probability);
-  m.grazing_dropout = json_number(j, "grazing_dropout", m.grazing_dropout);
-  m.min_return = json_number(j, "min_return", m.min_return);
-  m.max_range_m = json_number(j, "max_range_m", m.max_range_m);
+  read_json_numbers(j, m, {{"azimuth_step_deg", &LidarModel::azimuth_step_deg},
+                           {"rate_hz", &LidarModel::rate_hz},
+                           {"range_noise_m", &LidarModel::range_noise_m},
+                           {"dropout_probability", &LidarModel::dropout_probability},
+                           {"grazing_dropout", &LidarModel::grazing_dropout},
+                           {"min_return", &LidarModel::min_return},
+                           {"max_range_m", &LidarModel::max_range_m}});
   m.z_down = j.value("z_down", false);
   require(m.azimuth_step_deg >= 0.01 && m.azimuth_step_deg <= 10.0, "azimuth_step_deg must be in [0.01, 10]");
   require(m.rate_hz > 0.0 && m.rate_hz <= 100.0, "rate_hz must be in (0, 100]");
@@ -97,24 +97,24 @@ RadarModel parse_radar(const json& j) {
   require(m.range.resolution_m > 0.0 && m.range.resolution_m < 1.0, "resolution_m must be in (0, 1)");
   require(m.rate_hz > 0.0 && m.max_range_m > 0.0, "rate_hz and max_range_m must be positive");
   const json beam = j.value("beam", json::object());
-  m.beam.azimuth_fwhm_deg = json_number(beam, "azimuth_fwhm_deg", m.beam.azimuth_fwhm_deg);
-  m.beam.elevation_fwhm_deg = json_number(beam, "elevation_fwhm_deg", m.beam.elevation_fwhm_deg);
+  read_json_numbers(beam, m.beam, {{"azimuth_fwhm_deg", &RadarBeam::azimuth_fwhm_deg},
+                                   {"elevation_fwhm_deg", &RadarBeam::elevation_fwhm_deg},
+                                   {"sidelobe_level_db", &RadarBeam::sidelobe_level_db}});
   m.beam.azimuth_offsets_deg = json_numbers(beam, "azimuth_offsets_deg", m.beam.azimuth_offsets_deg);
   m.beam.elevation_offsets_deg = json_numbers(beam, "elevation_offsets_deg", m.beam.elevation_offsets_deg);
   m.beam.sidelobe_offsets_deg = json_numbers(beam, "sidelobe_offsets_deg", m.beam.sidelobe_offsets_deg);
-  m.beam.sidelobe_level_db = json_number(beam, "sidelobe_level_db", m.beam.sidelobe_level_db);
   require(m.beam.azimuth_fwhm_deg > 0.0 && m.beam.elevation_fwhm_deg > 0.0, "beam widths must be positive");
   require(!m.beam.azimuth_offsets_deg.empty() && !m.beam.elevation_offsets_deg.empty(), "the beam needs rays");
   const json power = j.value("power", json::object());
-  m.power.pixels_per_db = json_number(power, "pixels_per_db", m.power.pixels_per_db);
-  m.power.noise_pixel = json_number(power, "noise_pixel", m.power.noise_pixel);
-  m.power.signal_db_at_20m = json_number(power, "signal_db_at_20m", m.power.signal_db_at_20m);
-  m.power.range_exponent = json_number(power, "range_exponent", m.power.range_exponent);
-  m.power.smooth_exponent = json_number(power, "smooth_exponent", m.power.smooth_exponent);
+  read_json_numbers(power, m.power, {{"pixels_per_db", &RadarPower::pixels_per_db},
+                                     {"noise_pixel", &RadarPower::noise_pixel},
+                                     {"signal_db_at_20m", &RadarPower::signal_db_at_20m},
+                                     {"range_exponent", &RadarPower::range_exponent},
+                                     {"smooth_exponent", &RadarPower::smooth_exponent},
+                                     {"multipath_loss_db", &RadarPower::multipath_loss_db}});
   m.power.range_spread = json_numbers(power, "range_spread", m.power.range_spread);
   m.power.speckle = power.value("speckle", m.power.speckle);
   m.power.multipath = power.value("multipath", m.power.multipath);
-  m.power.multipath_loss_db = json_number(power, "multipath_loss_db", m.power.multipath_loss_db);
   require(m.power.pixels_per_db > 0.0 && !m.power.range_spread.empty() && m.power.range_spread[0] > 0.0,
           "power: pixels_per_db and range_spread[0] must be positive");
   return m;

@@ -1,6 +1,6 @@
 #pragma once
 // One Embree device and committed scene holding a single user geometry of `primitives`, and the
-// zero-radius point query both Embree indexes run (owner of both handles; not copyable).
+// point and ball queries both Embree indexes run (not copyable).
 #include <embree3/rtcore.h>
 
 #include "liraco/util/embree_scene_owner.hpp"
@@ -27,6 +27,7 @@ class EmbreeUserScene {
   void query_ball(Query& query, double x, double y, double z, double radius, void* state) const;
 
  private:
+  void run(Query& query, double x, double y, double z, float radius, void* state) const;
   EmbreeSceneOwner owner_;
 };
 

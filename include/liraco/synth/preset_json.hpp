@@ -1,8 +1,10 @@
 #pragma once
 // What the scene and sensor presets share: finding a preset (compiled in from data/FOLDER, or a
 // .json path) and reading optional numbers with one-line errors.
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace liraco {
@@ -19,5 +21,13 @@ PresetText find_preset(const std::string& folder, const std::string& name_or_pat
 
 double json_number(const nlohmann::json& object, const char* key, double fallback);
 std::vector<double> json_numbers(const nlohmann::json& object, const char* key, const std::vector<double>& fallback);
+
+// Each optional number `key` of `object` into its member of `target`, whose current value is the
+// default: one table row per field instead of one json_number line each.
+template <typename T>
+void read_json_numbers(const nlohmann::json& object, T& target,
+                       std::initializer_list<std::pair<const char*, double T::*>> fields) {
+  for (const auto& [key, member] : fields) target.*member = json_number(object, key, target.*member);
+}
 
 }  // namespace liraco
