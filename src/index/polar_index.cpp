@@ -1,21 +1,29 @@
 #include "liraco/index/polar_index.hpp"
 
 #include <stdexcept>
+#include <tuple>
 
 namespace liraco {
 
 PolarIndex::PolarIndex(const OccupancyGrid& grid) : grid_(grid) {
   if (!polar_index_applies(grid))
     throw std::invalid_argument("the polar index needs regular azimuths and dB_H <= the row spacing");
+  static_assert(std::tuple_size_v<decltype(grid.weight_of_code)> <= 4, "a weight code fits in two bits");
+  packed_codes_.assign((grid.weight_code.size() + 3) / 4 + 1, 0);
+  for (std::size_t cell = 0; cell < grid.weight_code.size(); ++cell)
+    packed_codes_[cell >> 2] = static_cast<std::uint8_t>(packed_codes_[cell >> 2] | (grid.weight_code[cell] << (2 * (cell & 3))));
 }
 
 void PolarIndex::locate_weights(const double* x, const double* y, const double*, const std::int32_t* bin,
                                 const std::int32_t* regular_row, std::size_t n, float* weight) const {
+  // Branch-free but for the rare near-edge row, so the weight loads of a batch overlap.
+  const std::size_t bins = static_cast<std::size_t>(grid_.num_bins);
   for (std::size_t k = 0; k < n; ++k) {
-    weight[k] = 0.0f;
-    if (bin[k] < 0) continue;
-    const int row = regular_row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, x[k], y[k]) : regular_row[k];
-    if (row >= 0) weight[k] = grid_.weight_at(row, bin[k]);
+    int row = regular_row[k];
+    if (row == BandSample::kRowUnknown && bin[k] >= 0) row = regular_row_of(grid_, x[k], y[k]);
+    const bool found = (bin[k] >= 0) & (row >= 0);
+    const std::size_t cell = found ? static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(bin[k]) : 0;
+    weight[k] = found ? packed_weight(cell) : 0.0f;
   }
 }
 
