@@ -5,62 +5,27 @@
 #include <algorithm>
 #include <cstdint>
 #include <stdexcept>
+#include <type_traits>
 
+#include "liraco/cost/direction_groups.hpp"
 #include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
 namespace {
 
+// A block of points is one parallel task and one batch; direction groups never straddle blocks.
 constexpr std::size_t kBlockPoints = 1024;
 
-constexpr std::size_t kChunkPoints = 1024;
-
-struct PrefilterTransform {
-  float r[9];
-  float t[3];
-  float tan2_widened;
-  float band_constant_m2;
-};
-
-// Conservative float pre-test of the height band |z| <= r tan(dB_V/2): it keeps every point
-// the exact double test keeps (the band is widened well beyond float rounding) and lets the
-// compiler vectorise the 95% of points that are far from the radar plane.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void prefilter_band(
-    const float* x, const float* y, const float* z, std::size_t n, const PrefilterTransform& T,
-    std::uint8_t* maybe_in_band) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const float px = T.r[0] * x[i] + T.r[1] * y[i] + T.r[2] * z[i] + T.t[0];
-    const float py = T.r[3] * x[i] + T.r[4] * y[i] + T.r[5] * z[i] + T.t[1];
-    const float pz = T.r[6] * x[i] + T.r[7] * y[i] + T.r[8] * z[i] + T.t[2];
-    maybe_in_band[i] = pz * pz <= (px * px + py * py) * T.tan2_widened + T.band_constant_m2;
-  }
-}
-
-// `shift_m`: the band may be tested in frames moved up to this far in the plane (posed frusta).
-// Then |z| <= (r + d) tan, and (r + d)^2 <= 1.1 r^2 + 11 d^2 keeps the test a quadratic form.
-PrefilterTransform prefilter_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half,
-                                       double shift_m = 0.0) {
-  PrefilterTransform T{};
-  for (int row = 0; row < 3; ++row) {
-    for (int col = 0; col < 3; ++col) T.r[3 * row + col] = static_cast<float>(R(row, col));
-    T.t[row] = static_cast<float>(t[row]);
-  }
-  const double tan2 = tan_half * tan_half * 1.01;
-  T.tan2_widened = static_cast<float>(shift_m > 0.0 ? 1.1 * tan2 : tan2);
-  T.band_constant_m2 = static_cast<float>(1e-4 + (shift_m > 0.0 ? 11.0 * shift_m * shift_m * tan2 : 0.0));
-  return T;
-}
-
-// Band, bin, restrainer and fast row of up to kChunkPoints prefilter survivors, over
+// Band, bin, restrainer and fast row of up to kBlockPoints points near the band, over
 // contiguous arrays so the compiler can vectorise it. Every operation is the one the scalar
 // functions of polar_point.hpp and restrainer.hpp perform, in the same order (and no FMA
 // contraction), so the results are bit-identical to theirs.
 struct SurvivorBatch {
-  double x[kChunkPoints], y[kChunkPoints], z[kChunkPoints];
-  double restrainer[kChunkPoints];
-  float weight[kChunkPoints];  // the points' own weights (1 when the frame has none)
-  std::int32_t bin[kChunkPoints];  // -1: outside the band or the range limits
-  std::int32_t row[kChunkPoints];  // regular sweeps: -1 between rows; -2 near a row edge, decide exactly
+  double x[kBlockPoints], y[kBlockPoints], z[kBlockPoints];
+  double restrainer[kBlockPoints];
+  float weight[kBlockPoints];  // the points' own weights (1 when the frame has none)
+  std::int32_t bin[kBlockPoints];  // -1: outside the band or the range limits
+  std::int32_t row[kBlockPoints];  // regular sweeps: -1 between rows; -2 near a row edge, decide exactly
 };
 static_assert(BandSample::kRowUnknown == -2, "the batch's near-edge row is the indexes' unknown row");
 
@@ -126,39 +91,12 @@ BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer)
           restrainer};
 }
 
-// The indices of the prefilter's survivors, branch-free; returns how many.
-__attribute__((always_inline)) inline std::size_t compact_survivors(const std::uint8_t* maybe_in_band, std::size_t n,
-                                                                    std::uint32_t* index) {
-  std::size_t count = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    index[count] = static_cast<std::uint32_t>(j);
-    count += maybe_in_band[j];
-  }
-  return count;
-}
-
-// Gathers the prefilter survivors of one chunk, transformed exactly (double, the same
-// expression the scalar path evaluates), into the batch; returns how many. Branch-free
-// compaction, then a transform loop the compiler vectorises with gathers.
+// The points of a block's groups that may reach the band, transformed exactly (double, the
+// same expression the scalar path evaluates), as a batch.
 struct ExactTransform {
   double r[9];
   double t[3];
 };
-
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_survivors(
-    const float* x, const float* y, const float* z, const float* weight, std::size_t n,
-    const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
-  std::uint32_t index[kChunkPoints];
-  const std::size_t count = compact_survivors(maybe_in_band, n, index);
-  for (std::size_t k = 0; k < count; ++k) {
-    const double px = x[index[k]], py = y[index[k]], pz = z[index[k]];
-    batch.x[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
-    batch.y[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
-    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
-  }
-  for (std::size_t k = 0; k < count; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
-  return count;
-}
 
 ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   ExactTransform T{};
@@ -174,27 +112,25 @@ struct DeskewArrays {
   const float *c, *s, *tx, *ty;
 };
 
-// prefilter_band for deskewed points: the band test after the point's own planar motion.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void prefilter_band_deskewed(
-    const float* x, const float* y, const float* z, DeskewArrays d, std::size_t n, const PrefilterTransform& T,
-    std::uint8_t* maybe_in_band) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const float px = T.r[0] * x[i] + T.r[1] * y[i] + T.r[2] * z[i] + T.t[0];
-    const float py = T.r[3] * x[i] + T.r[4] * y[i] + T.r[5] * z[i] + T.t[1];
-    const float pz = T.r[6] * x[i] + T.r[7] * y[i] + T.r[8] * z[i] + T.t[2];
-    const float qx = d.c[i] * px - d.s[i] * py + d.tx[i];
-    const float qy = d.s[i] * px + d.c[i] * py + d.ty[i];
-    maybe_in_band[i] = pz * pz <= (qx * qx + qy * qy) * T.tan2_widened + T.band_constant_m2;
+// Points index[0..n) of a block (offsets from its first point) into the batch, vectorised with
+// gathers.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void transform_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, const std::uint32_t* index, std::size_t n,
+    const ExactTransform& T, SurvivorBatch& batch) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double px = x[index[k]], py = y[index[k]], pz = z[index[k]];
+    batch.x[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+    batch.y[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
   }
+  for (std::size_t k = 0; k < n; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
 }
 
-// gather_survivors for deskewed points: the exact transform, then the point's planar motion.
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_survivors_deskewed(
-    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, std::size_t n,
-    const std::uint8_t* maybe_in_band, const ExactTransform& T, SurvivorBatch& batch) {
-  std::uint32_t index[kChunkPoints];
-  const std::size_t count = compact_survivors(maybe_in_band, n, index);
-  for (std::size_t k = 0; k < count; ++k) {
+// The same for deskewed points: the exact transform, then the point's planar motion.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void transform_deskewed_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, const std::uint32_t* index,
+    std::size_t n, const ExactTransform& T, SurvivorBatch& batch) {
+  for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = index[k];
     const double px = x[i], py = y[i], pz = z[i];
     const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
@@ -204,39 +140,47 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t gather_
     batch.y[k] = s * rx + c * ry + double(d.ty[i]);
     batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
   }
-  for (std::size_t k = 0; k < count; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
+  for (std::size_t k = 0; k < n; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
+}
+
+std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t block_start,
+                             const BandReach& reach, const ExactTransform& T, SurvivorBatch& batch) {
+  std::uint32_t index[kBlockPoints];
+  std::size_t count = 0;
+  const std::size_t block = block_start / kBlockPoints;
+  for (std::size_t g = groups.block_first_group[block]; g < groups.block_first_group[block + 1]; ++g) {
+    if (!group_may_reach_band(groups, g, reach)) continue;
+    for (std::uint32_t i = groups.first_point[g]; i < groups.first_point[g + 1]; ++i)
+      index[count++] = static_cast<std::uint32_t>(i - block_start);
+  }
+  const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
+  const float* weight = frame.weight.empty() ? nullptr : &frame.weight[block_start];
+  if (frame.posed) {
+    const DeskewArrays d{&frame.deskew_cos[block_start], &frame.deskew_sin[block_start],
+                         &frame.deskew_tx_m[block_start], &frame.deskew_ty_m[block_start]};
+    transform_deskewed_into_batch(x, y, z, weight, d, index, count, T, batch);
+  } else {
+    transform_into_batch(x, y, z, weight, index, count, T, batch);
+  }
   return count;
 }
 
-// The chunk loop every path shares: prefilter, compaction and exact transform of the survivors
-// (each point's deskew applied after the extrinsic when the frame is motion-compensated; the band
-// then widened by the largest row shift), band, bin and restrainer; `visit(batch, survivors)`.
+// The loop every path shares, block by block: the groups near the band (for motion-compensated
+// frames, each point deskewed after the extrinsic, the band widened by the largest row shift),
+// their points' band, bin and restrainer; then `visit(batch, points)`.
 template <typename Visit>
-void for_each_batch(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                    const Eigen::Vector3d& t, Restrainer restrainer, const Visit& visit) {
+void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end,
+                    const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Restrainer restrainer, const Visit& visit) {
   const OccupancyGrid& grid = *frame.grid;
   const double shift_m = frame.posed ? frame.posed->max_shift_m() + 0.01 : 0.0;
-  const PrefilterTransform T = prefilter_transform(R, t, grid.tan_half_vertical, shift_m);
+  const BandReach reach = band_reach(R, t, grid.tan_half_vertical, shift_m);
   const BatchConstants constants = batch_constants(grid, restrainer);
   const ExactTransform exact = exact_transform(R, t);
-  std::uint8_t maybe_in_band[kChunkPoints];
   SurvivorBatch batch;
-  for (std::size_t chunk = begin; chunk < end; chunk += kChunkPoints) {
-    const std::size_t n = std::min(kChunkPoints, end - chunk);
-    const float *x = &frame.x_m[chunk], *y = &frame.y_m[chunk], *z = &frame.z_m[chunk];
-    const float* weight = frame.weight.empty() ? nullptr : &frame.weight[chunk];
-    std::size_t survivors = 0;
-    if (frame.posed) {
-      const DeskewArrays d{&frame.deskew_cos[chunk], &frame.deskew_sin[chunk], &frame.deskew_tx_m[chunk],
-                           &frame.deskew_ty_m[chunk]};
-      prefilter_band_deskewed(x, y, z, d, n, T, maybe_in_band);
-      survivors = gather_survivors_deskewed(x, y, z, weight, d, n, maybe_in_band, exact, batch);
-    } else {
-      prefilter_band(x, y, z, n, T, maybe_in_band);
-      survivors = gather_survivors(x, y, z, weight, n, maybe_in_band, exact, batch);
-    }
-    process_survivors(batch, survivors, constants);
-    visit(batch, survivors);
+  for (std::size_t block = begin; block < end; block += kBlockPoints) {
+    const std::size_t points = gather_near_band(frame, groups, block, reach, exact, batch);
+    process_survivors(batch, points, constants);
+    visit(batch, points);
   }
 }
 
@@ -250,13 +194,25 @@ struct NoCells {
 
 // Frusta as recorded: the index answers the in-band survivors of each batch at once.
 template <typename Cells>
-CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
                      const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const ContainmentIndex& index = *frame.index;
   CostValue sum;
-  float weight[kChunkPoints];
-  for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+  float weight[kBlockPoints];
+  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
     index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, survivors, weight);
+    if constexpr (std::is_same_v<Cells, NoCells>) {
+      // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
+      for (std::size_t k = 0; k < survivors; ++k) {
+        const bool in_band = batch.bin[k] >= 0;
+        const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+        sum.band_weight += h;
+        sum.band_points += in_band;
+        sum.phi += h * weight[k];
+        sum.contained_points += weight[k] != 0.0f;
+      }
+      return;
+    }
     for (std::size_t k = 0; k < survivors; ++k) {
       if (batch.bin[k] < 0) continue;
       const double h = batch.restrainer[k] * batch.weight[k];
@@ -277,12 +233,12 @@ CostValue accumulate(const PreparedFrame& frame, std::size_t begin, std::size_t 
 // Motion-compensated: the band weight (the normalised cost's denominator) is counted in the
 // reference frame; containment and the restrainer come from the posed frustum's own frame.
 template <typename Cells>
-CostValue accumulate_posed(const PreparedFrame& frame, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
+CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
                            const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
   std::vector<PosedContainment> containing;
-  for_each_batch(frame, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
+  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
     containing.resize(survivors);
     posed.locate_all(batch.x, batch.y, batch.z, survivors, containing.data());
     for (std::size_t k = 0; k < survivors; ++k) {
@@ -360,11 +316,11 @@ class CoverageSink {
 };
 
 // One whole frame on one thread (a cell's sum must be complete before it saturates).
-CostValue accumulate_coverage(const PreparedFrame& frame, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+CostValue accumulate_coverage(const PreparedFrame& frame, const DirectionGroups& groups, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                               const CostOptions& options, CellCoverage& coverage) {
   CoverageSink cells(frame, coverage);
-  CostValue sum = frame.posed ? accumulate_posed(frame, 0, frame.size(), R, t, options.restrainer, cells)
-                              : accumulate(frame, 0, frame.size(), R, t, options.restrainer, cells);
+  CostValue sum = frame.posed ? accumulate_posed(frame, groups, 0, frame.size(), R, t, options.restrainer, cells)
+                              : accumulate(frame, groups, 0, frame.size(), R, t, options.restrainer, cells);
   sum.coverage_sums = cells.take(options.coverage.saturation_weight);
   return sum;
 }
@@ -394,9 +350,12 @@ CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions option
   for (const PreparedFrame& frame : frames_)
     if (frame.posed && frame.posed->restrainer() != options_.restrainer)
       throw std::invalid_argument("posed frusta were prepared for another restrainer");
-  for (std::size_t f = 0; f < frames_.size(); ++f)
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    sort_points_by_direction(frames_[f]);
+    groups_.push_back(build_direction_groups(frames_[f], kBlockPoints));
     for (std::size_t begin = 0; begin < frames_[f].size(); begin += kBlockPoints)
       blocks_.push_back({f, begin, std::min(frames_[f].size(), begin + kBlockPoints)});
+  }
 }
 
 std::size_t CostFunction::point_count() const {
@@ -408,8 +367,9 @@ std::size_t CostFunction::point_count() const {
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
   NoCells cells;
-  if (frame.posed) return accumulate_posed(frame, block.begin, block.end, R, t, options_.restrainer, cells);
-  return accumulate(frame, block.begin, block.end, R, t, options_.restrainer, cells);
+  const DirectionGroups& groups = groups_[block.frame];
+  if (frame.posed) return accumulate_posed(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
+  return accumulate(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
 }
 
 Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
@@ -456,7 +416,7 @@ CostValue CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
     thread_local CellCoverage coverage;
-    per_frame[f] = accumulate_coverage(frames_[f], R[f], t[f], options_, coverage);
+    per_frame[f] = accumulate_coverage(frames_[f], groups_[f], R[f], t[f], options_, coverage);
   }
   CostValue total;
   for (const CostValue& value : per_frame) total.add(value);

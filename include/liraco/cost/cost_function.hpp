@@ -8,6 +8,7 @@
 
 #include "liraco/cost/cell_coverage.hpp"
 #include "liraco/cost/objective.hpp"
+#include "liraco/cost/direction_groups.hpp"
 #include "liraco/cost/prepared_frame.hpp"
 #include "liraco/cost/restrainer.hpp"
 
@@ -67,7 +68,8 @@ class CostFunction {
   CostValue evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
                               int threads) const;
 
-  std::vector<PreparedFrame> frames_;
+  std::vector<PreparedFrame> frames_;  // points in direction order (direction_groups.hpp)
+  std::vector<DirectionGroups> groups_;  // per frame
   CostOptions options_;
   std::vector<Block> blocks_;
 };

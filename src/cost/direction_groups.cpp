@@ -1,0 +1,146 @@
+#include "liraco/cost/direction_groups.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "liraco/cost/prepared_frame.hpp"
+#include "liraco/geometry/rotation.hpp"
+
+namespace liraco {
+namespace {
+
+struct Direction {
+  double elevation_rad, azimuth_rad, range_m;
+};
+
+Direction direction_of(const PreparedFrame& frame, std::size_t i) {
+  const double x = frame.x_m[i], y = frame.y_m[i], z = frame.z_m[i];
+  return {std::atan2(z, std::hypot(x, y)), std::atan2(y, x), std::sqrt(x * x + y * y + z * z)};
+}
+
+std::int64_t elevation_bin(double elevation_rad) {
+  return static_cast<std::int64_t>(std::floor(elevation_rad * (180.0 / kPi) / kGroupElevationBinDeg));
+}
+
+template <typename T>
+void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  if (values.empty()) return;
+  std::vector<T> sorted(values.size());
+  for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = values[order[i]];
+  values.swap(sorted);
+}
+
+float round_up(double value) {
+  float f = static_cast<float>(value);
+  if (static_cast<double>(f) < value) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+float round_down(double value) {
+  float f = static_cast<float>(value);
+  if (static_cast<double>(f) > value) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// Whether point `next` may join a group of points [first, ...) that spans these bounds.
+struct GroupBounds {
+  std::int64_t bin;
+  double elevation_lo, elevation_hi, azimuth_lo, azimuth_hi, range_lo, range_hi;
+  explicit GroupBounds(const Direction& d)
+      : bin(elevation_bin(d.elevation_rad)),
+        elevation_lo(d.elevation_rad), elevation_hi(d.elevation_rad),
+        azimuth_lo(d.azimuth_rad), azimuth_hi(d.azimuth_rad),
+        range_lo(d.range_m), range_hi(d.range_m) {}
+  bool admits(const Direction& d) const {
+    const double azimuth_span = std::max(azimuth_hi, d.azimuth_rad) - std::min(azimuth_lo, d.azimuth_rad);
+    const double range_ratio = std::max(range_hi, d.range_m) / std::min(range_lo, d.range_m);
+    return elevation_bin(d.elevation_rad) == bin && azimuth_span <= kGroupMaxAzimuthSpanDeg * kPi / 180.0 &&
+           range_ratio <= kGroupMaxRangeRatio;  // false for a zero range: such a point stands alone
+  }
+  void add(const Direction& d) {
+    elevation_lo = std::min(elevation_lo, d.elevation_rad), elevation_hi = std::max(elevation_hi, d.elevation_rad);
+    azimuth_lo = std::min(azimuth_lo, d.azimuth_rad), azimuth_hi = std::max(azimuth_hi, d.azimuth_rad);
+    range_lo = std::min(range_lo, d.range_m), range_hi = std::max(range_hi, d.range_m);
+  }
+};
+
+void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& bounds,
+                  DirectionGroups& groups) {
+  const double elevation = 0.5 * (bounds.elevation_lo + bounds.elevation_hi);
+  const double azimuth = 0.5 * (bounds.azimuth_lo + bounds.azimuth_hi);
+  groups.first_point.push_back(static_cast<std::uint32_t>(first));
+  groups.direction_x.push_back(static_cast<float>(std::cos(elevation) * std::cos(azimuth)));
+  groups.direction_y.push_back(static_cast<float>(std::cos(elevation) * std::sin(azimuth)));
+  groups.direction_z.push_back(static_cast<float>(std::sin(elevation)));
+  groups.half_span_rad.push_back(round_up(0.5 * (bounds.elevation_hi - bounds.elevation_lo)));
+  groups.half_azimuth_span_rad.push_back(round_up(0.5 * (bounds.azimuth_hi - bounds.azimuth_lo)));
+  // A point at the origin gives an infinite inverse range; the test stays exact with it.
+  groups.inverse_range_min.push_back(round_down((1.0 / bounds.range_hi) * (1.0 - 1e-9)));
+  groups.inverse_range_max.push_back(round_up((1.0 / bounds.range_lo) * (1.0 + 1e-9)));
+  if (frame.deskew_tx_m.empty()) return;
+  double shift = 0.0;
+  for (std::size_t i = first; i < end; ++i)
+    shift = std::max(shift, std::hypot(double(frame.deskew_tx_m[i]), double(frame.deskew_ty_m[i])));
+  groups.deskew_shift_m.push_back(round_up(shift * (1.0 + 1e-6) + 1e-6));
+}
+
+}  // namespace
+
+void sort_points_by_direction(PreparedFrame& frame) {
+  const std::size_t n = frame.size();
+  std::vector<std::int64_t> bin(n);
+  std::vector<double> azimuth(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Direction d = direction_of(frame, i);
+    bin[i] = elevation_bin(d.elevation_rad);
+    azimuth[i] = d.azimuth_rad;
+  }
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return bin[a] != bin[b] ? bin[a] < bin[b] : azimuth[a] < azimuth[b];
+  });
+  for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight, &frame.deskew_cos,
+                                     &frame.deskew_sin, &frame.deskew_tx_m, &frame.deskew_ty_m})
+    permute(*values, order);
+}
+
+DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t block_points) {
+  if (block_points == 0) throw std::invalid_argument("direction groups: blocks of at least one point");
+  DirectionGroups groups;
+  groups.block_points = block_points;
+  for (std::size_t block = 0; block < frame.size(); block += block_points) {
+    groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
+    const std::size_t block_end = std::min(frame.size(), block + block_points);
+    std::size_t first = block;
+    while (first < block_end) {
+      GroupBounds bounds(direction_of(frame, first));
+      std::size_t end = first + 1;
+      for (; end < block_end && end - first < static_cast<std::size_t>(kGroupMaxPoints); ++end) {
+        const Direction d = direction_of(frame, end);
+        if (!bounds.admits(d)) break;
+        bounds.add(d);
+      }
+      append_group(frame, first, end, bounds, groups);
+      first = end;
+    }
+  }
+  groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
+  groups.first_point.push_back(static_cast<std::uint32_t>(frame.size()));
+  return groups;
+}
+
+BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical, double shift_m) {
+  BandReach pose;
+  pose.axis = R.row(2).transpose();
+  pose.axis_horizontal = std::hypot(pose.axis.x(), pose.axis.y());
+  pose.t_z_m = t.z();
+  pose.tan_half = tan_half_vertical;
+  pose.reach_m = (t.norm() + shift_m) * (1.0 + 1e-9) + 1e-9;
+  return pose;
+}
+
+}  // namespace liraco
