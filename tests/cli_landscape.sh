@@ -10,7 +10,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$liraco" demo --out "$tmp/demo" --frames 3 --lidar-beams 16 --starts 0 >/dev/null
 data="$tmp/demo/data"
 args=(landscape "$data" --centre truth --curves all --curve-range-deg 1 --curve-range-m 0.3 --curve-step-m 0.02
-      --slices yaw:x,roll:pitch --slice-steps 15 --grid yaw,x,y --grid-steps 11)
+      --slices yaw:x,roll:pitch --slice-steps 15 --grid yaw,x,y --grid-steps 15)
 "$liraco" "${args[@]}" --out "$tmp/whole.h5" >/dev/null
 "$python" "$here/check_landscape_schema.py" "$tmp/whole.h5"
 "$liraco" convexity "$tmp/whole.h5" --json >"$tmp/convexity.json"
@@ -21,10 +21,12 @@ assert set(c["curves"]) == {"roll_deg", "pitch_deg", "yaw_deg", "tx_m", "ty_m", 
 assert c["curves"]["ty_m"]["local_maxima"] >= 1 and "hessian_at_centre" in c
 assert set(c["slices"]) == {"yaw_deg__tx_m", "roll_deg__pitch_deg"}
 PY
-# Kill midway: wait until some rows are checkpointed, then SIGKILL.
+# Kill midway: wait until some rows are checkpointed, then SIGKILL. The wait allows a loaded
+# machine 30 s to reach the first checkpoint; the 15^3 grid after it keeps the run alive
+# well past the kill.
 "$liraco" "${args[@]}" --out "$tmp/killed.h5" >/dev/null &
 pid=$!
-for _ in $(seq 1 200); do
+for _ in $(seq 1 1500); do
   if [ -f "$tmp/killed.h5.progress" ] && grep -q '"/slices/yaw_deg__tx_m":[1-9]' "$tmp/killed.h5.progress"; then break; fi
   sleep 0.02
 done
