@@ -1,17 +1,12 @@
 #include "liraco/index/polar_index.hpp"
 
 #include <stdexcept>
-#include <tuple>
 
 namespace liraco {
 
 PolarIndex::PolarIndex(const OccupancyGrid& grid) : grid_(grid) {
   if (!polar_index_applies(grid))
     throw std::invalid_argument("the polar index needs regular azimuths and dB_H <= the row spacing");
-  static_assert(std::tuple_size_v<decltype(grid.weight_of_code)> <= 4, "a weight code fits in two bits");
-  packed_codes_.assign((grid.weight_code.size() + 3) / 4 + 1, 0);
-  for (std::size_t cell = 0; cell < grid.weight_code.size(); ++cell)
-    packed_codes_[cell >> 2] = static_cast<std::uint8_t>(packed_codes_[cell >> 2] | (grid.weight_code[cell] << (2 * (cell & 3))));
 }
 
 void PolarIndex::locate_weights(const double* x, const double* y, const double*, const std::int32_t* bin,
@@ -23,7 +18,7 @@ void PolarIndex::locate_weights(const double* x, const double* y, const double*,
     if (row == BandSample::kRowUnknown && bin[k] >= 0) row = regular_row_of(grid_, x[k], y[k]);
     const bool found = (bin[k] >= 0) & (row >= 0);
     const std::size_t cell = found ? static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(bin[k]) : 0;
-    weight[k] = found ? packed_weight(cell) : 0.0f;
+    weight[k] = found ? grid_.weight_of_code[grid_.weight_code[cell]] : 0.0f;
   }
 }
 

@@ -39,14 +39,14 @@ OccupancyGrid build_occupancy_grid(const RadarSweep& sweep, const OccupancyOptio
   set_bin_limits(grid, options.min_range_m.value_or(dataset_min_range_m), options.max_range_m, sweep.num_bins);
   if (grid.max_bin < grid.min_bin)
     throw InputError(sweep.source_path, "no radar bins left inside the range limits");
-  grid.weight_code.assign(static_cast<std::size_t>(grid.num_rows) * grid.num_bins, 0);
+  grid.weight_code.assign_empty(static_cast<std::size_t>(grid.num_rows) * grid.num_bins);
   grid.weight_of_code = {0.0f, static_cast<float>(options.weak_weight), static_cast<float>(options.strong_weight)};
   for (int row = 0; row < grid.num_rows; ++row) {
     if (!sweep.row_valid[row]) continue;
     for (int bin = grid.min_bin; bin <= grid.max_bin; ++bin) {
       const std::uint8_t code = options.weight_code_of(sweep.power_at(row, bin));
       if (code == 0) continue;
-      grid.weight_code[static_cast<std::size_t>(row) * grid.num_bins + bin] = code;
+      grid.weight_code.set(grid.cell_of(row, bin), code);
       grid.cells.push_back({row, bin, grid.weight_of_code[code]});
     }
   }

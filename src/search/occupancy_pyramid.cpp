@@ -26,17 +26,16 @@ OccupancyGrid coarsen_grid(const OccupancyGrid& grid, int factor) {
   coarse.row_centre_rad.resize(coarse.num_rows);
   for (int row = 0; row < coarse.num_rows; ++row)
     coarse.row_centre_rad[row] = grid.first_row_lower_rad + (row + 0.5) * coarse.azimuth_spacing_rad;
-  coarse.weight_code.assign(static_cast<std::size_t>(coarse.num_rows) * coarse.num_bins, 0);
+  coarse.weight_code.assign_empty(static_cast<std::size_t>(coarse.num_rows) * coarse.num_bins);
   for (int row = 0; row < grid.num_rows; ++row)
     for (int bin = grid.min_bin; bin <= grid.max_bin; ++bin) {
-      const std::uint8_t code = grid.weight_code[static_cast<std::size_t>(row) * grid.num_bins + bin];
-      std::uint8_t& merged = coarse.weight_code[static_cast<std::size_t>(row / factor) * coarse.num_bins + bin / factor];
-      merged = std::max(merged, code);
+      const std::size_t merged = coarse.cell_of(row / factor, bin / factor);
+      coarse.weight_code.set(merged, std::max(coarse.weight_code[merged], grid.weight_code[grid.cell_of(row, bin)]));
     }
   coarse.cells.clear();
   for (int row = 0; row < coarse.num_rows; ++row)
     for (int bin = coarse.min_bin; bin <= coarse.max_bin; ++bin)
-      if (const std::uint8_t code = coarse.weight_code[static_cast<std::size_t>(row) * coarse.num_bins + bin])
+      if (const std::uint8_t code = coarse.weight_code[coarse.cell_of(row, bin)])
         coarse.cells.push_back({row, bin, coarse.weight_of_code[code]});
   return coarse;
 }

@@ -1,10 +1,5 @@
 #pragma once
-// Direct O(1) lookup in a regular polar sweep. The batch lookup reads the cells' weight codes
-// packed four to a byte (a 400 x 1680 sweep in 168 KiB), so a sweep's codes stay in the core's
-// L2 cache while its points stream past; byte codes (672 KiB) did not.
-#include <cstdint>
-#include <vector>
-
+// Direct O(1) lookup in a regular polar sweep.
 #include "liraco/index/containment_index.hpp"
 
 namespace liraco {
@@ -25,12 +20,7 @@ class PolarIndex final : public ContainmentIndex {
   const char* name() const override { return "polar"; }
 
  private:
-  float packed_weight(std::size_t cell) const {
-    return grid_.weight_of_code[(packed_codes_[cell >> 2] >> (2 * (cell & 3))) & 3u];
-  }
-
   const OccupancyGrid& grid_;
-  std::vector<std::uint8_t> packed_codes_;  // cell c's code in bits 2 (c % 4) of byte c / 4
 };
 
 }  // namespace liraco

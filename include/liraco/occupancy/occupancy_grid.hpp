@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "liraco/data/radar_sweep.hpp"
+#include "liraco/occupancy/cell_codes.hpp"
 #include "liraco/occupancy/occupancy_options.hpp"
 
 namespace liraco {
@@ -33,15 +34,17 @@ struct OccupancyGrid {
   double half_horizontal_rad = 0.0;  // dB_H / 2
   double tan_half_vertical = 0.0;    // tan(dB_V / 2)
   std::vector<double> row_centre_rad;
-  // num_rows x num_bins codes into weight_of_code: 0 empty, 1 weak, 2 strong. One byte per
-  // cell keeps the grid a quarter the size of floats, which matters for cache misses.
-  std::vector<std::uint8_t> weight_code;
+  // num_rows x num_bins codes into weight_of_code (cell row * num_bins + bin), packed: the
+  // lookups' cache misses are most of an evaluation's cost on a sweep's in-band points.
+  CellCodes weight_code;
   std::array<float, 3> weight_of_code{0.0f, 1.0f, 1.5f};
   std::vector<OccupiedCell> cells;
 
   float weight_at(int row, int bin) const {
-    return weight_of_code[weight_code[static_cast<std::size_t>(row) * static_cast<std::size_t>(num_bins) +
-                                      static_cast<std::size_t>(bin)]];
+    return weight_of_code[weight_code[cell_of(row, bin)]];
+  }
+  std::size_t cell_of(int row, int bin) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(num_bins) + static_cast<std::size_t>(bin);
   }
   double bin_lower_m(int bin) const { return range.range_of_bin_m(bin) - 0.5 * range.resolution_m; }
   double bin_upper_m(int bin) const { return range.range_of_bin_m(bin) + 0.5 * range.resolution_m; }
