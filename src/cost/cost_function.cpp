@@ -401,7 +401,7 @@ CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, do
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
   if (objective == Objective::kCoverage) return evaluate_coverage(R, t, threads);
   std::vector<CostValue> partial(blocks_.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#pragma omp parallel for schedule(guided) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
     partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
   CostValue total;
