@@ -112,57 +112,83 @@ struct DeskewArrays {
   const float *c, *s, *tx, *ty;
 };
 
-// Points index[0..n) of a block (offsets from its first point) into the batch, vectorised with
-// gathers.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void transform_into_batch(
-    const float* x, const float* y, const float* z, const float* weight, const std::uint32_t* index, std::size_t n,
+// Runs of consecutive points of a block (offsets from its first point) near the band.
+struct PointRuns {
+  std::uint32_t begin[kBlockPoints], end[kBlockPoints];
+  std::size_t count = 0;
+};
+
+// The runs' points into the batch: contiguous loads, so the loops vectorise without gathers.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, const PointRuns& runs,
     const ExactTransform& T, SurvivorBatch& batch) {
-  for (std::size_t k = 0; k < n; ++k) {
-    const double px = x[index[k]], py = y[index[k]], pz = z[index[k]];
-    batch.x[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
-    batch.y[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
-    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+  std::size_t slot = 0;
+  for (std::size_t r = 0; r < runs.count; ++r) {
+    const std::size_t first = runs.begin[r], n = runs.end[r] - first;
+    const float *xr = x + first, *yr = y + first, *zr = z + first;
+    double *bx = batch.x + slot, *by = batch.y + slot, *bz = batch.z + slot;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double px = xr[k], py = yr[k], pz = zr[k];
+      bx[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+      by[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+      bz[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+    }
+    for (std::size_t k = 0; k < n; ++k) batch.weight[slot + k] = weight ? weight[first + k] : 1.0f;
+    slot += n;
   }
-  for (std::size_t k = 0; k < n; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
+  return slot;
 }
 
 // The same for deskewed points: the exact transform, then the point's planar motion.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void transform_deskewed_into_batch(
-    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, const std::uint32_t* index,
-    std::size_t n, const ExactTransform& T, SurvivorBatch& batch) {
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t i = index[k];
-    const double px = x[i], py = y[i], pz = z[i];
-    const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
-    const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
-    const double c = d.c[i], s = d.s[i];
-    batch.x[k] = c * rx - s * ry + double(d.tx[i]);
-    batch.y[k] = s * rx + c * ry + double(d.ty[i]);
-    batch.z[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_deskewed_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, const PointRuns& runs,
+    const ExactTransform& T, SurvivorBatch& batch) {
+  std::size_t slot = 0;
+  for (std::size_t r = 0; r < runs.count; ++r) {
+    const std::size_t first = runs.begin[r], n = runs.end[r] - first;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = first + k;
+      const double px = x[i], py = y[i], pz = z[i];
+      const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+      const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+      const double c = d.c[i], s = d.s[i];
+      batch.x[slot + k] = c * rx - s * ry + double(d.tx[i]);
+      batch.y[slot + k] = s * rx + c * ry + double(d.ty[i]);
+      batch.z[slot + k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+    }
+    for (std::size_t k = 0; k < n; ++k) batch.weight[slot + k] = weight ? weight[first + k] : 1.0f;
+    slot += n;
   }
-  for (std::size_t k = 0; k < n; ++k) batch.weight[k] = weight ? weight[index[k]] : 1.0f;
+  return slot;
+}
+
+// The block's groups that may reach the band, as runs (neighbouring kept groups merged).
+void runs_near_band(const DirectionGroups& groups, std::size_t block_start, const BandReach& reach, PointRuns& runs) {
+  runs.count = 0;
+  const std::size_t block = block_start / kBlockPoints;
+  for (std::size_t g = groups.block_first_group[block]; g < groups.block_first_group[block + 1]; ++g) {
+    if (!group_may_reach_band(groups, g, reach)) continue;
+    const auto first = static_cast<std::uint32_t>(groups.first_point[g] - block_start);
+    const auto end = static_cast<std::uint32_t>(groups.first_point[g + 1] - block_start);
+    if (runs.count > 0 && runs.end[runs.count - 1] == first) {
+      runs.end[runs.count - 1] = end;
+    } else {
+      runs.begin[runs.count] = first, runs.end[runs.count] = end;
+      ++runs.count;
+    }
+  }
 }
 
 std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t block_start,
                              const BandReach& reach, const ExactTransform& T, SurvivorBatch& batch) {
-  std::uint32_t index[kBlockPoints];
-  std::size_t count = 0;
-  const std::size_t block = block_start / kBlockPoints;
-  for (std::size_t g = groups.block_first_group[block]; g < groups.block_first_group[block + 1]; ++g) {
-    if (!group_may_reach_band(groups, g, reach)) continue;
-    for (std::uint32_t i = groups.first_point[g]; i < groups.first_point[g + 1]; ++i)
-      index[count++] = static_cast<std::uint32_t>(i - block_start);
-  }
+  PointRuns runs;
+  runs_near_band(groups, block_start, reach, runs);
   const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
   const float* weight = frame.weight.empty() ? nullptr : &frame.weight[block_start];
-  if (frame.posed) {
-    const DeskewArrays d{&frame.deskew_cos[block_start], &frame.deskew_sin[block_start],
-                         &frame.deskew_tx_m[block_start], &frame.deskew_ty_m[block_start]};
-    transform_deskewed_into_batch(x, y, z, weight, d, index, count, T, batch);
-  } else {
-    transform_into_batch(x, y, z, weight, index, count, T, batch);
-  }
-  return count;
+  if (!frame.posed) return transform_into_batch(x, y, z, weight, runs, T, batch);
+  const DeskewArrays d{&frame.deskew_cos[block_start], &frame.deskew_sin[block_start],
+                       &frame.deskew_tx_m[block_start], &frame.deskew_ty_m[block_start]};
+  return transform_deskewed_into_batch(x, y, z, weight, d, runs, T, batch);
 }
 
 // The loop every path shares, block by block: the groups near the band (for motion-compensated
