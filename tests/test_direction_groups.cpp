@@ -1,6 +1,7 @@
 // Direction groups: the direction order keeps every point with its own weight and deskew, the
 // groups tile each block, and a group the band test drops holds no point of the (widened) band,
-// checked point by point against the exact band test at random and extreme poses.
+// checked point by point against the exact band test at random and extreme poses; nor does a
+// dropped block.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -115,8 +116,8 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
       PreparedFrame frame = test_frame(deskewed ? 4 : 5, deskewed);
       if (sorted) sort_points_by_direction(frame);
       const DirectionGroups groups = build_direction_groups(frame, 1024);
-      ASSERT_EQ(groups.deskew_shift_m.size(), deskewed ? groups.size() : 0u);
-      std::size_t dropped = 0, in_band = 0;
+      ASSERT_EQ(groups.group.deskew_shift_m.size(), deskewed ? groups.size() : 0u);
+      std::size_t dropped = 0, in_band = 0, blocks_dropped = 0;
       for (int trial = 0; trial < 40; ++trial) {
         const bool extreme = trial % 4 == 3;
         const Eigen::Isometry3d T = random_pose(random, extreme ? 60.0 : 5.0, extreme ? 5.0 : 1.0);
@@ -138,20 +139,27 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
         }
         const DirectionGroups probe_groups = build_direction_groups(probe, 1024);
         const BandReach reach = band_reach(T.linear(), T.translation(), kTanHalf, shift_m);
-        for (std::size_t g = 0; g < probe_groups.size(); ++g) {
-          const bool kept = group_may_reach_band(probe_groups, g, reach);
-          for (std::size_t i = probe_groups.first_point[g]; i < probe_groups.first_point[g + 1]; ++i) {
-            const bool inside = in_widened_band(probe, i, T, shift_m);
-            in_band += inside;
-            dropped += !kept;
-            ASSERT_FALSE(inside && !kept) << "point " << i << " of group " << g << ", trial " << trial
-                                          << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
+        for (std::size_t b = 0; b + 1 < probe_groups.block_first_group.size(); ++b) {
+          const bool block_kept = may_reach_band(probe_groups.block, b, reach);
+          blocks_dropped += !block_kept;
+          for (std::size_t g = probe_groups.block_first_group[b]; g < probe_groups.block_first_group[b + 1]; ++g) {
+            const bool kept = may_reach_band(probe_groups.group, g, reach);
+            for (std::size_t i = probe_groups.first_point[g]; i < probe_groups.first_point[g + 1]; ++i) {
+              const bool inside = in_widened_band(probe, i, T, shift_m);
+              in_band += inside;
+              dropped += !kept;
+              ASSERT_FALSE(inside && !kept) << "point " << i << " of group " << g << ", trial " << trial
+                                            << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
+              ASSERT_FALSE(inside && !block_kept) << "point " << i << " of block " << b << ", trial " << trial
+                                                  << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
+            }
           }
         }
       }
       EXPECT_GT(in_band, 10000u);
       if (sorted && !deskewed) {
         EXPECT_GT(dropped, 40u * frame.size() / 2);  // the test does drop most groups
+        EXPECT_GT(blocks_dropped, 40u);              // and whole blocks
       }
     }
   }

@@ -166,8 +166,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
 void runs_near_band(const DirectionGroups& groups, std::size_t block_start, const BandReach& reach, PointRuns& runs) {
   runs.count = 0;
   const std::size_t block = block_start / kBlockPoints;
+  if (!may_reach_band(groups.block, block, reach)) return;
   for (std::size_t g = groups.block_first_group[block]; g < groups.block_first_group[block + 1]; ++g) {
-    if (!group_may_reach_band(groups, g, reach)) continue;
+    if (!may_reach_band(groups.group, g, reach)) continue;
     const auto first = static_cast<std::uint32_t>(groups.first_point[g] - block_start);
     const auto end = static_cast<std::uint32_t>(groups.first_point[g + 1] - block_start);
     if (runs.count > 0 && runs.end[runs.count - 1] == first) {

@@ -67,24 +67,43 @@ struct GroupBounds {
   }
 };
 
-void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& bounds,
-                  DirectionGroups& groups) {
-  const double elevation = 0.5 * (bounds.elevation_lo + bounds.elevation_hi);
-  const double azimuth = 0.5 * (bounds.azimuth_lo + bounds.azimuth_hi);
-  groups.first_point.push_back(static_cast<std::uint32_t>(first));
-  groups.direction_x.push_back(static_cast<float>(std::cos(elevation) * std::cos(azimuth)));
-  groups.direction_y.push_back(static_cast<float>(std::cos(elevation) * std::sin(azimuth)));
-  groups.direction_z.push_back(static_cast<float>(std::sin(elevation)));
-  groups.half_span_rad.push_back(round_up(0.5 * (bounds.elevation_hi - bounds.elevation_lo)));
-  groups.half_azimuth_span_rad.push_back(round_up(0.5 * (bounds.azimuth_hi - bounds.azimuth_lo)));
+// The bounds of points [first, end): directions within the given spans of (elevation, azimuth)
+// centres, ranges in [range_lo, range_hi].
+void append_bounds(const PreparedFrame& frame, std::size_t first, std::size_t end, const double direction[3],
+                   double half_span_rad, double half_azimuth_span_rad, double range_lo, double range_hi,
+                   DirectionBounds& bounds) {
+  bounds.direction_x.push_back(static_cast<float>(direction[0]));
+  bounds.direction_y.push_back(static_cast<float>(direction[1]));
+  bounds.direction_z.push_back(static_cast<float>(direction[2]));
+  bounds.half_span_rad.push_back(round_up(half_span_rad));
+  bounds.half_azimuth_span_rad.push_back(round_up(half_azimuth_span_rad));
   // A point at the origin gives an infinite inverse range; the test stays exact with it.
-  groups.inverse_range_min.push_back(round_down((1.0 / bounds.range_hi) * (1.0 - 1e-9)));
-  groups.inverse_range_max.push_back(round_up((1.0 / bounds.range_lo) * (1.0 + 1e-9)));
+  bounds.inverse_range_min.push_back(round_down((1.0 / range_hi) * (1.0 - 1e-9)));
+  bounds.inverse_range_max.push_back(round_up((1.0 / range_lo) * (1.0 + 1e-9)));
   if (frame.deskew_tx_m.empty()) return;
   double shift = 0.0;
   for (std::size_t i = first; i < end; ++i)
     shift = std::max(shift, std::hypot(double(frame.deskew_tx_m[i]), double(frame.deskew_ty_m[i])));
-  groups.deskew_shift_m.push_back(round_up(shift * (1.0 + 1e-6) + 1e-6));
+  bounds.deskew_shift_m.push_back(round_up(shift * (1.0 + 1e-6) + 1e-6));
+}
+
+void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& b,
+                  DirectionGroups& groups) {
+  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi), azimuth = 0.5 * (b.azimuth_lo + b.azimuth_hi);
+  const double direction[3] = {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                               std::sin(elevation)};
+  groups.first_point.push_back(static_cast<std::uint32_t>(first));
+  append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo),
+                0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi, groups.group);
+}
+
+void append_block(const PreparedFrame& frame, std::size_t first, std::size_t end, DirectionGroups& groups) {
+  GroupBounds b(direction_of(frame, first));
+  for (std::size_t i = first + 1; i < end; ++i) b.add(direction_of(frame, i));
+  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi);
+  const double direction[3] = {0.0, 0.0, std::sin(elevation)};
+  append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo), std::cos(elevation),
+                b.range_lo, b.range_hi, groups.block);
 }
 
 }  // namespace
@@ -115,6 +134,7 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
   for (std::size_t block = 0; block < frame.size(); block += block_points) {
     groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
     const std::size_t block_end = std::min(frame.size(), block + block_points);
+    append_block(frame, block, block_end, groups);
     std::size_t first = block;
     while (first < block_end) {
       GroupBounds bounds(direction_of(frame, first));

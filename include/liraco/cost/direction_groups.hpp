@@ -32,18 +32,28 @@ inline constexpr int kGroupMaxPoints = 32;
 // a sum over points, so only its rounding depends on the order.
 void sort_points_by_direction(PreparedFrame& frame);
 
+// Bounds on the directions and ranges of sets of points, one entry per set.
+struct DirectionBounds {
+  std::vector<float> direction_x, direction_y, direction_z;  // d_c
+  std::vector<float> half_span_rad;  // elevation half span
+  std::vector<float> half_azimuth_span_rad;  // the azimuth's; times |n_xy| it bounds n.d's change
+  std::vector<float> inverse_range_min, inverse_range_max;  // 1/m
+  std::vector<float> deskew_shift_m;  // motion-compensated frames: the largest |deskew translation|
+  std::size_t size() const { return half_span_rad.size(); }
+};
+
 struct DirectionGroups {
   // Groups never straddle a block of `block_points` points (counted from the frame's start):
   // block b holds groups [block_first_group[b], block_first_group[b + 1]).
   std::size_t block_points = 0;
   std::vector<std::uint32_t> block_first_group;
   std::vector<std::uint32_t> first_point;  // group g is points [first_point[g], first_point[g + 1])
-  std::vector<float> direction_x, direction_y, direction_z;  // d_c, unit
-  std::vector<float> half_span_rad;  // elevation half span; the azimuth's follows
-  std::vector<float> half_azimuth_span_rad;
-  std::vector<float> inverse_range_min, inverse_range_max;  // 1/m
-  std::vector<float> deskew_shift_m;  // motion-compensated frames: the largest |deskew translation|
-  std::size_t size() const { return half_span_rad.size(); }
+  DirectionBounds group;
+  // Each block as a whole, over every azimuth: for a fixed elevation t, n.d lies within
+  // n_z sin t +- |n_xy| cos t, so d_c = (0, 0, sin t_c) and an azimuth "half span" of cos t_c
+  // give the same test, and a block far from the band is dropped before its groups are tried.
+  DirectionBounds block;
+  std::size_t size() const { return group.size(); }
 };
 
 // Groups of consecutive points of a frame already in direction order (any order is correct,
@@ -61,16 +71,16 @@ struct BandReach {
 
 BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical, double shift_m);
 
-// False only when no point of group g can lie in the (widened) band under the pose.
-inline bool group_may_reach_band(const DirectionGroups& groups, std::size_t g, const BandReach& pose) {
-  const double centre = pose.axis.x() * groups.direction_x[g] + pose.axis.y() * groups.direction_y[g] +
-                        pose.axis.z() * groups.direction_z[g];
+// False only when no point of set g can lie in the (widened) band under the pose.
+inline bool may_reach_band(const DirectionBounds& bounds, std::size_t g, const BandReach& pose) {
+  const double centre = pose.axis.x() * bounds.direction_x[g] + pose.axis.y() * bounds.direction_y[g] +
+                        pose.axis.z() * bounds.direction_z[g];
   const double spread =
-      (groups.half_span_rad[g] + pose.axis_horizontal * groups.half_azimuth_span_rad[g]) * (1.0 + 1e-6) + 1e-6;
-  const double reach = pose.reach_m + (groups.deskew_shift_m.empty() ? 0.0 : groups.deskew_shift_m[g]);
+      (bounds.half_span_rad[g] + pose.axis_horizontal * bounds.half_azimuth_span_rad[g]) * (1.0 + 1e-6) + 1e-6;
+  const double reach = pose.reach_m + (bounds.deskew_shift_m.empty() ? 0.0 : bounds.deskew_shift_m[g]);
   const double k = pose.tan_half * (1.0 + 1e-9);
   const double above = pose.t_z_m - k * reach, below = pose.t_z_m + k * reach;
-  const double w_lo = groups.inverse_range_min[g], w_hi = groups.inverse_range_max[g];
+  const double w_lo = bounds.inverse_range_min[g], w_hi = bounds.inverse_range_max[g];
   const bool all_above = (centre - spread + w_lo * above > k) & (centre - spread + w_hi * above > k);
   const bool all_below = (centre + spread + w_lo * below < -k) & (centre + spread + w_hi * below < -k);
   return !(all_above | all_below);
