@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <stdexcept>
 #include <type_traits>
 
@@ -377,12 +378,24 @@ CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions option
   for (const PreparedFrame& frame : frames_)
     if (frame.posed && frame.posed->restrainer() != options_.restrainer)
       throw std::invalid_argument("posed frusta were prepared for another restrainer");
-  for (std::size_t f = 0; f < frames_.size(); ++f) {
-    sort_points_by_direction(frames_[f]);
-    groups_.push_back(build_direction_groups(frames_[f], kBlockPoints));
+  groups_.resize(frames_.size());
+  // An exception must not leave an OpenMP region: keep each frame's, rethrow the first.
+  std::vector<std::exception_ptr> errors(frames_.size());
+  const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
+    try {
+      sort_points_by_direction(frames_[f]);
+      groups_[f] = build_direction_groups(frames_[f], kBlockPoints);
+    } catch (...) {
+      errors[f] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
+  for (std::size_t f = 0; f < frames_.size(); ++f)
     for (std::size_t begin = 0; begin < frames_[f].size(); begin += kBlockPoints)
       blocks_.push_back({f, begin, std::min(frames_[f].size(), begin + kBlockPoints)});
-  }
 }
 
 std::size_t CostFunction::point_count() const {

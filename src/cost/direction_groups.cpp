@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
+#include <utility>
 #include <stdexcept>
 
 #include "liraco/cost/prepared_frame.hpp"
 #include "liraco/geometry/rotation.hpp"
+#include "liraco/occupancy/polar_point.hpp"
 
 namespace liraco {
 namespace {
@@ -17,8 +18,16 @@ struct Direction {
 };
 
 Direction direction_of(const PreparedFrame& frame, std::size_t i) {
-  const double x = frame.x_m[i], y = frame.y_m[i], z = frame.z_m[i];
-  return {std::atan2(z, std::hypot(x, y)), std::atan2(y, x), std::sqrt(x * x + y * y + z * z)};
+  const double x = frame.x_m[i], y = frame.y_m[i], z = frame.z_m[i];  // floats: no overflow in double
+  const double r2 = x * x + y * y;
+  // The polynomial atan2 is within 2e-10 rad: far inside the bound's 1e-6 rad margin.
+  return {fast_atan2(z, std::sqrt(r2)), fast_atan2(y, x), std::sqrt(r2 + z * z)};
+}
+
+std::vector<Direction> directions_of(const PreparedFrame& frame) {
+  std::vector<Direction> out(frame.size());
+  for (std::size_t i = 0; i < frame.size(); ++i) out[i] = direction_of(frame, i);
+  return out;
 }
 
 std::int64_t elevation_bin(double elevation_rad) {
@@ -97,9 +106,10 @@ void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end
                 0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi, groups.group);
 }
 
-void append_block(const PreparedFrame& frame, std::size_t first, std::size_t end, DirectionGroups& groups) {
-  GroupBounds b(direction_of(frame, first));
-  for (std::size_t i = first + 1; i < end; ++i) b.add(direction_of(frame, i));
+void append_block(const PreparedFrame& frame, const std::vector<Direction>& directions, std::size_t first,
+                  std::size_t end, DirectionGroups& groups) {
+  GroupBounds b(directions[first]);
+  for (std::size_t i = first + 1; i < end; ++i) b.add(directions[i]);
   const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi);
   const double direction[3] = {0.0, 0.0, std::sin(elevation)};
   append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo), std::cos(elevation),
@@ -109,19 +119,19 @@ void append_block(const PreparedFrame& frame, std::size_t first, std::size_t end
 }  // namespace
 
 void sort_points_by_direction(PreparedFrame& frame) {
+  // One 64-bit key a point: its elevation bin, then its azimuth in 2^32 steps; the point's index
+  // breaks ties, so the order is the same on every machine.
   const std::size_t n = frame.size();
-  std::vector<std::int64_t> bin(n);
-  std::vector<double> azimuth(n);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Direction d = direction_of(frame, i);
-    bin[i] = elevation_bin(d.elevation_rad);
-    azimuth[i] = d.azimuth_rad;
+    const auto bin = static_cast<std::uint64_t>(elevation_bin(d.elevation_rad) + (1 << 20));  // bins span +-1800
+    const auto azimuth = static_cast<std::uint64_t>(std::clamp((d.azimuth_rad + kPi) / (2.0 * kPi), 0.0, 1.0) * 4294967295.0);
+    keyed[i] = {(bin << 32) | azimuth, static_cast<std::uint32_t>(i)};
   }
+  std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return bin[a] != bin[b] ? bin[a] < bin[b] : azimuth[a] < azimuth[b];
-  });
+  for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
   for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight, &frame.deskew_cos,
                                      &frame.deskew_sin, &frame.deskew_tx_m, &frame.deskew_ty_m})
     permute(*values, order);
@@ -131,16 +141,17 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
   if (block_points == 0) throw std::invalid_argument("direction groups: blocks of at least one point");
   DirectionGroups groups;
   groups.block_points = block_points;
+  const std::vector<Direction> directions = directions_of(frame);
   for (std::size_t block = 0; block < frame.size(); block += block_points) {
     groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
     const std::size_t block_end = std::min(frame.size(), block + block_points);
-    append_block(frame, block, block_end, groups);
+    append_block(frame, directions, block, block_end, groups);
     std::size_t first = block;
     while (first < block_end) {
-      GroupBounds bounds(direction_of(frame, first));
+      GroupBounds bounds(directions[first]);
       std::size_t end = first + 1;
       for (; end < block_end && end - first < static_cast<std::size_t>(kGroupMaxPoints); ++end) {
-        const Direction d = direction_of(frame, end);
+        const Direction& d = directions[end];
         if (!bounds.admits(d)) break;
         bounds.add(d);
       }
