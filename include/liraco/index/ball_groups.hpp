@@ -32,7 +32,10 @@ void for_each_ball_group(const double* x, const double* y, const double* z, std:
     group.centre_x = 0.5 * (lo[0] + hi[0]);
     group.centre_y = 0.5 * (lo[1] + hi[1]);
     group.centre_z = 0.5 * (lo[2] + hi[2]);
-    group.radius_m = 0.5 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    // Padded for rounding (a larger ball only meets more primitives, which test exactly); plain
+    // sqrt, as std::hypot's three-argument form costs a division and scaling.
+    const double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+    group.radius_m = 0.5 * std::sqrt(dx * dx + dy * dy + dz * dz) * (1.0 + 1e-9) + 1e-9;
     on_group(static_cast<const BallGroup&>(group));
     group.count = 0;
   };
