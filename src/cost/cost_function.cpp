@@ -21,7 +21,7 @@ constexpr std::size_t kBlockPoints = 1024;
 // contiguous arrays so the compiler can vectorise it. Every operation is the one the scalar
 // functions of polar_point.hpp and restrainer.hpp perform, in the same order (and no FMA
 // contraction), so the results are bit-identical to theirs.
-struct SurvivorBatch {
+struct NearBandBatch {
   double x[kBlockPoints], y[kBlockPoints], z[kBlockPoints];
   double restrainer[kBlockPoints];
   float weight[kBlockPoints];  // the points' own weights (1 when the frame has none)
@@ -38,7 +38,7 @@ struct BatchConstants {
 };
 
 template <Restrainer kRestrainer>
-__attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std::size_t n, const BatchConstants& c) {
+__attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n, const BatchConstants& c) {
   constexpr double kTwoPi = 2.0 * kPi, kSafeRad = 1e-8;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = b.x[k], y = b.y[k], z = b.z[k];
@@ -67,12 +67,12 @@ __attribute__((always_inline)) inline void survivors_loop(SurvivorBatch& b, std:
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void process_survivors(SurvivorBatch& b, std::size_t n,
+__attribute__((target_clones("avx512f", "avx2", "default"))) void process_near_band(NearBandBatch& b, std::size_t n,
                                                                         const BatchConstants& c) {
   switch (c.restrainer) {
-    case Restrainer::kParabolic: return survivors_loop<Restrainer::kParabolic>(b, n, c);
-    case Restrainer::kPaper: return survivors_loop<Restrainer::kPaper>(b, n, c);
-    case Restrainer::kBox: return survivors_loop<Restrainer::kBox>(b, n, c);
+    case Restrainer::kParabolic: return near_band_loop<Restrainer::kParabolic>(b, n, c);
+    case Restrainer::kPaper: return near_band_loop<Restrainer::kPaper>(b, n, c);
+    case Restrainer::kBox: return near_band_loop<Restrainer::kBox>(b, n, c);
   }
 }
 
@@ -122,7 +122,7 @@ struct PointRuns {
 // The runs' points into the batch: contiguous loads, so the loops vectorise without gathers.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_into_batch(
     const float* x, const float* y, const float* z, const float* weight, const PointRuns& runs,
-    const ExactTransform& T, SurvivorBatch& batch) {
+    const ExactTransform& T, NearBandBatch& batch) {
   std::size_t slot = 0;
   for (std::size_t r = 0; r < runs.count; ++r) {
     const std::size_t first = runs.begin[r], n = runs.end[r] - first;
@@ -143,7 +143,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
 // The same for deskewed points: the exact transform, then the point's planar motion.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_deskewed_into_batch(
     const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, const PointRuns& runs,
-    const ExactTransform& T, SurvivorBatch& batch) {
+    const ExactTransform& T, NearBandBatch& batch) {
   std::size_t slot = 0;
   for (std::size_t r = 0; r < runs.count; ++r) {
     const std::size_t first = runs.begin[r], n = runs.end[r] - first;
@@ -182,7 +182,7 @@ void runs_near_band(const DirectionGroups& groups, std::size_t block_start, cons
 }
 
 std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t block_start,
-                             const BandReach& reach, const ExactTransform& T, SurvivorBatch& batch) {
+                             const BandReach& reach, const ExactTransform& T, NearBandBatch& batch) {
   PointRuns runs;
   runs_near_band(groups, block_start, reach, runs);
   const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
@@ -204,10 +204,10 @@ void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, s
   const BandReach reach = band_reach(R, t, grid.tan_half_vertical, shift_m);
   const BatchConstants constants = batch_constants(grid, restrainer);
   const ExactTransform exact = exact_transform(R, t);
-  SurvivorBatch batch;
+  NearBandBatch batch;
   for (std::size_t block = begin; block < end; block += kBlockPoints) {
     const std::size_t points = gather_near_band(frame, groups, block, reach, exact, batch);
-    process_survivors(batch, points, constants);
+    process_near_band(batch, points, constants);
     visit(batch, points);
   }
 }
@@ -215,23 +215,23 @@ void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, s
 // Where the accumulations report each point's cell: nowhere for phi and the normalised cost
 // (compiled away); CoverageSink for the coverage objective.
 struct NoCells {
-  void contained(const SurvivorBatch&, std::size_t, double) {}
+  void contained(const NearBandBatch&, std::size_t, double) {}
   void contained_in(int, int, double) {}
-  void empty(const SurvivorBatch&, std::size_t, double) {}
+  void empty(const NearBandBatch&, std::size_t, double) {}
 };
 
-// Frusta as recorded: the index answers the in-band survivors of each batch at once.
+// Frusta as recorded: the index answers the in-band points of each batch at once.
 template <typename Cells>
 CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
                      const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
   const ContainmentIndex& index = *frame.index;
   CostValue sum;
   float weight[kBlockPoints];
-  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
-    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, survivors, weight);
+  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const NearBandBatch& batch, std::size_t points) {
+    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
     if constexpr (std::is_same_v<Cells, NoCells>) {
       // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
-      for (std::size_t k = 0; k < survivors; ++k) {
+      for (std::size_t k = 0; k < points; ++k) {
         const bool in_band = batch.bin[k] >= 0;
         const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
         sum.band_weight += h;
@@ -241,7 +241,7 @@ CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, 
       }
       return;
     }
-    for (std::size_t k = 0; k < survivors; ++k) {
+    for (std::size_t k = 0; k < points; ++k) {
       if (batch.bin[k] < 0) continue;
       const double h = batch.restrainer[k] * batch.weight[k];
       sum.band_weight += h;
@@ -266,10 +266,10 @@ CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& gr
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
   std::vector<PosedContainment> containing;
-  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const SurvivorBatch& batch, std::size_t survivors) {
-    containing.resize(survivors);
-    posed.locate_all(batch.x, batch.y, batch.z, survivors, containing.data());
-    for (std::size_t k = 0; k < survivors; ++k) {
+  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const NearBandBatch& batch, std::size_t points) {
+    containing.resize(points);
+    posed.locate_all(batch.x, batch.y, batch.z, points, containing.data());
+    for (std::size_t k = 0; k < points; ++k) {
       const bool in_band = batch.bin[k] >= 0;
       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
       if (in_band) {
@@ -306,7 +306,7 @@ class CoverageSink {
   }
   // A contained point of frusta as recorded: its cell is its row's on a regular sweep, else the
   // index's answer.
-  void contained(const SurvivorBatch& batch, std::size_t k, double h) {
+  void contained(const NearBandBatch& batch, std::size_t k, double h) {
     if (rows_exact_) {
       coverage_.add(cell(nominal_row(batch, k), batch.bin[k]), h);
       return;
@@ -318,7 +318,7 @@ class CoverageSink {
     coverage_.add(cell(found.row, found.bin), h);
   }
   void contained_in(int row, int bin, double h) { coverage_.add(cell(row, bin), h); }
-  void empty(const SurvivorBatch& batch, std::size_t k, double h) {
+  void empty(const NearBandBatch& batch, std::size_t k, double h) {
     const int row = nominal_row(batch, k);
     if (row < 0) return;  // between rows
     coverage_.add(rows_exact_ ? cell(row, batch.bin[k]) : cells_ + cell(row, batch.bin[k]), h);
@@ -332,7 +332,7 @@ class CoverageSink {
 
  private:
   std::size_t cell(int row, int bin) const { return static_cast<std::size_t>(row) * bins_ + static_cast<std::size_t>(bin); }
-  int nominal_row(const SurvivorBatch& batch, std::size_t k) const {
+  int nominal_row(const NearBandBatch& batch, std::size_t k) const {
     return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, batch.x[k], batch.y[k]) : batch.row[k];
   }
 
