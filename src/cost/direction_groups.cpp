@@ -30,8 +30,11 @@ std::vector<Direction> directions_of(const PreparedFrame& frame) {
   return out;
 }
 
+// In [-1800, 1800] for elevations in [-90, 90] deg; 0 for a non-finite one (such points are
+// cropped before, and would only be kept by every test).
 std::int64_t elevation_bin(double elevation_rad) {
-  return static_cast<std::int64_t>(std::floor(elevation_rad * (180.0 / kPi) / kGroupElevationBinDeg));
+  if (!std::isfinite(elevation_rad)) return 0;
+  return static_cast<std::int64_t>(std::floor(std::clamp(elevation_rad, -kPi / 2, kPi / 2) * (180.0 / kPi) / kGroupElevationBinDeg));
 }
 
 template <typename T>
@@ -122,11 +125,14 @@ void sort_points_by_direction(PreparedFrame& frame) {
   // One 64-bit key a point: its elevation bin, then its azimuth in 2^32 steps; the point's index
   // breaks ties, so the order is the same on every machine.
   const std::size_t n = frame.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("direction order: a frame of 2^32 points or more");
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Direction d = direction_of(frame, i);
     const auto bin = static_cast<std::uint64_t>(elevation_bin(d.elevation_rad) + (1 << 20));  // bins span +-1800
-    const auto azimuth = static_cast<std::uint64_t>(std::clamp((d.azimuth_rad + kPi) / (2.0 * kPi), 0.0, 1.0) * 4294967295.0);
+    const double turn = std::isfinite(d.azimuth_rad) ? (d.azimuth_rad + kPi) / (2.0 * kPi) : 0.0;
+    const auto azimuth = static_cast<std::uint64_t>(std::clamp(turn, 0.0, 1.0) * 4294967295.0);
     keyed[i] = {(bin << 32) | azimuth, static_cast<std::uint32_t>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
@@ -139,6 +145,8 @@ void sort_points_by_direction(PreparedFrame& frame) {
 
 DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t block_points) {
   if (block_points == 0) throw std::invalid_argument("direction groups: blocks of at least one point");
+  if (frame.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("direction groups: a frame of 2^32 points or more");
   DirectionGroups groups;
   groups.block_points = block_points;
   const std::vector<Direction> directions = directions_of(frame);
