@@ -49,7 +49,8 @@ PreparedFrame test_frame(std::uint64_t seed, bool deskewed) {
     }
   }
   for (int i = 0; i < 3000; ++i) add(random.uniform(-60, 60), random.uniform(-60, 60), random.uniform(-5, 5));
-  for (int i = 0; i < 50; ++i) add(random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3));
+  for (int i = 0; i < 50; ++i)
+    add(random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3));
   add(0.0, 0.0, 0.0);
   add(0.0, 0.0, 0.0);
   return frame;
@@ -79,8 +80,8 @@ TEST(DirectionGroups, SortingKeepsEveryPointWithItsWeightAndDeskew) {
   const auto rows = [](const PreparedFrame& f) {
     std::multiset<Row> out;
     for (std::size_t i = 0; i < f.size(); ++i)
-      out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_cos[i], f.deskew_sin[i], f.deskew_tx_m[i],
-                  f.deskew_ty_m[i]});
+      out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_cos[i], f.deskew_sin[i],
+                  f.deskew_tx_m[i], f.deskew_ty_m[i]});
     return out;
   };
   EXPECT_EQ(rows(sorted), rows(original));
@@ -102,7 +103,8 @@ TEST(DirectionGroups, GroupsTileEachBlockInOrder) {
     for (std::size_t g = groups.block_first_group[b]; g < groups.block_first_group[b + 1]; ++g) {
       EXPECT_LT(groups.first_point[g], groups.first_point[g + 1]);
       EXPECT_LE(groups.first_point[g + 1], std::min(frame.size(), (b + 1) * block_points));
-      EXPECT_LE(groups.first_point[g + 1] - groups.first_point[g], static_cast<std::uint32_t>(kGroupMaxPoints));
+      EXPECT_LE(groups.first_point[g + 1] - groups.first_point[g],
+                static_cast<std::uint32_t>(kGroupMaxPoints));
     }
   }
   // Direction order makes far fewer, larger groups than the scan order.
@@ -128,7 +130,8 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
         for (int i = 0; i < 400; ++i) {
           const double azimuth = random.uniform(-kPi, kPi), r = random.uniform(0.2, 80.0);
           const double z = (random.uniform01() < 0.5 ? 1.0 : -1.0) * (r + shift_m) * kTanHalf * (1.0 - 1e-7);
-          const Eigen::Vector3d p = inverse * Eigen::Vector3d(r * std::cos(azimuth), r * std::sin(azimuth), z);
+          const Eigen::Vector3d p =
+              inverse * Eigen::Vector3d(r * std::cos(azimuth), r * std::sin(azimuth), z);
           probe.x_m.push_back(static_cast<float>(p.x()));
           probe.y_m.push_back(static_cast<float>(p.y()));
           probe.z_m.push_back(static_cast<float>(p.z()));
@@ -142,7 +145,8 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
         for (std::size_t b = 0; b + 1 < probe_groups.block_first_group.size(); ++b) {
           const bool block_kept = may_reach_band(probe_groups.block, b, reach);
           blocks_dropped += !block_kept;
-          for (std::size_t g = probe_groups.block_first_group[b]; g < probe_groups.block_first_group[b + 1]; ++g) {
+          for (std::size_t g = probe_groups.block_first_group[b]; g < probe_groups.block_first_group[b + 1];
+               ++g) {
             const bool kept = may_reach_band(probe_groups.group, g, reach);
             for (std::size_t i = probe_groups.first_point[g]; i < probe_groups.first_point[g + 1]; ++i) {
               const bool inside = in_widened_band(probe, i, T, shift_m);
@@ -150,8 +154,9 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
               dropped += !kept;
               ASSERT_FALSE(inside && !kept) << "point " << i << " of group " << g << ", trial " << trial
                                             << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
-              ASSERT_FALSE(inside && !block_kept) << "point " << i << " of block " << b << ", trial " << trial
-                                                  << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
+              ASSERT_FALSE(inside && !block_kept)
+                  << "point " << i << " of block " << b << ", trial " << trial
+                  << (deskewed ? ", deskewed" : "") << (sorted ? ", sorted" : "");
             }
           }
         }

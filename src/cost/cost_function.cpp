@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <exception>
 #include <stdexcept>
 #include <type_traits>
 
 #include "liraco/cost/direction_groups.hpp"
 #include "liraco/motion/planar_motion.hpp"
+#include "liraco/util/parallel_for_each.hpp"
 
 namespace liraco {
 namespace {
@@ -24,7 +24,7 @@ constexpr std::size_t kBlockPoints = 1024;
 struct NearBandBatch {
   double x[kBlockPoints], y[kBlockPoints], z[kBlockPoints];
   double restrainer[kBlockPoints];
-  float weight[kBlockPoints];  // the points' own weights (1 when the frame has none)
+  float weight[kBlockPoints];      // the points' own weights (1 when the frame has none)
   std::int32_t bin[kBlockPoints];  // -1: outside the band or the range limits
   std::int32_t row[kBlockPoints];  // regular sweeps: -1 between rows; -2 near a row edge, decide exactly
 };
@@ -38,7 +38,8 @@ struct BatchConstants {
 };
 
 template <Restrainer kRestrainer>
-__attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n, const BatchConstants& c) {
+__attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n,
+                                                          const BatchConstants& c) {
   constexpr double kTwoPi = 2.0 * kPi, kSafeRad = 1e-8;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = b.x[k], y = b.y[k], z = b.z[k];
@@ -67,12 +68,16 @@ __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std:
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void process_near_band(NearBandBatch& b, std::size_t n,
-                                                                        const BatchConstants& c) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void process_near_band(NearBandBatch& b,
+                                                                                    std::size_t n,
+                                                                                    const BatchConstants& c) {
   switch (c.restrainer) {
-    case Restrainer::kParabolic: return near_band_loop<Restrainer::kParabolic>(b, n, c);
-    case Restrainer::kPaper: return near_band_loop<Restrainer::kPaper>(b, n, c);
-    case Restrainer::kBox: return near_band_loop<Restrainer::kBox>(b, n, c);
+    case Restrainer::kParabolic:
+      return near_band_loop<Restrainer::kParabolic>(b, n, c);
+    case Restrainer::kPaper:
+      return near_band_loop<Restrainer::kPaper>(b, n, c);
+    case Restrainer::kBox:
+      return near_band_loop<Restrainer::kBox>(b, n, c);
   }
 }
 
@@ -142,8 +147,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
 
 // The same for deskewed points: the exact transform, then the point's planar motion.
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_deskewed_into_batch(
-    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d, const PointRuns& runs,
-    const ExactTransform& T, NearBandBatch& batch) {
+    const float* x, const float* y, const float* z, const float* weight, DeskewArrays d,
+    const PointRuns& runs, const ExactTransform& T, NearBandBatch& batch) {
   std::size_t slot = 0;
   for (std::size_t r = 0; r < runs.count; ++r) {
     const std::size_t first = runs.begin[r], n = runs.end[r] - first;
@@ -164,7 +169,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
 }
 
 // The block's groups that may reach the band, as runs (neighbouring kept groups merged).
-void runs_near_band(const DirectionGroups& groups, std::size_t block_start, const BandReach& reach, PointRuns& runs) {
+void runs_near_band(const DirectionGroups& groups, std::size_t block_start, const BandReach& reach,
+                    PointRuns& runs) {
   runs.count = 0;
   const std::size_t block = block_start / kBlockPoints;
   if (!may_reach_band(groups.block, block, reach)) return;
@@ -181,8 +187,9 @@ void runs_near_band(const DirectionGroups& groups, std::size_t block_start, cons
   }
 }
 
-std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t block_start,
-                             const BandReach& reach, const ExactTransform& T, NearBandBatch& batch) {
+std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& groups,
+                             std::size_t block_start, const BandReach& reach, const ExactTransform& T,
+                             NearBandBatch& batch) {
   PointRuns runs;
   runs_near_band(groups, block_start, reach, runs);
   const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
@@ -197,8 +204,9 @@ std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& 
 // frames, each point deskewed after the extrinsic, the band widened by the largest row shift),
 // their points' band, bin and restrainer; then `visit(batch, points)`.
 template <typename Visit>
-void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end,
-                    const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Restrainer restrainer, const Visit& visit) {
+void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
+                    std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                    Restrainer restrainer, const Visit& visit) {
   const OccupancyGrid& grid = *frame.grid;
   const double shift_m = frame.posed ? frame.posed->max_shift_m() + 0.01 : 0.0;
   const BandReach reach = band_reach(R, t, grid.tan_half_vertical, shift_m);
@@ -222,70 +230,74 @@ struct NoCells {
 
 // Frusta as recorded: the index answers the in-band points of each batch at once.
 template <typename Cells>
-CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                     const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
+CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
+                     std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                     Restrainer restrainer, Cells& cells) {
   const ContainmentIndex& index = *frame.index;
   CostValue sum;
   float weight[kBlockPoints];
-  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const NearBandBatch& batch, std::size_t points) {
-    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
-    if constexpr (std::is_same_v<Cells, NoCells>) {
-      // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
-      for (std::size_t k = 0; k < points; ++k) {
-        const bool in_band = batch.bin[k] >= 0;
-        const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
-        sum.band_weight += h;
-        sum.band_points += in_band;
-        sum.phi += h * weight[k];
-        sum.contained_points += weight[k] != 0.0f;
-      }
-      return;
-    }
-    for (std::size_t k = 0; k < points; ++k) {
-      if (batch.bin[k] < 0) continue;
-      const double h = batch.restrainer[k] * batch.weight[k];
-      sum.band_weight += h;
-      ++sum.band_points;
-      if (weight[k] == 0.0f) {
-        cells.empty(batch, k, h);
-        continue;
-      }
-      sum.phi += h * weight[k];
-      ++sum.contained_points;
-      cells.contained(batch, k, h);
-    }
-  });
+  for_each_batch(frame, groups, begin, end, R, t, restrainer,
+                 [&](const NearBandBatch& batch, std::size_t points) {
+                   index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
+                   if constexpr (std::is_same_v<Cells, NoCells>) {
+                     // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
+                     for (std::size_t k = 0; k < points; ++k) {
+                       const bool in_band = batch.bin[k] >= 0;
+                       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+                       sum.band_weight += h;
+                       sum.band_points += in_band;
+                       sum.phi += h * weight[k];
+                       sum.contained_points += weight[k] != 0.0f;
+                     }
+                     return;
+                   }
+                   for (std::size_t k = 0; k < points; ++k) {
+                     if (batch.bin[k] < 0) continue;
+                     const double h = batch.restrainer[k] * batch.weight[k];
+                     sum.band_weight += h;
+                     ++sum.band_points;
+                     if (weight[k] == 0.0f) {
+                       cells.empty(batch, k, h);
+                       continue;
+                     }
+                     sum.phi += h * weight[k];
+                     ++sum.contained_points;
+                     cells.contained(batch, k, h);
+                   }
+                 });
   return sum;
 }
 
 // Motion-compensated: the band weight (the normalised cost's denominator) is counted in the
 // reference frame; containment and the restrainer come from the posed frustum's own frame.
 template <typename Cells>
-CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin, std::size_t end, const Eigen::Matrix3d& R,
-                           const Eigen::Vector3d& t, Restrainer restrainer, Cells& cells) {
+CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
+                           std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                           Restrainer restrainer, Cells& cells) {
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
   std::vector<PosedContainment> containing;
-  for_each_batch(frame, groups, begin, end, R, t, restrainer, [&](const NearBandBatch& batch, std::size_t points) {
-    containing.resize(points);
-    posed.locate_all(batch.x, batch.y, batch.z, points, containing.data());
-    for (std::size_t k = 0; k < points; ++k) {
-      const bool in_band = batch.bin[k] >= 0;
-      const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
-      if (in_band) {
-        sum.band_weight += h;
-        ++sum.band_points;
-      }
-      const PosedContainment& found = containing[k];
-      if (found.value == 0.0) {
-        if (in_band) cells.empty(batch, k, h);
-        continue;
-      }
-      sum.phi += found.value * batch.weight[k];
-      ++sum.contained_points;
-      cells.contained_in(found.row, found.bin, found.value / found.weight * batch.weight[k]);
-    }
-  });
+  for_each_batch(frame, groups, begin, end, R, t, restrainer,
+                 [&](const NearBandBatch& batch, std::size_t points) {
+                   containing.resize(points);
+                   posed.locate_all(batch.x, batch.y, batch.z, points, containing.data());
+                   for (std::size_t k = 0; k < points; ++k) {
+                     const bool in_band = batch.bin[k] >= 0;
+                     const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+                     if (in_band) {
+                       sum.band_weight += h;
+                       ++sum.band_points;
+                     }
+                     const PosedContainment& found = containing[k];
+                     if (found.value == 0.0) {
+                       if (in_band) cells.empty(batch, k, h);
+                       continue;
+                     }
+                     sum.phi += found.value * batch.weight[k];
+                     ++sum.contained_points;
+                     cells.contained_in(found.row, found.bin, found.value / found.weight * batch.weight[k]);
+                   }
+                 });
   return sum;
 }
 
@@ -344,11 +356,13 @@ class CoverageSink {
 };
 
 // One whole frame on one thread (a cell's sum must be complete before it saturates).
-CostValue accumulate_coverage(const PreparedFrame& frame, const DirectionGroups& groups, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                              const CostOptions& options, CellCoverage& coverage) {
+CostValue accumulate_coverage(const PreparedFrame& frame, const DirectionGroups& groups,
+                              const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const CostOptions& options,
+                              CellCoverage& coverage) {
   CoverageSink cells(frame, coverage);
-  CostValue sum = frame.posed ? accumulate_posed(frame, groups, 0, frame.size(), R, t, options.restrainer, cells)
-                              : accumulate(frame, groups, 0, frame.size(), R, t, options.restrainer, cells);
+  CostValue sum = frame.posed
+                      ? accumulate_posed(frame, groups, 0, frame.size(), R, t, options.restrainer, cells)
+                      : accumulate(frame, groups, 0, frame.size(), R, t, options.restrainer, cells);
   sum.coverage_sums = cells.take(options.coverage.saturation_weight);
   return sum;
 }
@@ -379,20 +393,10 @@ CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions option
     if (frame.posed && frame.posed->restrainer() != options_.restrainer)
       throw std::invalid_argument("posed frusta were prepared for another restrainer");
   groups_.resize(frames_.size());
-  // An exception must not leave an OpenMP region: keep each frame's, rethrow the first.
-  std::vector<std::exception_ptr> errors(frames_.size());
-  const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
-    try {
-      sort_points_by_direction(frames_[f]);
-      groups_[f] = build_direction_groups(frames_[f], kBlockPoints);
-    } catch (...) {
-      errors[f] = std::current_exception();
-    }
-  }
-  for (const std::exception_ptr& error : errors)
-    if (error) std::rethrow_exception(error);
+  parallel_for_each(frames_.size(), options_.num_threads, [&](std::size_t f) {
+    sort_points_by_direction(frames_[f]);
+    groups_[f] = build_direction_groups(frames_[f], kBlockPoints);
+  });
   for (std::size_t f = 0; f < frames_.size(); ++f)
     for (std::size_t begin = 0; begin < frames_[f].size(); begin += kBlockPoints)
       blocks_.push_back({f, begin, std::min(frames_[f].size(), begin + kBlockPoints)});
@@ -408,7 +412,8 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
   const PreparedFrame& frame = frames_[block.frame];
   NoCells cells;
   const DirectionGroups& groups = groups_[block.frame];
-  if (frame.posed) return accumulate_posed(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
+  if (frame.posed)
+    return accumulate_posed(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
   return accumulate(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
 }
 

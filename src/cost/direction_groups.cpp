@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "liraco/cost/prepared_frame.hpp"
 #include "liraco/geometry/rotation.hpp"
@@ -34,7 +34,8 @@ std::vector<Direction> directions_of(const PreparedFrame& frame) {
 // cropped before, and would only be kept by every test).
 std::int64_t elevation_bin(double elevation_rad) {
   if (!std::isfinite(elevation_rad)) return 0;
-  return static_cast<std::int64_t>(std::floor(std::clamp(elevation_rad, -kPi / 2, kPi / 2) * (180.0 / kPi) / kGroupElevationBinDeg));
+  return static_cast<std::int64_t>(
+      std::floor(std::clamp(elevation_rad, -kPi / 2, kPi / 2) * (180.0 / kPi) / kGroupElevationBinDeg));
 }
 
 template <typename T>
@@ -63,9 +64,12 @@ struct GroupBounds {
   double elevation_lo, elevation_hi, azimuth_lo, azimuth_hi, range_lo, range_hi;
   explicit GroupBounds(const Direction& d)
       : bin(elevation_bin(d.elevation_rad)),
-        elevation_lo(d.elevation_rad), elevation_hi(d.elevation_rad),
-        azimuth_lo(d.azimuth_rad), azimuth_hi(d.azimuth_rad),
-        range_lo(d.range_m), range_hi(d.range_m) {}
+        elevation_lo(d.elevation_rad),
+        elevation_hi(d.elevation_rad),
+        azimuth_lo(d.azimuth_rad),
+        azimuth_hi(d.azimuth_rad),
+        range_lo(d.range_m),
+        range_hi(d.range_m) {}
   bool admits(const Direction& d) const {
     const double azimuth_span = std::max(azimuth_hi, d.azimuth_rad) - std::min(azimuth_lo, d.azimuth_rad);
     const double range_ratio = std::max(range_hi, d.range_m) / std::min(range_lo, d.range_m);
@@ -73,7 +77,8 @@ struct GroupBounds {
            range_ratio <= kGroupMaxRangeRatio;  // false for a zero range: such a point stands alone
   }
   void add(const Direction& d) {
-    elevation_lo = std::min(elevation_lo, d.elevation_rad), elevation_hi = std::max(elevation_hi, d.elevation_rad);
+    elevation_lo = std::min(elevation_lo, d.elevation_rad),
+    elevation_hi = std::max(elevation_hi, d.elevation_rad);
     azimuth_lo = std::min(azimuth_lo, d.azimuth_rad), azimuth_hi = std::max(azimuth_hi, d.azimuth_rad);
     range_lo = std::min(range_lo, d.range_m), range_hi = std::max(range_hi, d.range_m);
   }
@@ -101,9 +106,10 @@ void append_bounds(const PreparedFrame& frame, std::size_t first, std::size_t en
 
 void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& b,
                   DirectionGroups& groups) {
-  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi), azimuth = 0.5 * (b.azimuth_lo + b.azimuth_hi);
-  const double direction[3] = {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
-                               std::sin(elevation)};
+  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi),
+               azimuth = 0.5 * (b.azimuth_lo + b.azimuth_hi);
+  const double direction[3] = {std::cos(elevation) * std::cos(azimuth),
+                               std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
   groups.first_point.push_back(static_cast<std::uint32_t>(first));
   append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo),
                 0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi, groups.group);
@@ -130,7 +136,8 @@ void sort_points_by_direction(PreparedFrame& frame) {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Direction d = direction_of(frame, i);
-    const auto bin = static_cast<std::uint64_t>(elevation_bin(d.elevation_rad) + (1 << 20));  // bins span +-1800
+    const auto bin =
+        static_cast<std::uint64_t>(elevation_bin(d.elevation_rad) + (1 << 20));  // bins span +-1800
     const double turn = std::isfinite(d.azimuth_rad) ? (d.azimuth_rad + kPi) / (2.0 * kPi) : 0.0;
     const auto azimuth = static_cast<std::uint64_t>(std::clamp(turn, 0.0, 1.0) * 4294967295.0);
     keyed[i] = {(bin << 32) | azimuth, static_cast<std::uint32_t>(i)};
@@ -148,7 +155,6 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
   if (frame.size() >= std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("direction groups: a frame of 2^32 points or more");
   DirectionGroups groups;
-  groups.block_points = block_points;
   const std::vector<Direction> directions = directions_of(frame);
   for (std::size_t block = 0; block < frame.size(); block += block_points) {
     groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
@@ -172,12 +178,13 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
   return groups;
 }
 
-BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical, double shift_m) {
+BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical,
+                     double shift_m) {
   BandReach pose;
   pose.axis = R.row(2).transpose();
   pose.axis_horizontal = std::hypot(pose.axis.x(), pose.axis.y());
   pose.t_z_m = t.z();
-  pose.tan_half = tan_half_vertical;
+  pose.tan_half = tan_half_vertical * (1.0 + 1e-9);
   pose.reach_m = (t.norm() + shift_m) * (1.0 + 1e-9) + 1e-9;
   return pose;
 }

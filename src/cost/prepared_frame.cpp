@@ -1,11 +1,11 @@
 #include "liraco/cost/prepared_frame.hpp"
 
 #include <cmath>
-#include <exception>
 
 #include "liraco/io/input_error.hpp"
 #include "liraco/lidar/beam_density.hpp"
 #include "liraco/motion/planar_motion.hpp"
+#include "liraco/util/parallel_for_each.hpp"
 
 namespace liraco {
 namespace {
@@ -101,18 +101,9 @@ std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, cons
                                           double dataset_min_range_m) {
   options.occupancy.validate();
   std::vector<std::vector<PreparedFrame>> prepared(frames.size());
-  // An exception must not leave an OpenMP region: keep each frame's, rethrow the first.
-  std::vector<std::exception_ptr> errors(frames.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::int64_t k = 0; k < static_cast<std::int64_t>(frames.size()); ++k) {
-    try {
-      prepared[k] = prepare_frame(frames[k], options, dataset_min_range_m);
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-  }
-  for (const std::exception_ptr& error : errors)
-    if (error) std::rethrow_exception(error);
+  parallel_for_each(frames.size(), 0, [&](std::size_t k) {
+    prepared[k] = prepare_frame(frames[k], options, dataset_min_range_m);
+  });
   std::vector<PreparedFrame> all;
   for (auto& group : prepared)
     for (auto& frame : group) all.push_back(std::move(frame));

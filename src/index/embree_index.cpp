@@ -21,8 +21,10 @@ struct GroupState {
   std::array<double, kMaxBallGroupPoints> x{}, y{};
   std::array<std::int32_t, kMaxBallGroupPoints> bin{};  // the point's range bin (its band sample's)
   std::array<std::int32_t, kMaxBallGroupPoints> row{};  // its regular row (exclusive rows only)
-  std::array<Containment, kMaxBallGroupPoints> best{};  // frusta that are not exclusive: the heaviest holding each point
-  std::uint32_t in_some_run = 0;  // exclusive rows: bit k, point k's cell lies in a run (read after the query)
+  std::array<Containment, kMaxBallGroupPoints>
+      best{};  // frusta that are not exclusive: the heaviest holding each point
+  std::uint32_t in_some_run =
+      0;  // exclusive rows: bit k, point k's cell lies in a run (read after the query)
 };
 
 // After the query. Reading exclusive rows' weights here, one independent load per point, keeps
@@ -72,7 +74,6 @@ bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   }
   return false;
 }
-
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
   GroupState group(grid_, runs_, exclusive_rows_);

@@ -13,11 +13,10 @@
 // within n.d_c +- (elevation half span + |n_xy| azimuth half span) (the gradient of n.d is at
 // most 1 along elevation and |n_xy| along azimuth), and the bounds are linear in w, so testing
 // both ends of the w interval decides for the whole group. The test only ever keeps too much.
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace liraco {
 
@@ -35,7 +34,7 @@ void sort_points_by_direction(PreparedFrame& frame);
 // Bounds on the directions and ranges of sets of points, one entry per set.
 struct DirectionBounds {
   std::vector<float> direction_x, direction_y, direction_z;  // d_c
-  std::vector<float> half_span_rad;  // elevation half span
+  std::vector<float> half_span_rad;                          // elevation half span
   std::vector<float> half_azimuth_span_rad;  // the azimuth's; times |n_xy| it bounds n.d's change
   std::vector<float> inverse_range_min, inverse_range_max;  // 1/m
   std::vector<float> deskew_shift_m;  // motion-compensated frames: the largest |deskew translation|
@@ -43,9 +42,8 @@ struct DirectionBounds {
 };
 
 struct DirectionGroups {
-  // Groups never straddle a block of `block_points` points (counted from the frame's start):
-  // block b holds groups [block_first_group[b], block_first_group[b + 1]).
-  std::size_t block_points = 0;
+  // Groups never straddle a block of the builder's `block_points` (counted from the frame's
+  // start): block b holds groups [block_first_group[b], block_first_group[b + 1]).
   std::vector<std::uint32_t> block_first_group;
   std::vector<std::uint32_t> first_point;  // group g is points [first_point[g], first_point[g + 1])
   DirectionBounds group;
@@ -62,23 +60,25 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
 
 // What the group test needs of one pose (LiDAR to radar frame R, t).
 struct BandReach {
-  Eigen::Vector3d axis;  // n: the radar's z axis in the LiDAR frame (R's third row)
+  Eigen::Vector3d axis;          // n: the radar's z axis in the LiDAR frame (R's third row)
   double axis_horizontal = 0.0;  // |n_xy|
   double t_z_m = 0.0;
-  double tan_half = 0.0;
-  double reach_m = 0.0;  // L without a group's own deskew shift
+  double tan_half = 0.0;  // tan(a), widened by 1e-9 relative for rounding
+  double reach_m = 0.0;   // L without a group's own deskew shift
 };
 
-BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical, double shift_m);
+BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double tan_half_vertical,
+                     double shift_m);
 
 // False only when no point of set g can lie in the (widened) band under the pose.
 inline bool may_reach_band(const DirectionBounds& bounds, std::size_t g, const BandReach& pose) {
   const double centre = pose.axis.x() * bounds.direction_x[g] + pose.axis.y() * bounds.direction_y[g] +
                         pose.axis.z() * bounds.direction_z[g];
   const double spread =
-      (bounds.half_span_rad[g] + pose.axis_horizontal * bounds.half_azimuth_span_rad[g]) * (1.0 + 1e-6) + 1e-6;
+      (bounds.half_span_rad[g] + pose.axis_horizontal * bounds.half_azimuth_span_rad[g]) * (1.0 + 1e-6) +
+      1e-6;
   const double reach = pose.reach_m + (bounds.deskew_shift_m.empty() ? 0.0 : bounds.deskew_shift_m[g]);
-  const double k = pose.tan_half * (1.0 + 1e-9);
+  const double k = pose.tan_half;
   const double above = pose.t_z_m - k * reach, below = pose.t_z_m + k * reach;
   const double w_lo = bounds.inverse_range_min[g], w_hi = bounds.inverse_range_max[g];
   const bool all_above = (centre - spread + w_lo * above > k) & (centre - spread + w_hi * above > k);

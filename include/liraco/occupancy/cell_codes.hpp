@@ -10,11 +10,7 @@ namespace liraco {
 
 class CellCodes {
  public:
-  void assign_empty(std::size_t cells) {
-    bytes_.assign(cells / 4 + 1, 0);
-    size_ = cells;
-  }
-  std::size_t size() const { return size_; }
+  void assign_empty(std::size_t cells) { bytes_.assign(cells / 4 + 1, 0); }
   std::uint8_t operator[](std::size_t cell) const {
     return static_cast<std::uint8_t>((bytes_[cell >> 2] >> shift(cell)) & 3u);
   }
@@ -26,7 +22,6 @@ class CellCodes {
  private:
   static unsigned shift(std::size_t cell) { return 2u * static_cast<unsigned>(cell & 3u); }
   std::vector<std::uint8_t> bytes_;
-  std::size_t size_ = 0;
 };
 
 }  // namespace liraco

@@ -40,9 +40,8 @@ struct OccupancyGrid {
   std::array<float, 3> weight_of_code{0.0f, 1.0f, 1.5f};
   std::vector<OccupiedCell> cells;
 
-  float weight_at(int row, int bin) const {
-    return weight_of_code[weight_code[cell_of(row, bin)]];
-  }
+  float weight_at(int row, int bin) const { return weight_of_cell(cell_of(row, bin)); }
+  float weight_of_cell(std::size_t cell) const { return weight_of_code[weight_code[cell]]; }
   std::size_t cell_of(int row, int bin) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(num_bins) + static_cast<std::size_t>(bin);
   }
