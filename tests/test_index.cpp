@@ -6,6 +6,7 @@
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/index/embree_index.hpp"
+#include "liraco/index/frustum_tiles.hpp"
 #include "liraco/index/polar_index.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
@@ -55,6 +56,23 @@ std::vector<Point> random_points(std::uint64_t seed, const OccupancyGrid& grid, 
     const double a = random.uniform(-kPi, kPi);
     const double z = random.uniform(-1.2, 1.2) * r * grid.tan_half_vertical;
     points.push_back({r * std::cos(a), r * std::sin(a), z});
+  }
+  return points;
+}
+
+// Arcs of points in azimuth order at a few ranges, 3 or 15 cm apart, as a LiDAR ring in the
+// kernel's direction order: Embree answers them with balls of up to 64 points spanning many rows.
+std::vector<Point> ring_points(std::uint64_t seed, const OccupancyGrid& grid) {
+  SeededRandom random(seed);
+  std::vector<Point> points;
+  for (int ring = 0; ring < 12; ++ring) {
+    const double r = random.uniform(grid.min_range_edge_m(), grid.max_range_edge_m());
+    const double step_m = ring % 2 == 0 ? 0.03 : 0.15;
+    const double start = random.uniform(-kPi, kPi);
+    for (double arc = 0.0; arc < std::min(0.5 * kPi * r, 150.0); arc += step_m) {
+      const double a = start + arc / r;
+      points.push_back({r * std::cos(a), r * std::sin(a), random.uniform(-1.1, 1.1) * r * grid.tan_half_vertical});
+    }
   }
   return points;
 }
@@ -126,6 +144,7 @@ TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
     for (const Point& p : random_points(seed * 11, grid, 3000))
       for (int k = 0; k < 6; ++k)
         batch_points.push_back({p.x + jitter.uniform(-0.4, 0.4), p.y + jitter.uniform(-0.4, 0.4), p.z + jitter.uniform(-0.05, 0.05)});
+    for (const Point& p : ring_points(seed * 17, grid)) batch_points.push_back(p);
     std::vector<double> xs{1.0}, ys{1.0}, zs{0.0};
     std::vector<std::int32_t> bins{-1}, unknown_rows{BandSample::kRowUnknown}, given_rows{0};
     std::vector<float> expected{0.0f};
@@ -226,6 +245,51 @@ INSTANTIATE_TEST_SUITE_P(Sweeps, IndexAgreement,
                                            SweepCase{"irregular", 400, 300, 0.3, 0.9, true},
                                            SweepCase{"coarse", 100, 120, 0.8, 3.6, false}),
                          [](const ::testing::TestParamInfo<SweepCase>& sweep) { return std::string(sweep.param.name); });
+
+// The Embree index's primitives: every occupied cell in exactly one tile, the tiles disjoint,
+// each within its row limit, and each box holding its frusta (corners and mid-edges at the
+// band's faces).
+TEST(FrustumTiles, PartitionTheOccupiedCellsAndBoundTheirFrusta) {
+  for (const bool irregular : {false, true}) {
+    OccupancyOptions options;
+    options.max_range_m = 85.0;
+    const OccupancyGrid grid = build_occupancy_grid(random_sweep(31, 400, 400, 0.25, irregular), options, 0.0);
+    const int max_rows = 32;
+    const std::vector<FrustumTile> tiles = make_frustum_tiles(grid, 5.0, max_rows);
+    std::vector<int> owner(static_cast<std::size_t>(grid.num_rows) * grid.num_bins, -1);
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+      const FrustumTile& tile = tiles[i];
+      ASSERT_LT(tile.row_begin, tile.row_end);
+      ASSERT_LE(tile.row_end - tile.row_begin, max_rows);
+      ASSERT_LT(tile.bin_begin, tile.bin_end);
+      for (int row = tile.row_begin; row < tile.row_end; ++row)
+        for (int bin = tile.bin_begin; bin < tile.bin_end; ++bin) {
+          int& cell_owner = owner[grid.cell_of(row, bin)];
+          ASSERT_EQ(cell_owner, -1) << "tiles overlap at row " << row << ", bin " << bin;
+          cell_owner = static_cast<int>(i);
+        }
+      const RTCBounds box = frustum_tile_bounds(grid, tile);
+      for (int row = tile.row_begin; row < tile.row_end; ++row) {
+        const double lower_a = grid.row_centre_rad[row] - grid.half_horizontal_rad;
+        for (double r : {grid.bin_lower_m(tile.bin_begin), grid.bin_upper_m(tile.bin_end - 1)})
+          for (double a : {lower_a, grid.row_centre_rad[row], lower_a + 2.0 * grid.half_horizontal_rad})
+            for (double side : {-1.0, 1.0}) {
+              const double x = r * std::cos(a), y = r * std::sin(a), z = side * r * grid.tan_half_vertical;
+              ASSERT_TRUE(x >= box.lower_x && x <= box.upper_x && y >= box.lower_y && y <= box.upper_y &&
+                          z >= box.lower_z && z <= box.upper_z);
+            }
+      }
+    }
+    int occupied = 0;
+    for (const OccupiedCell& cell : grid.cells) {
+      if (cell.bin < grid.min_bin || cell.bin > grid.max_bin) continue;
+      ++occupied;
+      EXPECT_GE(owner[grid.cell_of(cell.row, cell.bin)], 0) << "cell " << cell.row << ", " << cell.bin << " in no tile";
+    }
+    EXPECT_GT(occupied, 1000);
+    EXPECT_LT(tiles.size(), static_cast<std::size_t>(occupied) / 10) << "tiles should group many cells";
+  }
+}
 
 TEST(PolarPoint, FastAtan2IsWithinItsBound) {
   SeededRandom random(17);

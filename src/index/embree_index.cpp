@@ -1,111 +1,131 @@
 #include "liraco/index/embree_index.hpp"
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cstdint>
+#include <cstring>
 
-#include "liraco/index/ball_groups.hpp"
+#include "liraco/index/ball_ranges.hpp"
 
 namespace liraco {
 namespace {
 
-// The points of one ball query, tested exactly by the callback against each primitive it meets.
-struct GroupState {
-  GroupState(const OccupancyGrid& grid_in, const std::vector<FrustumRun>& runs_in, bool exclusive_rows_in)
-      : grid(&grid_in), runs(&runs_in), exclusive_rows(exclusive_rows_in) {}
-  const OccupancyGrid* grid;
-  const std::vector<FrustumRun>* runs;
-  bool exclusive_rows;  // regular rows no wider than their spacing: one row can hold a point
-  int count = 0;
-  std::array<double, kMaxBallGroupPoints> x{}, y{};
-  std::array<std::int32_t, kMaxBallGroupPoints> bin{};  // the point's range bin (its band sample's)
-  std::array<std::int32_t, kMaxBallGroupPoints> row{};  // its regular row (exclusive rows only)
-  std::array<Containment, kMaxBallGroupPoints>
-      best{};  // frusta that are not exclusive: the heaviest holding each point
-  std::uint32_t in_some_run =
-      0;  // exclusive rows: bit k, point k's cell lies in a run (read after the query)
+// locate_weights answers its points in chunks of this many (the kernel's batches are no larger).
+constexpr std::size_t kChunkPoints = 1024;
+
+// What the query callback sees: the chunk's points in place; those of [begin, end) are the ball's.
+struct QueryPoints {
+  const OccupancyGrid* grid = nullptr;
+  const std::vector<FrustumTile>* tiles = nullptr;
+  bool exclusive_rows = false;  // regular rows no wider than their spacing: one frustum at most holds a point
+  const double *x = nullptr, *y = nullptr;
+  const std::int32_t* bin = nullptr;  // the point's range bin (its band sample's), -1 when not queried
+  const std::int32_t* row = nullptr;  // exclusive rows: its regular row, -1 between rows
+  std::size_t begin = 0, end = 0;
+  std::uint8_t* in_tile = nullptr;  // exclusive rows: 1 once a tile holds the point's cell
+  Containment* best = nullptr;      // otherwise: the heaviest frustum holding the point so far
 };
 
-// After the query. Reading exclusive rows' weights here, one independent load per point, keeps
-// the callback free of cache misses that would stall the BVH traversal one at a time.
-void finish_group(GroupState& group) {
-  if (!group.exclusive_rows) return;
-  for (std::uint32_t found = group.in_some_run; found != 0; found &= found - 1) {
-    const int k = std::countr_zero(found);
-    const float weight = group.grid->weight_at(group.row[k], group.bin[k]);  // 0 inside a bridged gap
-    group.best[k] = weight > 0.0f ? Containment{weight, group.row[k], group.bin[k]} : Containment{};
+// Exclusive rows: the tiles partition the occupied cells, so the cell (row, bin) is the only
+// candidate; its weight (0 for an empty cell inside the tile) is read after the query, one
+// independent load per point, which keeps cache misses out of the BVH traversal.
+void mark_cells_in_tile(QueryPoints& points, const FrustumTile& tile) {
+  const std::int32_t* bin = points.bin;
+  const std::int32_t* row = points.row;
+  for (std::size_t k = points.begin; k < points.end; ++k)
+    points.in_tile[k] |= static_cast<std::uint8_t>((bin[k] >= tile.bin_begin) & (bin[k] < tile.bin_end) &
+                                                   (row[k] >= tile.row_begin) & (row[k] < tile.row_end));
+}
+
+// Frusta that may overlap: every frustum of the tile at the point's bin, by its exact azimuth test.
+void keep_heaviest_in_tile(QueryPoints& points, const FrustumTile& tile) {
+  const OccupancyGrid& grid = *points.grid;
+  for (std::size_t k = points.begin; k < points.end; ++k) {
+    const int bin = points.bin[k];
+    if (bin < tile.bin_begin || bin >= tile.bin_end) continue;
+    for (int row = tile.row_begin; row < tile.row_end; ++row) {
+      const float weight = grid.weight_at(row, bin);
+      if (weight > points.best[k].weight && azimuth_inside_row(grid, row, points.x[k], points.y[k]))
+        points.best[k] = {weight, row, bin};
+    }
   }
-  group.in_some_run = 0;
 }
 
 }  // namespace
 
-EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid, int max_run_bins, int max_gap_bins)
+EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid)
     : grid_(grid),
-      runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
+      tiles_(make_frustum_tiles(grid)),
       exclusive_rows_(polar_index_applies(grid)),
-      scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
+      scene_(static_cast<unsigned>(tiles_.size()), this, bounds_callback, query_callback) {}
 
 void EmbreeIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const EmbreeIndex*>(args->geometryUserPtr);
-  *args->bounds_o = frustum_run_bounds(self->grid_, self->runs_[args->primID]);
+  *args->bounds_o = frustum_tile_bounds(self->grid_, self->tiles_[args->primID]);
 }
 
 bool EmbreeIndex::query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* group = static_cast<GroupState*>(args->userPtr);
-  const FrustumRun& run = (*group->runs)[args->primID];
-  std::uint32_t in_run = 0;  // bit k: point k's bin lies in the run (and, for exclusive rows, its row is the run's)
-  for (int k = 0; k < group->count; ++k) {
-    const bool candidate = group->bin[k] >= run.bin_begin && group->bin[k] < run.bin_end &&
-                           (!group->exclusive_rows || group->row[k] == run.row);
-    in_run |= static_cast<std::uint32_t>(candidate) << k;
-  }
-  if (group->exclusive_rows) {
-    group->in_some_run |= in_run;  // the cell is (row[k], bin[k]): its weight is read once the query is done
-    return false;
-  }
-  const OccupancyGrid& grid = *group->grid;
-  for (; in_run != 0; in_run &= in_run - 1) {
-    const int k = std::countr_zero(in_run);
-    if (!azimuth_inside_row(grid, run.row, group->x[k], group->y[k])) continue;
-    const float weight = grid.weight_at(run.row, group->bin[k]);  // 0 inside a bridged gap
-    if (weight > group->best[k].weight) group->best[k] = {weight, run.row, group->bin[k]};
-  }
+  auto& points = *static_cast<QueryPoints*>(args->userPtr);
+  const FrustumTile& tile = (*points.tiles)[args->primID];
+  if (points.exclusive_rows)
+    mark_cells_in_tile(points, tile);
+  else
+    keep_heaviest_in_tile(points, tile);
   return false;
 }
 
 Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& sample) const {
-  GroupState group(grid_, runs_, exclusive_rows_);
-  group.count = 1;
-  group.x[0] = x, group.y[0] = y, group.bin[0] = sample.bin;
-  group.row[0] = exclusive_rows_ && sample.regular_row == BandSample::kRowUnknown ? regular_row_of(grid_, x, y)
-                                                                                    : sample.regular_row;
+  const std::int32_t bin = sample.bin;
+  const std::int32_t row = !exclusive_rows_                                ? -1
+                           : sample.regular_row == BandSample::kRowUnknown ? regular_row_of(grid_, x, y)
+                                                                           : sample.regular_row;
+  std::uint8_t in_tile = 0;
+  Containment best;
+  QueryPoints points{&grid_, &tiles_, exclusive_rows_, &x, &y, &bin, &row, 0, 1, &in_tile, &best};
   EmbreeUserScene::Query query;
-  scene_.query(query, x, y, z, &group);
-  finish_group(group);
-  return group.best[0];
+  scene_.query(query, x, y, z, &points);
+  if (!exclusive_rows_) return best;
+  const float weight = in_tile ? grid_.weight_at(row, bin) : 0.0f;
+  return weight > 0.0f ? Containment{weight, row, bin} : Containment{};
 }
 
 void EmbreeIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                                  const std::int32_t* regular_row, std::size_t n, float* weight) const {
-  std::fill(weight, weight + n, 0.0f);
   EmbreeUserScene::Query query;
-  GroupState state(grid_, runs_, exclusive_rows_);
-  const auto in_band = [&](std::size_t k) { return bin[k] >= 0; };
-  for_each_ball_group(x, y, z, n, in_band, [&](const BallGroup& group) {
-    state.count = group.count;
-    for (int j = 0; j < group.count; ++j) {
-      const std::size_t k = group.member[static_cast<std::size_t>(j)];
-      state.x[j] = x[k], state.y[j] = y[k], state.bin[j] = bin[k];
-      state.row[j] = exclusive_rows_ && regular_row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, x[k], y[k])
-                                                                                   : regular_row[k];
-      state.best[j] = {};
+  QueryPoints points{&grid_, &tiles_, exclusive_rows_};
+  std::int32_t row[kChunkPoints];
+  std::uint8_t in_tile[kChunkPoints];
+  std::vector<Containment> best(exclusive_rows_ ? 0 : kChunkPoints);
+  for (std::size_t first = 0; first < n; first += kChunkPoints) {
+    const std::size_t m = std::min(kChunkPoints, n - first);
+    const double *cx = x + first, *cy = y + first, *cz = z + first;
+    const std::int32_t* cbin = bin + first;
+    if (exclusive_rows_) {
+      std::memcpy(row, regular_row + first, m * sizeof(std::int32_t));
+      for (std::size_t k = 0; k < m; ++k)
+        if (row[k] == BandSample::kRowUnknown && cbin[k] >= 0) row[k] = regular_row_of(grid_, cx[k], cy[k]);
+      std::memset(in_tile, 0, m);
+    } else {
+      std::fill(best.begin(), best.end(), Containment{});
     }
-    scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
-    finish_group(state);
-    for (int j = 0; j < group.count; ++j) weight[group.member[static_cast<std::size_t>(j)]] = state.best[j].weight;
-  });
+    points.x = cx, points.y = cy, points.bin = cbin, points.row = row;
+    points.in_tile = in_tile, points.best = best.data();
+    const auto queried = [&](std::size_t k) { return cbin[k] >= 0; };
+    for_each_ball_range(cx, cy, cz, m, queried, [&](const BallRange& range) {
+      points.begin = range.begin, points.end = range.end;
+      scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
+    });
+    float* out = weight + first;
+    if (!exclusive_rows_) {
+      for (std::size_t k = 0; k < m; ++k) out[k] = best[k].weight;
+      continue;
+    }
+    // Branch-free: the cell of a point no tile holds is read at 0 and its weight discarded.
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t cell = in_tile[k] ? grid_.cell_of(row[k], cbin[k]) : 0;
+      const float found = grid_.weight_of_cell(cell);
+      out[k] = in_tile[k] ? found : 0.0f;
+    }
+  }
 }
 
 }  // namespace liraco

@@ -1,21 +1,21 @@
 #pragma once
-// Embree user geometry: one primitive per run of occupied frusta along range in a row (short
-// gaps bridged), with
-// exact bounds; the exact containment test runs in the point-query callback. One committed
-// scene per sweep, reused by every evaluation (queries are thread-safe).
+// Embree user geometry: one primitive per tile of occupied frusta (a few rows by a range
+// interval, frustum_tiles.hpp) with exact bounds; the exact containment test runs in the
+// point-query callback. One committed scene per sweep, reused by every evaluation (queries are
+// thread-safe).
 #include <embree3/rtcore.h>
 
 #include <vector>
 
 #include "liraco/index/containment_index.hpp"
 #include "liraco/index/embree_user_scene.hpp"
-#include "liraco/index/frustum_runs.hpp"
+#include "liraco/index/frustum_tiles.hpp"
 
 namespace liraco {
 
 class EmbreeIndex final : public ContainmentIndex {
  public:
-  explicit EmbreeIndex(const OccupancyGrid& grid, int max_run_bins = 64, int max_gap_bins = 8);
+  explicit EmbreeIndex(const OccupancyGrid& grid);
   EmbreeIndex(const EmbreeIndex&) = delete;
   EmbreeIndex& operator=(const EmbreeIndex&) = delete;
 
@@ -23,13 +23,14 @@ class EmbreeIndex final : public ContainmentIndex {
   void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                       const std::int32_t* regular_row, std::size_t n, float* weight) const override;
   const char* name() const override { return "embree"; }
+  std::size_t primitive_count() const { return tiles_.size(); }
 
  private:
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
   static bool query_callback(RTCPointQueryFunctionArguments* args);
 
   const OccupancyGrid& grid_;
-  std::vector<FrustumRun> runs_;
+  std::vector<FrustumTile> tiles_;
   bool exclusive_rows_;
   EmbreeUserScene scene_;  // last: its build calls back into the members above
 };
