@@ -102,7 +102,8 @@ TEST(PlanarMotion, EqualsTheIntegratedTwist) {
   const Eigen::Isometry3d composed = radar_pose_after(m, 0.1) * radar_pose_after(m, -0.03);
   EXPECT_LT((composed.matrix() - radar_pose_after(m, 0.07).matrix()).norm(), 1e-12);
   EXPECT_LT((radar_pose_after(twist(8, 1, 0), 0.5).translation() - Eigen::Vector3d(4, 0.5, 0)).norm(), 1e-12);
-  EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(), std::hypot(m.vx_mps, m.vy_mps) * 0.2 + 1e-12);  // chord <= arc
+  EXPECT_LE(radar_pose_after(m, 0.2).translation().norm(),
+            std::hypot(m.vx_mps, m.vy_mps) * 0.2 + 1e-12);  // chord <= arc
 }
 
 TEST(PlanarMotion, TheTwistFromARelativePoseReproducesIt) {
@@ -119,16 +120,34 @@ TEST(PlanarMotion, TheTwistFromARelativePoseReproducesIt) {
   EXPECT_NEAR(std::atan2(turning.vy_mps, turning.vx_mps), -deg_to_rad(0.3), 1e-6);
 }
 
+// Points exactly on the azimuth and range edges of every occupied cell, just inside the band's
+// faces and in its middle, in the cell's own row frame. (Not on the faces: there the parabolic
+// restrainer is 0, and the posed index reports a frustum only where H * I > 0.)
+std::vector<Point> cell_edge_points(const OccupancyGrid& grid) {
+  std::vector<Point> points;
+  for (const OccupiedCell& cell : grid.cells) {
+    const double lower_a = grid.row_centre_rad[cell.row] - grid.half_horizontal_rad;
+    for (double r :
+         {grid.bin_lower_m(cell.bin), grid.range.range_of_bin_m(cell.bin), grid.bin_upper_m(cell.bin)})
+      for (double a : {lower_a, lower_a + 2.0 * grid.half_horizontal_rad, grid.row_centre_rad[cell.row]})
+        for (double z_fraction : {0.0, 0.999999, -0.999999})
+          points.push_back({r * std::cos(a), r * std::sin(a), z_fraction * r * grid.tan_half_vertical});
+  }
+  return points;
+}
+
 TEST(PosedFrusta, UnmovedRowsEqualThePolarIndex) {
   const OccupancyGrid grid = blob_grid(3);
   const PolarIndex polar(grid);
   const PosedFrustaIndex posed(grid, std::vector<RowPose>(400), Restrainer::kParabolic);
   int contained = 0;
-  for (const Point& p : random_points(5, 40000, 60.0, grid.tan_half_vertical)) {
+  std::vector<Point> points = random_points(5, 40000, 60.0, grid.tan_half_vertical);
+  for (const Point& p : cell_edge_points(grid)) points.push_back(p);
+  for (const Point& p : points) {
     const BandSample sample = band_sample(grid, p.x, p.y, p.z);
     const Containment expected = sample.in_band ? polar.locate(p.x, p.y, p.z, sample) : Containment{};
     const PosedContainment got = posed.locate(p.x, p.y, p.z);
-    ASSERT_EQ(got.weight, expected.weight);
+    ASSERT_EQ(got.weight, expected.weight) << p.x << "," << p.y << "," << p.z;
     if (expected.weight > 0) {
       ASSERT_EQ(got.row, expected.row);
       ASSERT_EQ(got.bin, expected.bin);
@@ -158,24 +177,32 @@ TEST(PosedFrusta, ARigidlyMovedSweepEqualsTheIndependentReferenceInItsOwnFrame) 
   EXPECT_GT(contained, 200);
 }
 
-TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
+// Also with frusta wider than the row spacing (1.3 deg): neighbouring rows' frusta overlap, and the
+// exact test is each row's own azimuth interval rather than the regular row lookup.
+class DrivingSweep : public ::testing::TestWithParam<double> {};
+
+TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
   const RadarSweep sweep = blob_sweep(5);
   OccupancyOptions options;
   options.max_range_m = 58.0;
+  options.horizontal_beamwidth_deg = GetParam();
   const OccupancyGrid grid = build_occupancy_grid(sweep, options, 0.0);
+  EXPECT_EQ(polar_index_applies(grid), GetParam() <= 0.9);
   for (const EgoMotion& m : {twist(10.0, 0.0, 5.0), twist(20.0, 1.0, -40.0)}) {
     const std::vector<RowPose> poses = twist_row_poses(sweep, m, sweep.row_time_us[130]);
     const PosedFrustaIndex posed(grid, poses, Restrainer::kPaper);
     EXPECT_GT(posed.max_shift_m(), 0.5);
     int contained = 0, seam = 0;
     std::vector<Point> points = random_points(7, 20000, 60.0, grid.tan_half_vertical);
-    for (const OccupiedCell& cell : grid.cells) {  // every occupied frustum's own centre, posed
+    for (const OccupiedCell& cell : grid.cells) {  // occupied frusta's centres and azimuth edges, posed
       if (cell.row != 0 && cell.row != 399 && cell.bin % 7 != 0) continue;
-      const double r = grid.range.range_of_bin_m(cell.bin), a = grid.row_centre_rad[cell.row];
+      const double r = grid.range.range_of_bin_m(cell.bin), centre = grid.row_centre_rad[cell.row];
       const RowPose& pose = poses[cell.row];
-      const double x = r * std::cos(a), y = r * std::sin(a);
-      points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
-                        pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
+      for (double a : {centre, centre - grid.half_horizontal_rad, centre + grid.half_horizontal_rad}) {
+        const double x = r * std::cos(a), y = r * std::sin(a);
+        points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
+                          pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
+      }
     }
     for (const Point& p : points) {
       const PosedContainment expected =
@@ -194,7 +221,8 @@ TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
     SeededRandom jitter(3);
     for (const Point& p : random_points(9, 2000, 60.0, grid.tan_half_vertical))
       for (int k = 0; k < 6; ++k)
-        points.push_back({p.x + jitter.uniform(-0.4, 0.4), p.y + jitter.uniform(-0.4, 0.4), p.z * jitter.uniform(0.8, 1.0)});
+        points.push_back({p.x + jitter.uniform(-0.4, 0.4), p.y + jitter.uniform(-0.4, 0.4),
+                          p.z * jitter.uniform(0.8, 1.0)});
     std::vector<double> xs, ys, zs;
     for (const Point& p : points) xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z);
     std::vector<PosedContainment> batch(points.size());
@@ -210,6 +238,12 @@ TEST(PosedFrusta, DrivingSweepEqualsTheBruteForceOverEveryCell) {
     EXPECT_GT(batch_contained, contained);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(PosedFrusta, DrivingSweep, ::testing::Values(0.9, 1.3),
+                         [](const ::testing::TestParamInfo<double>& beam) {
+                           return beam.param <= 0.9 ? std::string("exclusive_rows")
+                                                    : std::string("wide_frusta");
+                         });
 
 TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
   auto grid = std::make_shared<OccupancyGrid>(blob_grid(8));

@@ -66,15 +66,28 @@ std::vector<RTCBounds> posed_run_bounds(const OccupancyGrid& grid, const std::ve
                                         const std::vector<RowPose>& row_pose) {
   std::vector<RTCBounds> bounds;
   bounds.reserve(runs.size());
-  for (const FrustumRun& run : runs) bounds.push_back(posed_bounds(frustum_run_bounds(grid, run), row_pose[run.row]));
+  for (const FrustumRun& run : runs)
+    bounds.push_back(posed_bounds(frustum_run_bounds(grid, run), row_pose[run.row]));
   return bounds;
 }
 
-bool inside_box(const RTCBounds& box, double x, double y, double z) {
-  return x >= box.lower_x && x <= box.upper_x && y >= box.lower_y && y <= box.upper_y && z >= box.lower_z && z <= box.upper_z;
-}
-
 }  // namespace
+
+std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
+  constexpr double kMarginRad = 1e-6;
+  const bool exclusive_rows = polar_index_applies(grid);
+  std::vector<RowWedge> wedges(static_cast<std::size_t>(grid.num_rows));
+  const double width = 2.0 * grid.half_horizontal_rad + 2.0 * kMarginRad;
+  if (width >= kPi) return wedges;
+  for (int row = 0; row < grid.num_rows; ++row) {
+    // The interval each exact test uses: regular_row_of's on regular grids, azimuth_inside_row's else.
+    const double exact_lower = exclusive_rows ? grid.first_row_lower_rad + row * grid.azimuth_spacing_rad
+                                              : grid.row_centre_rad[row] - grid.half_horizontal_rad;
+    const double lower = exact_lower - kMarginRad;
+    wedges[row] = {std::cos(lower), std::sin(lower), std::cos(lower + width), std::sin(lower + width), true};
+  }
+  return wedges;
+}
 
 // The points of one ball query; the callback tests each against every primitive the ball meets.
 struct PosedFrustaIndex::GroupState {
@@ -84,14 +97,35 @@ struct PosedFrustaIndex::GroupState {
   std::array<PosedContainment, kMaxBallGroupPoints> best{};
 };
 
-PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
-                                   int max_run_bins, int max_gap_bins)
+namespace {
+
+// may_hold[k]: point k of the group lies in the run's posed box and its row's wedge, so the exact
+// test must decide. Branch-free over the whole group (the tests fail for most points and
+// mispredicted branches cost more than the arithmetic).
+void mark_run_candidates(const double* xs, const double* ys, const double* zs, int count,
+                         const RTCBounds& box, const RowPose& pose, const RowWedge& wedge,
+                         std::uint8_t* may_hold) {
+  const double lo_x = box.lower_x, lo_y = box.lower_y, lo_z = box.lower_z;
+  const double hi_x = box.upper_x, hi_y = box.upper_y, hi_z = box.upper_z;
+  for (int k = 0; k < count; ++k) {
+    const double x = xs[k], y = ys[k], z = zs[k];
+    const bool in_box = (x >= lo_x) & (x <= hi_x) & (y >= lo_y) & (y <= hi_y) & (z >= lo_z) & (z <= hi_z);
+    const RowPose::Planar q = pose.into_row(x, y);
+    may_hold[k] = static_cast<std::uint8_t>(in_box & wedge.may_hold(q.x, q.y));
+  }
+}
+
+}  // namespace
+
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose,
+                                   Restrainer restrainer, int max_run_bins, int max_gap_bins)
     : grid_(grid),
       row_pose_(checked_row_poses(grid, std::move(row_pose))),
       restrainer_(restrainer),
       runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
       run_bounds_(posed_run_bounds(grid, runs_, row_pose_)),
       exclusive_rows_(polar_index_applies(grid)),
+      row_wedge_(row_wedges(grid)),
       max_shift_m_(largest_shift_m(row_pose_)),
       scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
 
@@ -104,11 +138,15 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   auto* group = static_cast<GroupState*>(args->userPtr);
   const PosedFrustaIndex& self = *group->self;
   const FrustumRun& run = self.runs_[args->primID];
-  const RTCBounds& box = self.run_bounds_[args->primID];
+  const RowPose& pose = self.row_pose_[run.row];
+  std::array<std::uint8_t, kMaxBallGroupPoints> may_hold;
+  mark_run_candidates(group->x.data(), group->y.data(), group->z.data(), group->count,
+                      self.run_bounds_[args->primID], pose, self.row_wedge_[run.row], may_hold.data());
   for (int k = 0; k < group->count; ++k) {
-    if (!inside_box(box, group->x[k], group->y[k], group->z[k])) continue;
-    const PosedContainment candidate = test_in_row(self.grid_, self.exclusive_rows_, self.row_pose_[run.row], self.restrainer_,
-                                                   run.row, run.bin_begin, run.bin_end, group->x[k], group->y[k], group->z[k]);
+    if (!may_hold[k]) continue;
+    const PosedContainment candidate =
+        test_in_row(self.grid_, self.exclusive_rows_, pose, self.restrainer_, run.row, run.bin_begin,
+                    run.bin_end, group->x[k], group->y[k], group->z[k]);
     if (better(candidate, group->best[k])) group->best[k] = candidate;
   }
   return false;
@@ -124,16 +162,18 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
                                   PosedContainment* out) const {
   EmbreeUserScene::Query query;
   GroupState state{this};
-  for_each_ball_group(x, y, z, n, [](std::size_t) { return true; }, [&](const BallGroup& group) {
-    state.count = group.count;
-    for (int j = 0; j < group.count; ++j) {
-      const std::size_t k = group.member[static_cast<std::size_t>(j)];
-      state.x[j] = x[k], state.y[j] = y[k], state.z[j] = z[k];
-      state.best[j] = {};
-    }
-    scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
-    for (int j = 0; j < group.count; ++j) out[group.member[static_cast<std::size_t>(j)]] = state.best[j];
-  });
+  for_each_ball_group(
+      x, y, z, n, [](std::size_t) { return true; },
+      [&](const BallGroup& group) {
+        state.count = group.count;
+        for (int j = 0; j < group.count; ++j) {
+          const std::size_t k = group.member[static_cast<std::size_t>(j)];
+          state.x[j] = x[k], state.y[j] = y[k], state.z[j] = z[k];
+          state.best[j] = {};
+        }
+        scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
+        for (int j = 0; j < group.count; ++j) out[group.member[static_cast<std::size_t>(j)]] = state.best[j];
+      });
 }
 
 PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,

@@ -30,6 +30,23 @@ struct RowPose {
   }
 };
 
+// A conservative azimuth test that needs no atan2: the row's interval widened by 1e-6 rad on each
+// side (far beyond fast_atan2's error and the rounding of the cross products) as a wedge of two
+// half-planes. A point outside it is outside the row; one inside goes to the exact test.
+struct RowWedge {
+  double lower_x = 1.0, lower_y = 0.0;  // unit direction of the widened interval's lower edge
+  double upper_x = 1.0, upper_y = 0.0;  // and of its upper edge
+  bool usable = false;                  // the widened interval is narrower than pi
+
+  bool may_hold(double x, double y) const {
+    return (!usable) |
+           ((lower_x * y - lower_y * x >= 0.0) & (x * upper_y - y * upper_x >= 0.0));  // branch-free
+  }
+};
+
+// One per row of the grid (every wedge `usable` = false when dB_H is that wide).
+std::vector<RowWedge> row_wedges(const OccupancyGrid& grid);
+
 struct PosedContainment {
   double value = 0.0;  // H * I of the best containing frustum (0: none)
   float weight = 0.0f;
@@ -49,7 +66,8 @@ class PosedFrustaIndex {
   // first and the last rows at once); ties go to the lower row.
   PosedContainment locate(double x, double y, double z) const;
   // out[k] = locate(x[k], y[k], z[k]) for a batch, neighbouring points sharing one ball query.
-  void locate_all(const double* x, const double* y, const double* z, std::size_t n, PosedContainment* out) const;
+  void locate_all(const double* x, const double* y, const double* z, std::size_t n,
+                  PosedContainment* out) const;
   // The farthest any row is moved [m]: a point in band in some row's frame is within this of
   // being in band in the reference frame.
   double max_shift_m() const { return max_shift_m_; }
@@ -67,6 +85,7 @@ class PosedFrustaIndex {
   std::vector<FrustumRun> runs_;
   std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a group's far points cheaply
   bool exclusive_rows_;
+  std::vector<RowWedge> row_wedge_;  // each row's cheap conservative azimuth test
   double max_shift_m_;
   EmbreeUserScene scene_;  // last: its build calls back into the members above
 };
