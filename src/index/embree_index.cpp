@@ -11,6 +11,8 @@ namespace {
 
 // locate_weights answers its points in chunks of this many (the kernel's batches are no larger).
 constexpr std::size_t kChunkPoints = 1024;
+// With tiles ~5 m across, a ball of this reach meets few primitives beyond its points' own.
+constexpr BallRangeLimits kBallRanges{64, 2.5};
 
 // What the query callback sees: the chunk's points in place; those of [begin, end) are the ball's.
 struct QueryPoints {
@@ -110,7 +112,7 @@ void EmbreeIndex::locate_weights(const double* x, const double* y, const double*
     points.x = cx, points.y = cy, points.bin = cbin, points.row = row;
     points.in_tile = in_tile, points.best = best.data();
     const auto queried = [&](std::size_t k) { return cbin[k] >= 0; };
-    for_each_ball_range(cx, cy, cz, m, queried, [&](const BallRange& range) {
+    for_each_ball_range(cx, cy, cz, m, kBallRanges, queried, [&](const BallRange& range) {
       points.begin = range.begin, points.end = range.end;
       scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
     });

@@ -5,12 +5,16 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "liraco/index/ball_groups.hpp"
+#include "liraco/index/ball_ranges.hpp"
 #include "liraco/index/containment_index.hpp"
 #include "liraco/occupancy/polar_point.hpp"
 
 namespace liraco {
 namespace {
+
+// Runs are one row wide, so balls stay small (16 to 64 points within 0.5 to 2 m were all within
+// 10% of each other on the ORR sample).
+constexpr BallRangeLimits kBallRanges{32, 1.0};
 
 std::vector<RowPose> checked_row_poses(const OccupancyGrid& grid, std::vector<RowPose> row_pose) {
   if (static_cast<int>(row_pose.size()) != grid.num_rows)
@@ -89,12 +93,13 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
   return wedges;
 }
 
-// The points of one ball query; the callback tests each against every primitive the ball meets.
+// The batch's points in place; those of [begin, end) are the current ball's, tested by the
+// callback against every primitive the ball meets.
 struct PosedFrustaIndex::GroupState {
   const PosedFrustaIndex* self;
-  int count = 0;
-  std::array<double, kMaxBallGroupPoints> x{}, y{}, z{};
-  std::array<PosedContainment, kMaxBallGroupPoints> best{};
+  const double *x, *y, *z;
+  std::size_t begin = 0, end = 0;
+  PosedContainment* best;  // the best containing frustum of each point so far
 };
 
 namespace {
@@ -102,12 +107,12 @@ namespace {
 // may_hold[k]: point k of the group lies in the run's posed box and its row's wedge, so the exact
 // test must decide. Branch-free over the whole group (the tests fail for most points and
 // mispredicted branches cost more than the arithmetic).
-void mark_run_candidates(const double* xs, const double* ys, const double* zs, int count,
+void mark_run_candidates(const double* xs, const double* ys, const double* zs, std::size_t count,
                          const RTCBounds& box, const RowPose& pose, const RowWedge& wedge,
                          std::uint8_t* may_hold) {
   const double lo_x = box.lower_x, lo_y = box.lower_y, lo_z = box.lower_z;
   const double hi_x = box.upper_x, hi_y = box.upper_y, hi_z = box.upper_z;
-  for (int k = 0; k < count; ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     const double x = xs[k], y = ys[k], z = zs[k];
     const bool in_box = (x >= lo_x) & (x <= hi_x) & (y >= lo_y) & (y <= hi_y) & (z >= lo_z) & (z <= hi_z);
     const RowPose::Planar q = pose.into_row(x, y);
@@ -139,11 +144,13 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   const PosedFrustaIndex& self = *group->self;
   const FrustumRun& run = self.runs_[args->primID];
   const RowPose& pose = self.row_pose_[run.row];
-  std::array<std::uint8_t, kMaxBallGroupPoints> may_hold;
-  mark_run_candidates(group->x.data(), group->y.data(), group->z.data(), group->count,
+  const std::size_t first = group->begin, count = group->end - group->begin;
+  std::array<std::uint8_t, kBallRanges.max_points> may_hold;
+  mark_run_candidates(group->x + first, group->y + first, group->z + first, count,
                       self.run_bounds_[args->primID], pose, self.row_wedge_[run.row], may_hold.data());
-  for (int k = 0; k < group->count; ++k) {
-    if (!may_hold[k]) continue;
+  for (std::size_t j = 0; j < count; ++j) {
+    if (!may_hold[j]) continue;
+    const std::size_t k = first + j;
     const PosedContainment candidate =
         test_in_row(self.grid_, self.exclusive_rows_, pose, self.restrainer_, run.row, run.bin_begin,
                     run.bin_end, group->x[k], group->y[k], group->z[k]);
@@ -160,20 +167,14 @@ PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
 
 void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
                                   PosedContainment* out) const {
+  std::fill(out, out + n, PosedContainment{});
   EmbreeUserScene::Query query;
-  GroupState state{this};
-  for_each_ball_group(
-      x, y, z, n, [](std::size_t) { return true; },
-      [&](const BallGroup& group) {
-        state.count = group.count;
-        for (int j = 0; j < group.count; ++j) {
-          const std::size_t k = group.member[static_cast<std::size_t>(j)];
-          state.x[j] = x[k], state.y[j] = y[k], state.z[j] = z[k];
-          state.best[j] = {};
-        }
-        scene_.query_ball(query, group.centre_x, group.centre_y, group.centre_z, group.radius_m, &state);
-        for (int j = 0; j < group.count; ++j) out[group.member[static_cast<std::size_t>(j)]] = state.best[j];
-      });
+  GroupState state{this, x, y, z, 0, 0, out};
+  const auto every_point = [](std::size_t) { return true; };
+  for_each_ball_range(x, y, z, n, kBallRanges, every_point, [&](const BallRange& range) {
+    state.begin = range.begin, state.end = range.end;
+    scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &state);
+  });
 }
 
 PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,

@@ -1,6 +1,6 @@
 #pragma once
-// Ranges of consecutive batch points for Embree's ball query: one BVH traversal is shared by the
-// selected points of a range, which the callback reads in place and tests exactly, so the
+// Ranges of consecutive batch points for Embree's ball queries (both Embree indexes): one BVH traversal is
+// shared by the selected points of a range, which the callback reads in place and tests exactly, so the
 // answers are those of single-point queries. The kernel's points come in direction order, so
 // consecutive points are usually neighbours along a ring.
 #include <algorithm>
@@ -9,10 +9,12 @@
 
 namespace liraco {
 
-inline constexpr std::size_t kMaxBallRangePoints = 64;  // the callback loops over a range: keep it short
-// Selected points of a range lie within this of its first selected one on every axis: with
-// tiles ~5 m across, a ball meets few primitives beyond its points' own.
-inline constexpr double kBallRangeReachM = 2.5;
+// How far a range may grow: at most `max_points` batch points, the selected ones within
+// `reach_m` of its first selected one on every axis.
+struct BallRangeLimits {
+  std::size_t max_points;  // the callback loops over a range's points: keep it short
+  double reach_m;
+};
 
 struct BallRange {
   std::size_t begin = 0, end = 0;  // batch points [begin, end); the first is selected
@@ -23,8 +25,8 @@ struct BallRange {
 // Calls on_range(const BallRange&) for ranges that together hold every selected point
 // (selected(k)) once; unselected points inside a range are the callback's to ignore.
 template <typename Selected, typename OnRange>
-void for_each_ball_range(const double* x, const double* y, const double* z, std::size_t n, Selected selected,
-                         OnRange on_range) {
+void for_each_ball_range(const double* x, const double* y, const double* z, std::size_t n,
+                         BallRangeLimits limits, Selected selected, OnRange on_range) {
   std::size_t k = 0;
   while (k < n) {
     while (k < n && !selected(k)) ++k;
@@ -33,11 +35,11 @@ void for_each_ball_range(const double* x, const double* y, const double* z, std:
     range.begin = k;
     const double first_x = x[k], first_y = y[k], first_z = z[k];
     double lo_x = first_x, lo_y = first_y, lo_z = first_z, hi_x = first_x, hi_y = first_y, hi_z = first_z;
-    const std::size_t limit = std::min(n, k + kMaxBallRangePoints);
+    const std::size_t limit = std::min(n, k + limits.max_points);
     for (++k; k < limit; ++k) {
       if (!selected(k)) continue;
-      if (std::abs(x[k] - first_x) > kBallRangeReachM || std::abs(y[k] - first_y) > kBallRangeReachM ||
-          std::abs(z[k] - first_z) > kBallRangeReachM)
+      if (std::abs(x[k] - first_x) > limits.reach_m || std::abs(y[k] - first_y) > limits.reach_m ||
+          std::abs(z[k] - first_z) > limits.reach_m)
         break;
       lo_x = std::min(lo_x, x[k]), hi_x = std::max(hi_x, x[k]);
       lo_y = std::min(lo_y, y[k]), hi_y = std::max(hi_y, y[k]);
