@@ -115,7 +115,7 @@ ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
 
 // The per-point deskew motion of the compensated path (PreparedFrame::deskew_*).
 struct DeskewArrays {
-  const float *c, *s, *tx, *ty;
+  const float *c = nullptr, *s = nullptr, *tx = nullptr, *ty = nullptr;
 };
 
 // Runs of consecutive points of a block (offsets from its first point) near the band.
@@ -124,10 +124,12 @@ struct PointRuns {
   std::size_t count = 0;
 };
 
-// The runs' points into the batch: contiguous loads, so the loops vectorise without gathers.
-__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_into_batch(
-    const float* x, const float* y, const float* z, const float* weight, const PointRuns& runs,
-    const ExactTransform& T, NearBandBatch& batch) {
+// The runs' points into the batch, transformed exactly and, for motion-compensated frames, then
+// moved by their own planar deskew: contiguous loads, so the loops vectorise without gathers.
+template <bool kDeskewed>
+__attribute__((always_inline)) inline std::size_t runs_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, const DeskewArrays& d,
+    const PointRuns& runs, const ExactTransform& T, NearBandBatch& batch) {
   std::size_t slot = 0;
   for (std::size_t r = 0; r < runs.count; ++r) {
     const std::size_t first = runs.begin[r], n = runs.end[r] - first;
@@ -135,9 +137,18 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
     double *bx = batch.x + slot, *by = batch.y + slot, *bz = batch.z + slot;
     for (std::size_t k = 0; k < n; ++k) {
       const double px = xr[k], py = yr[k], pz = zr[k];
-      bx[k] = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
-      by[k] = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
+      const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
+      const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
       bz[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
+      if constexpr (kDeskewed) {
+        const std::size_t i = first + k;
+        const double c = d.c[i], s = d.s[i];
+        bx[k] = c * rx - s * ry + double(d.tx[i]);
+        by[k] = s * rx + c * ry + double(d.ty[i]);
+      } else {
+        bx[k] = rx;
+        by[k] = ry;
+      }
     }
     for (std::size_t k = 0; k < n; ++k) batch.weight[slot + k] = weight ? weight[first + k] : 1.0f;
     slot += n;
@@ -145,27 +156,16 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transfo
   return slot;
 }
 
-// The same for deskewed points: the exact transform, then the point's planar motion.
+__attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_into_batch(
+    const float* x, const float* y, const float* z, const float* weight, const PointRuns& runs,
+    const ExactTransform& T, NearBandBatch& batch) {
+  return runs_into_batch<false>(x, y, z, weight, DeskewArrays{}, runs, T, batch);
+}
+
 __attribute__((target_clones("avx512f", "avx2", "default"))) std::size_t transform_deskewed_into_batch(
     const float* x, const float* y, const float* z, const float* weight, DeskewArrays d,
     const PointRuns& runs, const ExactTransform& T, NearBandBatch& batch) {
-  std::size_t slot = 0;
-  for (std::size_t r = 0; r < runs.count; ++r) {
-    const std::size_t first = runs.begin[r], n = runs.end[r] - first;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = first + k;
-      const double px = x[i], py = y[i], pz = z[i];
-      const double rx = T.r[0] * px + T.r[1] * py + T.r[2] * pz + T.t[0];
-      const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
-      const double c = d.c[i], s = d.s[i];
-      batch.x[slot + k] = c * rx - s * ry + double(d.tx[i]);
-      batch.y[slot + k] = s * rx + c * ry + double(d.ty[i]);
-      batch.z[slot + k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
-    }
-    for (std::size_t k = 0; k < n; ++k) batch.weight[slot + k] = weight ? weight[first + k] : 1.0f;
-    slot += n;
-  }
-  return slot;
+  return runs_into_batch<true>(x, y, z, weight, d, runs, T, batch);
 }
 
 // The block's groups that may reach the band, as runs (neighbouring kept groups merged).
@@ -343,9 +343,12 @@ class CoverageSink {
   }
 
  private:
-  std::size_t cell(int row, int bin) const { return static_cast<std::size_t>(row) * bins_ + static_cast<std::size_t>(bin); }
+  std::size_t cell(int row, int bin) const {
+    return static_cast<std::size_t>(row) * bins_ + static_cast<std::size_t>(bin);
+  }
   int nominal_row(const NearBandBatch& batch, std::size_t k) const {
-    return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, batch.x[k], batch.y[k]) : batch.row[k];
+    return batch.row[k] == BandSample::kRowUnknown ? regular_row_of(grid_, batch.x[k], batch.y[k])
+                                                   : batch.row[k];
   }
 
   const PreparedFrame& frame_;
@@ -380,9 +383,12 @@ void CostValue::add(const CostValue& other) {
 
 double CostValue::objective(const CostOptions& options) const {
   switch (options.objective) {
-    case Objective::kPhi: return phi;
-    case Objective::kNormalised: return normalised();
-    case Objective::kCoverage: return coverage(options.coverage);
+    case Objective::kPhi:
+      return phi;
+    case Objective::kNormalised:
+      return normalised();
+    case Objective::kCoverage:
+      return coverage(options.coverage);
   }
   return phi;
 }
@@ -408,7 +414,8 @@ std::size_t CostFunction::point_count() const {
   return n;
 }
 
-CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
+CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R,
+                                       const Eigen::Vector3d& t) const {
   const PreparedFrame& frame = frames_[block.frame];
   NoCells cells;
   const DirectionGroups& groups = groups_[block.frame];
@@ -424,7 +431,8 @@ Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::
   return radar_pose_after(*motion, lidar_time_offset_s) * T_radar_lidar;
 }
 
-CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const {
+CostValue CostFunction::evaluate_at(const Eigen::Isometry3d& T_radar_lidar,
+                                    double lidar_time_offset_s) const {
   return evaluate_with(T_radar_lidar, lidar_time_offset_s, options_.objective);
 }
 
@@ -455,8 +463,8 @@ CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, do
 }
 
 // Coverage needs each frame's cells whole: one frame per task, added in frame order.
-CostValue CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
-                                          int threads) const {
+CostValue CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
+                                          const std::vector<Eigen::Vector3d>& t, int threads) const {
   std::vector<CostValue> per_frame(frames_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
