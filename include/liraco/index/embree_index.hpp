@@ -23,7 +23,6 @@ class EmbreeIndex final : public ContainmentIndex {
   void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                       const std::int32_t* regular_row, std::size_t n, float* weight) const override;
   const char* name() const override { return "embree"; }
-  std::size_t primitive_count() const { return tiles_.size(); }
 
  private:
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
