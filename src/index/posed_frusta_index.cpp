@@ -105,18 +105,18 @@ struct PosedFrustaIndex::GroupState {
 namespace {
 
 // may_hold[k]: point k of the group lies in the run's posed box and its row's wedge, so the exact
-// test must decide. Branch-free over the whole group (the tests fail for most points and
-// mispredicted branches cost more than the arithmetic).
-void mark_run_candidates(const double* xs, const double* ys, const double* zs, std::size_t count,
-                         const RTCBounds& box, const RowPose& pose, const RowWedge& wedge,
-                         std::uint8_t* may_hold) {
+// test must decide. Branch-free and vectorised over the whole group (the tests fail for most
+// points, and mispredicted branches cost more than the arithmetic).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void mark_run_candidates(
+    const double* xs, const double* ys, const double* zs, std::size_t count, const RTCBounds& box,
+    const RowPose& pose, const RowWedge& wedge, std::int64_t* may_hold) {
   const double lo_x = box.lower_x, lo_y = box.lower_y, lo_z = box.lower_z;
   const double hi_x = box.upper_x, hi_y = box.upper_y, hi_z = box.upper_z;
   for (std::size_t k = 0; k < count; ++k) {
     const double x = xs[k], y = ys[k], z = zs[k];
     const bool in_box = (x >= lo_x) & (x <= hi_x) & (y >= lo_y) & (y <= hi_y) & (z >= lo_z) & (z <= hi_z);
     const RowPose::Planar q = pose.into_row(x, y);
-    may_hold[k] = static_cast<std::uint8_t>(in_box & wedge.may_hold(q.x, q.y));
+    may_hold[k] = in_box & wedge.may_hold(q.x, q.y);
   }
 }
 
@@ -145,7 +145,8 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
   const FrustumRun& run = self.runs_[args->primID];
   const RowPose& pose = self.row_pose_[run.row];
   const std::size_t first = group->begin, count = group->end - group->begin;
-  std::array<std::uint8_t, kBallRanges.max_points> may_hold;
+  std::array<std::int64_t, kBallRanges.max_points>
+      may_hold;  // as wide as the coordinates, so the pass vectorises
   mark_run_candidates(group->x + first, group->y + first, group->z + first, count,
                       self.run_bounds_[args->primID], pose, self.row_wedge_[run.row], may_hold.data());
   for (std::size_t j = 0; j < count; ++j) {
