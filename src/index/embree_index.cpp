@@ -31,11 +31,16 @@ struct QueryPoints {
 // candidate; its weight (0 for an empty cell inside the tile) is read after the query, one
 // independent load per point, which keeps cache misses out of the BVH traversal.
 void mark_cells_in_tile(QueryPoints& points, const FrustumTile& tile) {
+  // Locals, so the byte stores cannot alias the loop's bounds and the loop vectorises.
   const std::int32_t* bin = points.bin;
   const std::int32_t* row = points.row;
-  for (std::size_t k = points.begin; k < points.end; ++k)
-    points.in_tile[k] |= static_cast<std::uint8_t>((bin[k] >= tile.bin_begin) & (bin[k] < tile.bin_end) &
-                                                   (row[k] >= tile.row_begin) & (row[k] < tile.row_end));
+  std::uint8_t* in_tile = points.in_tile;
+  const std::size_t begin = points.begin, end = points.end;
+  const std::int32_t bin_begin = tile.bin_begin, bin_end = tile.bin_end;
+  const std::int32_t row_begin = tile.row_begin, row_end = tile.row_end;
+  for (std::size_t k = begin; k < end; ++k)
+    in_tile[k] |= static_cast<std::uint8_t>((bin[k] >= bin_begin) & (bin[k] < bin_end) &
+                                            (row[k] >= row_begin) & (row[k] < row_end));
 }
 
 // Frusta that may overlap: every frustum of the tile at the point's bin, by its exact azimuth test.
