@@ -57,6 +57,17 @@ void keep_heaviest_in_tile(QueryPoints& points, const FrustumTile& tile) {
   }
 }
 
+// One ball query per range of the chunk's queried points (bin >= 0).
+void query_balls(const EmbreeUserScene& scene, QueryPoints& points, const double* z, std::size_t n) {
+  EmbreeUserScene::Query query;
+  const std::int32_t* bin = points.bin;
+  const auto queried = [bin](std::size_t k) { return bin[k] >= 0; };
+  for_each_ball_range(points.x, points.y, z, n, kBallRanges, queried, [&](const BallRange& range) {
+    points.begin = range.begin, points.end = range.end;
+    scene.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
+  });
+}
+
 }  // namespace
 
 EmbreeIndex::EmbreeIndex(const OccupancyGrid& grid)
@@ -97,42 +108,41 @@ Containment EmbreeIndex::locate(double x, double y, double z, const BandSample& 
 
 void EmbreeIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                                  const std::int32_t* regular_row, std::size_t n, float* weight) const {
-  EmbreeUserScene::Query query;
-  QueryPoints points{&grid_, &tiles_, exclusive_rows_};
-  std::int32_t row[kChunkPoints];
-  std::uint8_t in_tile[kChunkPoints];
-  std::vector<Containment> best(exclusive_rows_ ? 0 : kChunkPoints);
   for (std::size_t first = 0; first < n; first += kChunkPoints) {
     const std::size_t m = std::min(kChunkPoints, n - first);
-    const double *cx = x + first, *cy = y + first, *cz = z + first;
-    const std::int32_t* cbin = bin + first;
-    if (exclusive_rows_) {
-      std::memcpy(row, regular_row + first, m * sizeof(std::int32_t));
-      for (std::size_t k = 0; k < m; ++k)
-        if (row[k] == BandSample::kRowUnknown && cbin[k] >= 0) row[k] = regular_row_of(grid_, cx[k], cy[k]);
-      std::memset(in_tile, 0, m);
-    } else {
-      std::fill(best.begin(), best.end(), Containment{});
-    }
-    points.x = cx, points.y = cy, points.bin = cbin, points.row = row;
-    points.in_tile = in_tile, points.best = best.data();
-    const auto queried = [&](std::size_t k) { return cbin[k] >= 0; };
-    for_each_ball_range(cx, cy, cz, m, kBallRanges, queried, [&](const BallRange& range) {
-      points.begin = range.begin, points.end = range.end;
-      scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
-    });
-    float* out = weight + first;
-    if (!exclusive_rows_) {
-      for (std::size_t k = 0; k < m; ++k) out[k] = best[k].weight;
-      continue;
-    }
-    // Branch-free: the cell of a point no tile holds is read at 0 and its weight discarded.
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t cell = in_tile[k] ? grid_.cell_of(row[k], cbin[k]) : 0;
-      const float found = grid_.weight_of_cell(cell);
-      out[k] = in_tile[k] ? found : 0.0f;
-    }
+    if (exclusive_rows_)
+      weigh_chunk_in_rows(x + first, y + first, z + first, bin + first, regular_row + first, m,
+                          weight + first);
+    else
+      weigh_chunk_overlapping(x + first, y + first, z + first, bin + first, m, weight + first);
   }
+}
+
+void EmbreeIndex::weigh_chunk_in_rows(const double* x, const double* y, const double* z,
+                                      const std::int32_t* bin, const std::int32_t* regular_row, std::size_t n,
+                                      float* weight) const {
+  std::int32_t row[kChunkPoints];
+  std::memcpy(row, regular_row, n * sizeof(std::int32_t));
+  for (std::size_t k = 0; k < n; ++k)
+    if (row[k] == BandSample::kRowUnknown && bin[k] >= 0) row[k] = regular_row_of(grid_, x[k], y[k]);
+  std::uint8_t in_tile[kChunkPoints];
+  std::memset(in_tile, 0, n);
+  QueryPoints points{&grid_, &tiles_, true, x, y, bin, row, 0, 0, in_tile, nullptr};
+  query_balls(scene_, points, z, n);
+  // Branch-free: the cell of a point no tile holds is read at 0 and its weight discarded.
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t cell = in_tile[k] ? grid_.cell_of(row[k], bin[k]) : 0;
+    const float found = grid_.weight_of_cell(cell);
+    weight[k] = in_tile[k] ? found : 0.0f;
+  }
+}
+
+void EmbreeIndex::weigh_chunk_overlapping(const double* x, const double* y, const double* z,
+                                          const std::int32_t* bin, std::size_t n, float* weight) const {
+  Containment best[kChunkPoints];
+  QueryPoints points{&grid_, &tiles_, false, x, y, bin, nullptr, 0, 0, nullptr, best};
+  query_balls(scene_, points, z, n);
+  for (std::size_t k = 0; k < n; ++k) weight[k] = best[k].weight;
 }
 
 }  // namespace liraco

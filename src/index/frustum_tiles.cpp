@@ -13,18 +13,20 @@ namespace {
 // The tiling before shrinking: range intervals of `bins_per_interval` bins from min_bin, and
 // interval i's rows cut every rows_per_tile[i] rows.
 struct TileLayout {
+  int first_bin = 0;  // the grid's min_bin
   int bins_per_interval = 1;
   std::vector<int> rows_per_tile;
   std::vector<std::size_t> first_slot;  // interval i's tiles are slots first_slot[i] ...
 
-  std::size_t slot(int row, int bin, int min_bin) const {
-    const auto interval = static_cast<std::size_t>((bin - min_bin) / bins_per_interval);
+  std::size_t slot(int row, int bin) const {
+    const auto interval = static_cast<std::size_t>((bin - first_bin) / bins_per_interval);
     return first_slot[interval] + static_cast<std::size_t>(row / rows_per_tile[interval]);
   }
 };
 
 TileLayout tile_layout(const OccupancyGrid& grid, double side_m, int max_rows) {
   TileLayout layout;
+  layout.first_bin = grid.min_bin;
   layout.bins_per_interval = std::max(1, static_cast<int>(std::lround(side_m / grid.range.resolution_m)));
   const double mean_spacing_rad = 2.0 * kPi / grid.num_rows;
   std::size_t slots = 0;
@@ -59,7 +61,7 @@ std::vector<FrustumTile> make_frustum_tiles(const OccupancyGrid& grid, double si
   for (const OccupiedCell& cell : grid.cells) {
     if (cell.bin < grid.min_bin || cell.bin > grid.max_bin || grid.weight_at(cell.row, cell.bin) == 0.0f)
       continue;
-    FrustumTile& tile = slots[layout.slot(cell.row, cell.bin, grid.min_bin)];
+    FrustumTile& tile = slots[layout.slot(cell.row, cell.bin)];
     if (tile.row_begin == kNone) {
       tile = {cell.row, cell.row + 1, cell.bin, cell.bin + 1};
       continue;

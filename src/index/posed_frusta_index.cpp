@@ -95,7 +95,7 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
 
 // The batch's points in place; those of [begin, end) are the current ball's, tested by the
 // callback against every primitive the ball meets.
-struct PosedFrustaIndex::GroupState {
+struct PosedFrustaIndex::QueryPoints {
   const PosedFrustaIndex* self;
   const double *x, *y, *z;
   std::size_t begin = 0, end = 0;
@@ -104,8 +104,8 @@ struct PosedFrustaIndex::GroupState {
 
 namespace {
 
-// may_hold[k]: point k of the group lies in the run's posed box and its row's wedge, so the exact
-// test must decide. Branch-free and vectorised over the whole group (the tests fail for most
+// may_hold[k]: point k of the ball lies in the run's posed box and its row's wedge, so the exact
+// test must decide. Branch-free and vectorised over the whole ball (the tests fail for most
 // points, and mispredicted branches cost more than the arithmetic).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void mark_run_candidates(
     const double* xs, const double* ys, const double* zs, std::size_t count, const RTCBounds& box,
@@ -140,22 +140,22 @@ void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
 }
 
 bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* group = static_cast<GroupState*>(args->userPtr);
-  const PosedFrustaIndex& self = *group->self;
+  auto* points = static_cast<QueryPoints*>(args->userPtr);
+  const PosedFrustaIndex& self = *points->self;
   const FrustumRun& run = self.runs_[args->primID];
   const RowPose& pose = self.row_pose_[run.row];
-  const std::size_t first = group->begin, count = group->end - group->begin;
-  std::array<std::int64_t, kBallRanges.max_points>
-      may_hold;  // as wide as the coordinates, so the pass vectorises
-  mark_run_candidates(group->x + first, group->y + first, group->z + first, count,
+  const std::size_t first = points->begin, count = points->end - points->begin;
+  // As wide as the coordinates, so the pass vectorises.
+  std::array<std::int64_t, kBallRanges.max_points> may_hold;
+  mark_run_candidates(points->x + first, points->y + first, points->z + first, count,
                       self.run_bounds_[args->primID], pose, self.row_wedge_[run.row], may_hold.data());
   for (std::size_t j = 0; j < count; ++j) {
     if (!may_hold[j]) continue;
     const std::size_t k = first + j;
     const PosedContainment candidate =
         test_in_row(self.grid_, self.exclusive_rows_, pose, self.restrainer_, run.row, run.bin_begin,
-                    run.bin_end, group->x[k], group->y[k], group->z[k]);
-    if (better(candidate, group->best[k])) group->best[k] = candidate;
+                    run.bin_end, points->x[k], points->y[k], points->z[k]);
+    if (better(candidate, points->best[k])) points->best[k] = candidate;
   }
   return false;
 }
@@ -170,11 +170,11 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
                                   PosedContainment* out) const {
   std::fill(out, out + n, PosedContainment{});
   EmbreeUserScene::Query query;
-  GroupState state{this, x, y, z, 0, 0, out};
+  QueryPoints points{this, x, y, z, 0, 0, out};
   const auto every_point = [](std::size_t) { return true; };
   for_each_ball_range(x, y, z, n, kBallRanges, every_point, [&](const BallRange& range) {
-    state.begin = range.begin, state.end = range.end;
-    scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &state);
+    points.begin = range.begin, points.end = range.end;
+    scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
   });
 }
 

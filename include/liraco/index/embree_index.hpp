@@ -27,6 +27,12 @@ class EmbreeIndex final : public ContainmentIndex {
  private:
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
   static bool query_callback(RTCPointQueryFunctionArguments* args);
+  // locate_weights for one chunk (at most 1024 points): on a regular sweep of exclusive rows, or
+  // on frusta that may overlap.
+  void weigh_chunk_in_rows(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                           const std::int32_t* regular_row, std::size_t n, float* weight) const;
+  void weigh_chunk_overlapping(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                               std::size_t n, float* weight) const;
 
   const OccupancyGrid& grid_;
   std::vector<FrustumTile> tiles_;

@@ -1,6 +1,7 @@
 #pragma once
-// Runs of occupied frusta along range in one row, the primitives of the Embree indexes, and
-// their exact bounds in the sweep's own frame.
+// Runs of occupied frusta along range in one row, the primitives of the posed (motion-
+// compensated) index, and their exact bounds in the sweep's own frame (which the Embree index's
+// tiles take row by row).
 #include <embree3/rtcore.h>
 
 #include <vector>

@@ -75,7 +75,7 @@ class PosedFrustaIndex {
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
-  struct GroupState;
+  struct QueryPoints;  // a ball query's points, read in place by the callback
   static void bounds_callback(const RTCBoundsFunctionArguments* args);
   static bool query_callback(RTCPointQueryFunctionArguments* args);
 
@@ -83,7 +83,7 @@ class PosedFrustaIndex {
   std::vector<RowPose> row_pose_;
   Restrainer restrainer_;
   std::vector<FrustumRun> runs_;
-  std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a group's far points cheaply
+  std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a ball's far points cheaply
   bool exclusive_rows_;
   std::vector<RowWedge> row_wedge_;  // each row's cheap conservative azimuth test
   double max_shift_m_;
