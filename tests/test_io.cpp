@@ -230,7 +230,7 @@ TEST(ExtrinsicFile, JsonRoundTrip) {
 TEST(CsvTable, RejectsRaggedAndNonNumericRows) {
   EXPECT_EQ(parse_csv_table("a,b\n1,2\n3,4\n", "ok.csv").rows.size(), 2u);
   expect_input_error([] { parse_csv_table("a,b\n1,2,3\n", "ragged.csv"); }, "line 2 has 3 cells");
-  expect_input_error([] { parse_csv_table("a,b\n1,x\n", "text.csv"); }, "'x' is not a number");
+  expect_input_error([] { parse_csv_table("a,b\n1,x\n", "text.csv"); }, "'x' is not a finite number");
   expect_input_error([] { parse_csv_table("", "empty.csv"); }, "empty CSV");
   expect_input_error([] { parse_csv_table("a,b\n", "cols.csv").column("c"); }, "no column 'c'");
 }

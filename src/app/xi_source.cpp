@@ -1,7 +1,6 @@
 #include "xi_source.hpp"
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
@@ -17,14 +16,7 @@ Xi resolve_xi(const std::string& source, const Dataset& dataset, const MountRota
   const std::string suffix = ":initial";
   if (source.size() > suffix.size() && source.ends_with(suffix)) {
     const std::string path = source.substr(0, source.size() - suffix.size());
-    nlohmann::json result;
-    try {
-      result = nlohmann::json::parse(read_file_text(path));
-    } catch (const nlohmann::json::exception& error) {
-      throw InputError(path, std::string("invalid JSON: ") + error.what());
-    }
-    if (!result.contains("initial_guess")) throw InputError(path, "has no initial_guess");
-    return xi_from_T(extrinsic_from_json(result["initial_guess"], path), mount);
+    return xi_from_T(parse_result_guess(read_file_text(path), path), mount);
   }
   if (std::filesystem::exists(source)) return xi_from_T(load_extrinsic_file(source), mount);
   return parse_xi(source);

@@ -1,10 +1,12 @@
 #include "liraco/geometry/extrinsic.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "liraco/geometry/rotation.hpp"
+#include "liraco/util/checked_number.hpp"
 
 namespace liraco {
 
@@ -53,15 +55,12 @@ Xi parse_xi(const std::string& text) {
       count = 7;
       break;
     }
-    std::size_t used = 0;
-    try {
-      xi[count] = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || !std::isfinite(xi[count]))
-      throw std::invalid_argument("xi '" + text + "': element " + std::to_string(count + 1) +
-                                  " is not a finite number");
+    const double limit = xi_param_is_angle(count) ? kMaxExtrinsicAngleDeg : kMaxExtrinsicTranslationM;
+    const std::optional<double> value = parse_number_in(item, -limit, limit);
+    if (!value)
+      throw std::invalid_argument("xi '" + text + "': element " + std::to_string(count + 1) + " is not a finite number within +-" +
+                                  std::to_string(static_cast<int>(limit)) + (xi_param_is_angle(count) ? " deg" : " m"));
+    xi[count] = *value;
     ++count;
   }
   if (count != 6)

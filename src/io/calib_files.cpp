@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/util/checked_number.hpp"
 
 namespace liraco {
 namespace {
@@ -17,18 +20,16 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& na
   std::istringstream in(text);
   std::string token;
   while (in >> token) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(value))
-      throw InputError(name, "'" + token + "' is not a finite number");
-    values.push_back(value);
+    const std::optional<double> value = parse_finite_number(token);
+    if (!value) throw InputError(name, "'" + token + "' is not a finite number");
+    values.push_back(*value);
   }
   return values;
+}
+
+void check_translation(const Eigen::Vector3d& t_m, const std::string& name) {
+  if (t_m.cwiseAbs().maxCoeff() > kMaxExtrinsicTranslationM)
+    throw InputError(name, "a translation beyond +-100 m is not a sensor extrinsic");
 }
 
 }  // namespace
@@ -39,8 +40,12 @@ Eigen::Isometry3d parse_orr_extrinsic(const std::string& text, const std::string
     throw InputError(name, "expected 6 numbers 'x y z roll pitch yaw', found " +
                                std::to_string(v.size()));
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int k = 3; k < 6; ++k)
+    if (std::abs(v[static_cast<std::size_t>(k)]) > deg_to_rad(kMaxExtrinsicAngleDeg))
+      throw InputError(name, "an angle beyond +-360 deg (in radians) is not a sensor extrinsic");
   T.linear() = rotation_from_rpy(v[3], v[4], v[5]);
   T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  check_translation(T.translation(), name);
   return T;
 }
 
@@ -73,6 +78,7 @@ Eigen::Isometry3d parse_boreas_transform(const std::string& text, const std::str
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
   T.translation() = M.topRightCorner<3, 1>();
+  check_translation(T.translation(), name);
   return T;
 }
 

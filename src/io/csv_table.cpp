@@ -1,10 +1,12 @@
 #include "liraco/io/csv_table.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/util/checked_number.hpp"
 
 namespace liraco {
 namespace {
@@ -22,17 +24,10 @@ std::vector<std::string> split_line(const std::string& line) {
 }
 
 double parse_cell(const std::string& cell, const std::string& name, std::size_t line_number) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != cell.size())
-    throw InputError(name, "line " + std::to_string(line_number) + ": '" + cell +
-                               "' is not a number");
-  return value;
+  const std::optional<double> value = parse_finite_number(cell);
+  if (!value)
+    throw InputError(name, "line " + std::to_string(line_number) + ": '" + cell + "' is not a finite number");
+  return *value;
 }
 
 }  // namespace
@@ -64,6 +59,7 @@ CsvTable parse_csv_table(const std::string& text, const std::string& name) {
     std::vector<double> row;
     for (const std::string& cell : cells) row.push_back(parse_cell(cell, name, line_number));
     table.rows.push_back(std::move(row));
+    table.line_numbers.push_back(line_number);
   }
   if (table.columns.empty()) throw InputError(name, "empty CSV file (no header)");
   return table;

@@ -59,20 +59,37 @@ void write_extrinsic_file(const std::string& path, const Eigen::Isometry3d& T_ra
   write_file_atomically(path, out.dump(2) + "\n");
 }
 
-Eigen::Isometry3d load_extrinsic_file(const std::string& path) {
-  const std::string text = read_file_text(path);
+namespace {
+
+nlohmann::json parse_json_object(const std::string& text, const std::string& name) {
+  nlohmann::json object;
+  try {
+    object = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(name, std::string("invalid JSON: ") + error.what());
+  }
+  if (!object.is_object()) throw InputError(name, "is not a JSON object");
+  return object;
+}
+
+}  // namespace
+
+Eigen::Isometry3d parse_extrinsic_text(const std::string& text, const std::string& name) {
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text[first] == '{') {
-    nlohmann::json object;
-    try {
-      object = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& error) {
-      throw InputError(path, std::string("invalid JSON: ") + error.what());
-    }
-    if (object.contains("estimate")) return extrinsic_from_json(object["estimate"], path);
-    return extrinsic_from_json(object, path);
+    const nlohmann::json object = parse_json_object(text, name);
+    if (object.contains("estimate")) return extrinsic_from_json(object["estimate"], name);
+    return extrinsic_from_json(object, name);
   }
-  return parse_boreas_transform(text, path);
+  return parse_boreas_transform(text, name);
 }
+
+Eigen::Isometry3d parse_result_guess(const std::string& text, const std::string& name) {
+  const nlohmann::json result = parse_json_object(text, name);
+  if (!result.contains("initial_guess")) throw InputError(name, "has no initial_guess");
+  return extrinsic_from_json(result["initial_guess"], name);
+}
+
+Eigen::Isometry3d load_extrinsic_file(const std::string& path) { return parse_extrinsic_text(read_file_text(path), path); }
 
 }  // namespace liraco

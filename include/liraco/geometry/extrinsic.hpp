@@ -25,7 +25,13 @@ MountRotation mount_from_name(const std::string& name);  // throws std::invalid_
 Eigen::Isometry3d T_from_xi(const Xi& xi, const MountRotation& mount);
 Xi xi_from_T(const Eigen::Isometry3d& T_radar_lidar, const MountRotation& mount);
 
-// Parses "a,b,c,d,e,f" (deg, deg, deg, m, m, m); throws std::invalid_argument naming the text.
+// What an extrinsic between two sensors of one vehicle can be: angles within +-360 deg, every
+// translation component within +-100 m. Parsers refuse anything beyond.
+constexpr double kMaxExtrinsicAngleDeg = 360.0;
+constexpr double kMaxExtrinsicTranslationM = 100.0;
+
+// Parses "a,b,c,d,e,f" (deg, deg, deg, m, m, m) within the limits above; throws
+// std::invalid_argument naming the text.
 Xi parse_xi(const std::string& text);
 std::string format_xi(const Xi& xi, int precision = 4);
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "liraco/data/frame.hpp"
+#include "liraco/io/csv_table.hpp"
 
 namespace liraco {
 
@@ -20,5 +21,10 @@ EgoMotionByRadarTime load_orr_radar_odometry(const std::string& path);
 // yaw rate about the radar's own (downward) z axis. The velocity is taken as the speed along
 // the radar's x axis (forward; a car does not slip sideways at this scale).
 EgoMotionByRadarTime load_boreas_radar_poses(const std::string& path);
+
+// The same from a parsed table; every row checked (finite, a vehicle's speed and yaw rate,
+// timestamps in microseconds), a fault an InputError naming the file and the line.
+EgoMotionByRadarTime orr_radar_odometry_from_table(const CsvTable& table);
+EgoMotionByRadarTime boreas_radar_poses_from_table(const CsvTable& table);
 
 }  // namespace liraco

@@ -18,6 +18,9 @@ Eigen::Isometry3d extrinsic_from_json(const nlohmann::json& object, const std::s
 void write_extrinsic_file(const std::string& path, const Eigen::Isometry3d& T_radar_lidar,
                           const MountRotation& mount, const nlohmann::json& metadata);
 // Accepts our JSON file (its "estimate" or top-level "T_radar_lidar") or a Boreas 4x4 text file.
+Eigen::Isometry3d parse_extrinsic_text(const std::string& text, const std::string& name);
 Eigen::Isometry3d load_extrinsic_file(const std::string& path);
+// The initial guess of a calibration.json (--centre FILE:initial).
+Eigen::Isometry3d parse_result_guess(const std::string& text, const std::string& name);
 
 }  // namespace liraco
