@@ -1,6 +1,8 @@
 """Shared helpers of the analysis scripts: reading liraco's documented outputs, saving figures."""
 import json
 import math
+import os
+import tempfile
 
 import h5py
 import matplotlib
@@ -16,8 +18,25 @@ def text(value):
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+def write_atomically(path, write, binary=True):
+    """Writes through a fresh hidden sibling (created exclusively: a link planted there is never
+    followed) and renames it over `path` (which replaces a link there instead of writing through it)."""
+    folder, name = os.path.split(os.path.abspath(path))
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{name}.", dir=folder)
+    try:
+        with os.fdopen(descriptor, "wb" if binary else "w") as handle:
+            write(handle)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
 def save(figure, path, dpi=100):
-    figure.savefig(path, dpi=dpi)
+    extension = os.path.splitext(path)[1].lstrip(".") or "png"
+    write_atomically(path, lambda handle: figure.savefig(handle, dpi=dpi, format=extension))
     plt.close(figure)
     print(f"wrote {path}")
 

@@ -21,13 +21,14 @@ assert set(c["curves"]) == {"roll_deg", "pitch_deg", "yaw_deg", "tx_m", "ty_m", 
 assert c["curves"]["ty_m"]["local_maxima"] >= 1 and "hessian_at_centre" in c
 assert set(c["slices"]) == {"yaw_deg__tx_m", "roll_deg__pitch_deg"}
 PY
-# Kill midway: wait until some rows are checkpointed, then SIGKILL. The wait allows a loaded
-# machine 30 s to reach the first checkpoint; the 15^3 grid after it keeps the run alive
-# well past the kill.
+# Kill midway: wait until some rows are checkpointed, then SIGKILL. The six curves' records are
+# ~5.2 KB and a slice row's 0.5 KB, so 8 KB in the checkpoint is past the curves and into the
+# first slice. The wait allows a loaded machine 30 s to reach it; the 15^3 grid after it keeps
+# the run alive well past the kill.
 "$liraco" "${args[@]}" --out "$tmp/killed.h5" >/dev/null &
 pid=$!
 for _ in $(seq 1 1500); do
-  if [ -f "$tmp/killed.h5.progress" ] && grep -q '"/slices/yaw_deg__tx_m":[1-9]' "$tmp/killed.h5.progress"; then break; fi
+  if [ -f "$tmp/killed.h5.partial" ] && [ "$(stat -c %s "$tmp/killed.h5.partial")" -gt 8000 ]; then break; fi
   sleep 0.02
 done
 kill -9 "$pid" 2>/dev/null || true

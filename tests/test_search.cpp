@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "liraco/io/hdf5_file.hpp"
+#include "liraco/io/input_error.hpp"
 #include "liraco/search/landscape.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/landscape_analysis.hpp"
@@ -191,6 +192,57 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
   other.centre[2] += 0.5;
   run_landscape(cost, other, kMetadata, dir + "/other.h5", {}, 2);
   EXPECT_EQ(run_landscape(cost, spec, kMetadata, dir + "/other.h5").rows_resumed, 0u);
+}
+
+TEST(Landscape, ACheckpointIsTrustedOnlyForTheRowsItReallyHolds) {
+  const CostFunction cost = small_cost();
+  const std::string dir = test::scratch_dir("tampered");
+  const LandscapeSpec spec = small_spec();
+  run_landscape(cost, spec, kMetadata, dir + "/whole.h5");
+  run_landscape(cost, spec, kMetadata, dir + "/cut.h5", {}, 6);
+  const std::string partial = dir + "/cut.h5.partial";
+  std::filesystem::resize_file(partial, std::filesystem::file_size(partial) - 7);  // the sixth row cut mid-write
+  std::ofstream(partial, std::ios::binary | std::ios::app) << std::string(4000, '\x7f');  // and claims of more
+  const LandscapeRunInfo info = run_landscape(cost, spec, kMetadata, dir + "/cut.h5");
+  EXPECT_EQ(info.rows_resumed, 5u);
+  const Hdf5File whole = Hdf5File::open_read_only(dir + "/whole.h5"), cut = Hdf5File::open_read_only(dir + "/cut.h5");
+  for (const std::string group : {"curves", "slices", "grids"})
+    for (const std::string& name : whole.children("/" + group))
+      for (const std::string dataset : {"phi", "normalised", "objective", "contained_points"}) {
+        const std::string path = "/" + group + "/" + name + "/" + dataset;
+        EXPECT_EQ(whole.read_doubles(path), cut.read_doubles(path)) << path;
+      }
+  EXPECT_FALSE(std::filesystem::exists(partial));
+}
+
+TEST(Landscape, APlantedLinkAtTheCheckpointOrTheOutputIsNotWrittenThrough) {
+  const CostFunction cost = small_cost();
+  const std::string dir = test::scratch_dir("planted-landscape");
+  const std::string victim = dir + "/victim.txt";
+  std::ofstream(victim) << "precious";
+  std::filesystem::create_symlink(victim, dir + "/l.h5.partial");
+  EXPECT_THROW(run_landscape(cost, small_spec(), kMetadata, dir + "/l.h5"), InputError);
+  EXPECT_EQ(file_bytes(victim), "precious");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/l.h5"));
+  std::filesystem::remove(dir + "/l.h5.partial");
+  std::filesystem::create_symlink(victim, dir + "/l.h5");
+  run_landscape(cost, small_spec(), kMetadata, dir + "/l.h5");
+  EXPECT_EQ(file_bytes(victim), "precious");
+  EXPECT_FALSE(std::filesystem::is_symlink(dir + "/l.h5"));
+}
+
+TEST(Landscape, AxesHaveTheSamplesAskedForOrAreRefused) {
+  EXPECT_EQ(evenly_spaced_offsets(1.5, 4), (std::vector<double>{-1.5, -0.5, 0.5, 1.5}));
+  EXPECT_EQ(evenly_spaced_offsets(2.0, 5), symmetric_offsets(2.0, 1.0));
+  EXPECT_EQ(evenly_spaced_offsets(5.0, 41), symmetric_offsets(5.0, 0.25));  // odd counts as before, bit for bit
+  EXPECT_THROW(symmetric_offsets(1e9, 1e-9), std::invalid_argument);         // no integer overflow
+  EXPECT_THROW(symmetric_offsets(std::numeric_limits<double>::infinity(), 1.0), std::invalid_argument);
+  EXPECT_THROW(evenly_spaced_offsets(1.0, 1), std::invalid_argument);
+  EXPECT_THROW(evenly_spaced_offsets(1.0, 2000000), std::invalid_argument);
+  LandscapeSpec spec;
+  add_grid(spec, {2, 3, 4}, 1.0, 1.0, 100000);
+  EXPECT_DOUBLE_EQ(landscape_evaluations(spec), 1e15);
+  EXPECT_THROW(run_landscape(small_cost(), spec, kMetadata, test::scratch_dir("huge") + "/h.h5"), std::invalid_argument);
 }
 
 TEST(Trials, SeededGuessesStatisticsAndSuccess) {

@@ -12,11 +12,15 @@
 #include "liraco/app/commands.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/trials.hpp"
+#include "liraco/io/pending_output.hpp"
 #include "report_format.hpp"
+#include "work_budget.hpp"
 #include "xi_source.hpp"
 
 namespace liraco::app {
 namespace {
+
+constexpr int kUnforcedTrials = 100000;
 
 struct TrialsCli {
   DatasetCli dataset;
@@ -29,6 +33,7 @@ struct TrialsCli {
   std::string out = "trials.h5";
   std::string experiment = "guesses";
   std::string thresholds = "30:60,50:80,70:100";
+  WorkBudget budget;
 };
 
 // Six comma-separated tolerances; "inf" for a parameter that does not decide success.
@@ -194,8 +199,12 @@ CommandRunner add_trials_command(CLI::App& app) {
                       "thresholds (guesses for each V_th:W_th pair, with cost curves)")
       ->capture_default_str();
   command->add_option("--thresholds", cli->thresholds, "V_th:W_th pairs for the thresholds experiment")->capture_default_str();
+  cli->budget.add_to(*command);
   return [cli]() {
     if (cli->trials.trials < 1) throw std::invalid_argument("--trials must be at least 1");
+    if (cli->trials.trials > kUnforcedTrials && !cli->budget.force)
+      throw std::invalid_argument("--trials " + std::to_string(cli->trials.trials) + ": beyond 100000 trials; give --force to run them anyway");
+    check_output_writable(cli->out);
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
@@ -212,8 +221,8 @@ CommandRunner add_trials_command(CLI::App& app) {
       progress.set_total(static_cast<std::size_t>(total));
       progress.update(static_cast<std::size_t>(done));
     };
-    const std::string partial = cli->out + ".partial";
-    Hdf5File file = Hdf5File::create(partial);
+    PendingOutput output(cli->out);
+    Hdf5File file = Hdf5File::create_output(output);
     write_settings(file, *cli, dataset, reference);
     std::string index_name;
     if (cli->experiment == "thresholds") {
@@ -246,7 +255,7 @@ CommandRunner add_trials_command(CLI::App& app) {
       print_table(*cli, result);
     }
     file.close();
-    std::filesystem::rename(partial, cli->out);
+    output.commit();
     std::cout << "wrote " << cli->out << " (" << cli->experiment << " experiment, index " << index_name << ", seed "
               << cli->trials.seed << ")\n";
     return 0;

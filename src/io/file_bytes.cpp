@@ -1,6 +1,7 @@
 #include "liraco/io/file_bytes.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -8,16 +9,36 @@
 #include <sstream>
 
 #include "liraco/io/input_error.hpp"
+#include "liraco/io/pending_output.hpp"
 
 namespace liraco {
 
+namespace {
+
+// Only regular files are read (a FIFO or a device would block or never end), and none larger
+// than any sensor file or result is.
+constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;
+
+void check_readable_file(const std::string& path) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) throw InputError(path, "cannot open: no such file");
+  if (std::filesystem::is_directory(status)) throw InputError(path, "is a folder, not a file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path, "is not a regular file");
+  if (std::filesystem::file_size(path, error) > kMaxInputBytes) throw InputError(path, "is larger than 1 GiB");
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+  check_readable_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
 std::string read_file_text(const std::string& path) {
+  check_readable_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   std::stringstream buffer;
@@ -26,17 +47,9 @@ std::string read_file_text(const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
-    out << contents;
-    out.flush();
-    if (!out) throw InputError(path, "write failed");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw InputError(path, "cannot rename into place: " + error.message());
+  PendingOutput output(path);
+  output.write(contents);
+  output.commit();
 }
 
 std::int64_t timestamp_from_file_name(const std::string& path) {
@@ -44,7 +57,11 @@ std::int64_t timestamp_from_file_name(const std::string& path) {
   if (stem.empty() || stem.size() > 19 ||
       stem.find_first_not_of("0123456789") != std::string::npos)
     throw InputError(path, "file name is not a timestamp in microseconds");
-  return std::stoll(stem);
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(stem.data(), stem.data() + stem.size(), value);
+  if (error != std::errc() || end != stem.data() + stem.size())
+    throw InputError(path, "file name is not a timestamp in microseconds");
+  return value;
 }
 
 }  // namespace liraco

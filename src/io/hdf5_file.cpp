@@ -45,14 +45,15 @@ void Hdf5Handle::reset() {
   id_ = -1;
 }
 
-Hdf5File Hdf5File::create(const std::string& path) {
-  return Hdf5File(path, Hdf5Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), path,
-                                         "create the file"),
+Hdf5File Hdf5File::create_new(const std::string& path) {
+  return Hdf5File(path, Hdf5Handle(check(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), path,
+                                         "create the file (it exists already, or the folder is not writable)"),
                                    H5Fclose));
 }
 
-Hdf5File Hdf5File::open_read_write(const std::string& path) {
-  return Hdf5File(path, Hdf5Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), path, "open the file"), H5Fclose));
+Hdf5File Hdf5File::create_output(PendingOutput& output) {
+  output.release_name();
+  return create_new(output.temporary_path());
 }
 
 Hdf5File Hdf5File::open_read_only(const std::string& path) {
@@ -217,6 +218,21 @@ void Hdf5File::set_attribute(const std::string& object, const std::string& name,
   const hsize_t size = values.size();
   Hdf5Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose);
   write_attribute(object, name, type.id(), space.id(), packed.data());
+}
+
+std::vector<double> Hdf5File::double_attribute(const std::string& object, const std::string& name) const {
+  Hdf5Handle attribute(check(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), path_,
+                             "open attribute " + object + ":" + name),
+                       H5Aclose);
+  Hdf5Handle type(check(H5Aget_type(attribute.id()), path_, "read the type of " + name), H5Tclose);
+  if (H5Tget_class(type.id()) != H5T_FLOAT && H5Tget_class(type.id()) != H5T_INTEGER)
+    throw InputError(path_, "attribute " + object + ":" + name + " is not numeric");
+  Hdf5Handle space(check(H5Aget_space(attribute.id()), path_, "get a dataspace"), H5Sclose);
+  const hssize_t count = H5Sget_simple_extent_npoints(space.id());
+  if (count < 0 || count > 1000000) throw InputError(path_, "attribute " + object + ":" + name + " has an unreadable size");
+  std::vector<double> values(static_cast<std::size_t>(count));
+  check_status(H5Aread(attribute.id(), H5T_NATIVE_DOUBLE, values.data()), path_, "read attribute " + name);
+  return values;
 }
 
 std::string Hdf5File::string_attribute(const std::string& object, const std::string& name) const {

@@ -16,9 +16,9 @@ void write_matrix(Hdf5File& file, const std::string& name, const Eigen::Isometry
 
 void write_overlay_file(const std::string& path, const RadarSweep& sweep, const PreparedFrame& frame,
                         const OccupancyOptions& occupancy, const OverlayExtrinsics& extrinsics) {
-  const std::string partial = path + ".partial";
+  PendingOutput output(path);
   {
-    Hdf5File file = Hdf5File::create(partial);
+    Hdf5File file = Hdf5File::create_output(output);
     file.create_group("/radar");
     const int bins = std::min(sweep.num_bins, frame.grid->num_bins);
     file.create_uint8_dataset("/radar/power", {static_cast<hsize_t>(sweep.num_rows), static_cast<hsize_t>(bins)});
@@ -56,7 +56,7 @@ void write_overlay_file(const std::string& path, const RadarSweep& sweep, const 
     write_matrix(file, "/extrinsics/T_radar_lidar_estimate", extrinsics.estimate);
     if (extrinsics.truth) write_matrix(file, "/extrinsics/T_radar_lidar_truth", *extrinsics.truth);
   }
-  std::filesystem::rename(partial, path);
+  output.commit();
 }
 
 }  // namespace liraco

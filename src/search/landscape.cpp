@@ -4,16 +4,15 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/io/input_error.hpp"
+#include "liraco/io/landscape_checkpoint.hpp"
+#include "liraco/io/pending_output.hpp"
 
 namespace liraco {
 namespace {
@@ -121,79 +120,43 @@ void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const Lan
   }
 }
 
-struct Progress {
-  std::uint64_t digest = 0;
-  std::map<std::string, std::size_t> rows_done;
+// The values of every row of every sweep, in memory (row-major, the last axis fastest).
+struct SweepValues {
+  std::vector<double> phi, normalised, objective;
+  std::vector<std::int64_t> contained_points;
 };
 
-Progress read_progress(const std::string& path) {
-  Progress progress;
-  try {
-    const nlohmann::json object = nlohmann::json::parse(read_file_text(path));
-    progress.digest = object.at("digest").get<std::uint64_t>();
-    for (const auto& [name, rows] : object.at("rows_done").items()) progress.rows_done[name] = rows.get<std::size_t>();
-  } catch (const std::exception&) {
-    progress = {};
-  }
-  return progress;
+void store_row(SweepValues& values, std::size_t row, std::size_t row_length, const CheckpointRow& row_values) {
+  const std::size_t begin = row * row_length;
+  std::copy(row_values.phi.begin(), row_values.phi.end(), values.phi.begin() + static_cast<std::ptrdiff_t>(begin));
+  std::copy(row_values.normalised.begin(), row_values.normalised.end(), values.normalised.begin() + static_cast<std::ptrdiff_t>(begin));
+  std::copy(row_values.objective.begin(), row_values.objective.end(), values.objective.begin() + static_cast<std::ptrdiff_t>(begin));
+  std::copy(row_values.contained_points.begin(), row_values.contained_points.end(),
+            values.contained_points.begin() + static_cast<std::ptrdiff_t>(begin));
 }
 
-void write_progress(const std::string& path, const Progress& progress) {
-  nlohmann::json object;
-  object["digest"] = progress.digest;
-  object["rows_done"] = progress.rows_done;
-  write_file_atomically(path, object.dump() + "\n");
+template <typename T>
+std::vector<T> row_of(const std::vector<T>& values, std::size_t row, std::size_t row_length) {
+  const auto begin = values.begin() + static_cast<std::ptrdiff_t>(row * row_length);
+  return std::vector<T>(begin, begin + static_cast<std::ptrdiff_t>(row_length));
 }
 
-// Opens the partial file of an interrupted run with the same arguments, or starts afresh.
-Hdf5File open_or_create(const std::string& partial, const std::string& progress_path, const LandscapeSpec& spec,
-                        const LandscapeMetadata& metadata, Progress& progress) {
-  const std::uint64_t digest = fnv1a(describe(spec, metadata));
-  progress = read_progress(progress_path);
-  if (progress.digest == digest && std::filesystem::exists(partial)) {
-    try {
-      return Hdf5File::open_read_write(partial);
-    } catch (const InputError&) {  // a kill mid-write can leave it unreadable: start over
-    }
-  }
-  progress = {};
-  progress.digest = digest;
-  Hdf5File file = Hdf5File::create(partial);
+// Writes the final file afresh, in a fixed order, from the values: an interrupted and an
+// uninterrupted run give the same bytes, all but the values of /timing.
+void write_final(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
+                 const std::vector<SweepValues>& values, const LandscapeRunInfo& info) {
   write_root_attributes(file, spec, metadata);
   for (const std::string group : {"curves", "slices", "grids"}) file.create_group("/" + group);
-  for (const LandscapeSweep& sweep : spec.sweeps) {
-    create_sweep(file, sweep, spec);
-    progress.rows_done[path_of(sweep)] = 0;
-  }
-  file.flush();
-  write_progress(progress_path, progress);
-  return file;
-}
-
-// Writes the final file afresh, in a fixed order, from the checkpointed partial file: an
-// interrupted and an uninterrupted run then give the same bytes (HDF5's own allocation in a
-// reopened file would differ), all but the values of /timing.
-void write_final(const std::string& path, const Hdf5File& partial, const LandscapeSpec& spec,
-                 const LandscapeMetadata& metadata, const LandscapeRunInfo& info) {
-  Hdf5File file = Hdf5File::create(path);
-  write_root_attributes(file, spec, metadata);
-  for (const std::string group : {"curves", "slices", "grids"}) file.create_group("/" + group);
-  for (const LandscapeSweep& sweep : spec.sweeps) {
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
+    const LandscapeSweep& sweep = spec.sweeps[s];
     create_sweep(file, sweep, spec);
     const std::string base = path_of(sweep);
     const std::size_t row_length = sweep.axes.back().offsets.size();
-    const std::vector<double> phi = partial.read_doubles(base + "/phi");
-    const std::vector<double> normalised = partial.read_doubles(base + "/normalised");
-    const std::vector<double> objective = partial.read_doubles(base + "/objective");
-    const std::vector<double> contained = partial.read_doubles(base + "/contained_points");
     for (std::size_t row = 0; row < rows_of(sweep); ++row) {
-      const auto begin = static_cast<std::ptrdiff_t>(row * row_length), end = begin + static_cast<std::ptrdiff_t>(row_length);
-      file.write_double_row(base + "/phi", row, std::vector<double>(phi.begin() + begin, phi.begin() + end));
-      file.write_double_row(base + "/normalised", row, std::vector<double>(normalised.begin() + begin, normalised.begin() + end));
-      file.write_double_row(base + "/objective", row, std::vector<double>(objective.begin() + begin, objective.begin() + end));
-      std::vector<std::int64_t> counts;
-      for (auto it = contained.begin() + begin; it != contained.begin() + end; ++it) counts.push_back(static_cast<std::int64_t>(*it));
-      file.write_int64_row(base + "/contained_points", row, counts);
+      file.write_double_row(base + "/phi", row, row_of(values[s].phi, row, row_length));
+      file.write_double_row(base + "/normalised", row, row_of(values[s].normalised, row, row_length));
+      file.write_double_row(base + "/objective", row, row_of(values[s].objective, row, row_length));
+      file.write_int64_row(base + "/contained_points", row, row_of(values[s].contained_points, row, row_length));
     }
   }
   file.create_group("/timing");
@@ -201,6 +164,16 @@ void write_final(const std::string& path, const Hdf5File& partial, const Landsca
   file.set_attribute("/timing", "evaluations_last_run", static_cast<std::int64_t>(info.evaluations));
   file.set_attribute("/timing", "evaluations_per_second",
                      info.seconds > 0.0 ? static_cast<double>(info.evaluations) / info.seconds : 0.0);
+}
+
+CheckpointShape checkpoint_shape(const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
+  CheckpointShape shape;
+  shape.digest = fnv1a(describe(spec, metadata));
+  for (const LandscapeSweep& sweep : spec.sweeps) {
+    shape.rows_per_sweep.push_back(rows_of(sweep));
+    shape.row_length.push_back(sweep.axes.back().offsets.size());
+  }
+  return shape;
 }
 
 }  // namespace
@@ -226,10 +199,30 @@ std::size_t LandscapeSweep::samples() const {
 }
 
 std::vector<double> symmetric_offsets(double range, double step) {
-  if (!(step > 0.0) || !(range >= 0.0)) throw std::invalid_argument("landscape ranges must be >= 0 and steps > 0");
-  const int half = static_cast<int>(std::floor(range / step + 1e-9));
+  if (!(step > 0.0) || !(range >= 0.0) || !std::isfinite(range))
+    throw std::invalid_argument("landscape ranges must be finite and >= 0, steps > 0");
+  const double half = std::floor(range / step + 1e-9);
+  if (!(2.0 * half + 1.0 <= static_cast<double>(kMaxAxisSamples)))
+  {
+    std::ostringstream message;
+    message << "a landscape axis of range " << range << " in steps of " << step << " would have more than "
+            << kMaxAxisSamples << " samples";
+    throw std::invalid_argument(message.str());
+  }
+  const int whole_steps = static_cast<int>(half);
   std::vector<double> offsets;
-  for (int k = -half; k <= half; ++k) offsets.push_back(k * step);
+  for (int k = -whole_steps; k <= whole_steps; ++k) offsets.push_back(k * step);
+  return offsets;
+}
+
+std::vector<double> evenly_spaced_offsets(double range, int samples) {
+  if (samples < 2 || samples > static_cast<int>(kMaxAxisSamples))
+    throw std::invalid_argument("a slice or grid needs 2 to " + std::to_string(kMaxAxisSamples) + " steps per axis");
+  if (!(range > 0.0) || !std::isfinite(range)) throw std::invalid_argument("slice and grid ranges must be finite and > 0");
+  const double step = 2.0 * range / (samples - 1);
+  const double middle = 0.5 * (samples - 1);  // an integer for odd counts: the centre is a sample
+  std::vector<double> offsets;
+  for (int k = 0; k < samples; ++k) offsets.push_back((k - middle) * step);
   return offsets;
 }
 
@@ -240,24 +233,17 @@ void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double 
                                                             range_for(p, step_deg, step_m, step_ms))}}});
 }
 
-namespace {
-std::vector<double> steps_over(double range, int steps) {
-  if (steps < 2) throw std::invalid_argument("a slice or grid needs at least 2 steps per axis");
-  return symmetric_offsets(range, 2.0 * range / (steps - 1));
-}
-}  // namespace
-
 void add_slices(LandscapeSpec& spec, const std::vector<std::pair<int, int>>& pairs, double range_deg, double range_m,
                 int steps, double range_ms) {
   for (const auto& [a, b] : pairs)
-    spec.sweeps.push_back({"slices", {{a, steps_over(range_for(a, range_deg, range_m, range_ms), steps)},
-                                      {b, steps_over(range_for(b, range_deg, range_m, range_ms), steps)}}});
+    spec.sweeps.push_back({"slices", {{a, evenly_spaced_offsets(range_for(a, range_deg, range_m, range_ms), steps)},
+                                      {b, evenly_spaced_offsets(range_for(b, range_deg, range_m, range_ms), steps)}}});
 }
 
 void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double range_m, int steps,
               double range_ms) {
   LandscapeSweep sweep{"grids", {}};
-  for (int p : parameters) sweep.axes.push_back({p, steps_over(range_for(p, range_deg, range_m, range_ms), steps)});
+  for (int p : parameters) sweep.axes.push_back({p, evenly_spaced_offsets(range_for(p, range_deg, range_m, range_ms), steps)});
   if (!sweep.axes.empty()) spec.sweeps.push_back(sweep);
 }
 
@@ -298,48 +284,59 @@ std::vector<std::pair<int, int>> parse_parameter_pairs(const std::string& text) 
   return pairs;
 }
 
+double landscape_evaluations(const LandscapeSpec& spec) {
+  double total = 0.0;
+  for (const LandscapeSweep& sweep : spec.sweeps) {
+    double samples = 1.0;
+    for (const LandscapeAxis& axis : sweep.axes) samples *= static_cast<double>(axis.offsets.size());
+    total += samples;
+  }
+  return total;
+}
+
 LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress_callback,
                                std::size_t stop_after_rows) {
   if (spec.sweeps.empty()) throw std::invalid_argument("the landscape has no curves, slices or grids");
-  const std::string partial = out_path + ".partial", progress_path = out_path + ".progress";
+  if (landscape_evaluations(spec) > kMaxLandscapeSamples)
+    throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
+  check_output_writable(out_path);
   const auto start = std::chrono::steady_clock::now();
-  Progress progress;
-  Hdf5File file = open_or_create(partial, progress_path, spec, metadata, progress);
+  const CheckpointShape shape = checkpoint_shape(spec, metadata);
+  CheckpointContents resumed;
+  LandscapeCheckpoint checkpoint(out_path + ".partial", shape, resumed);
   LandscapeRunInfo info;
-  for (const auto& sweep : spec.sweeps) {
-    info.rows_total += rows_of(sweep);
-    info.rows_resumed += progress.rows_done[path_of(sweep)];
+  std::vector<SweepValues> values(spec.sweeps.size());
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
+    const std::size_t samples = spec.sweeps[s].samples();
+    values[s] = {std::vector<double>(samples), std::vector<double>(samples), std::vector<double>(samples),
+                 std::vector<std::int64_t>(samples)};
+    for (std::size_t row = 0; row < resumed.rows[s].size(); ++row) store_row(values[s], row, shape.row_length[s], resumed.rows[s][row]);
+    info.rows_total += shape.rows_per_sweep[s];
+    info.rows_resumed += resumed.rows[s].size();
   }
   std::size_t rows_done = info.rows_resumed, rows_this_run = 0;
-  std::vector<double> phi, normalised, objective;
-  std::vector<std::int64_t> contained;
-  for (const LandscapeSweep& sweep : spec.sweeps) {
-    const std::string path = path_of(sweep);
-    for (std::size_t row = progress.rows_done[path]; row < rows_of(sweep); ++row) {
+  CheckpointRow row_values;
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
+    for (std::size_t row = resumed.rows[s].size(); row < shape.rows_per_sweep[s]; ++row) {
       if (stop_after_rows > 0 && rows_this_run >= stop_after_rows) return info;
-      evaluate_row(cost, spec, sweep, row, phi, normalised, objective, contained);
-      file.write_double_row(path + "/phi", row, phi);
-      file.write_double_row(path + "/normalised", row, normalised);
-      file.write_double_row(path + "/objective", row, objective);
-      file.write_int64_row(path + "/contained_points", row, contained);
-      file.flush();
-      progress.rows_done[path] = row + 1;
-      write_progress(progress_path, progress);
-      info.evaluations += phi.size();
+      evaluate_row(cost, spec, spec.sweeps[s], row, row_values.phi, row_values.normalised, row_values.objective,
+                   row_values.contained_points);
+      store_row(values[s], row, shape.row_length[s], row_values);
+      checkpoint.append(s, row, row_values);
+      info.evaluations += row_values.phi.size();
       ++rows_this_run;
       if (progress_callback) progress_callback(++rows_done, info.rows_total);
     }
   }
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string finishing = out_path + ".finishing";
-  write_final(finishing, file, spec, metadata, info);
-  file.close();
-  std::error_code error;
-  std::filesystem::rename(finishing, out_path, error);
-  if (error) throw InputError(out_path, "cannot rename the finished landscape into place: " + error.message());
-  std::filesystem::remove(partial, error);
-  std::filesystem::remove(progress_path, error);
+  PendingOutput output(out_path);
+  {
+    Hdf5File file = Hdf5File::create_output(output);
+    write_final(file, spec, metadata, values, info);
+  }
+  output.commit();
+  checkpoint.remove();
   return info;
 }
 

@@ -9,6 +9,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/io/pending_output.hpp"
 #include "liraco/io/lidar_bin.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "liraco/motion/planar_motion.hpp"
@@ -158,8 +159,8 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   const SimulatedWorld world = make_world(load_scene_preset(options.scene), route_m, options.seed);
   const SceneRayCaster scene(world.mesh);
   Writer out{orr, fs::path(out_dir), fs::path(out_dir) / "radar", fs::path(out_dir) / (orr ? "velodyne_left" : "lidar"), {}, {}, {}};
-  fs::create_directories(out.radar_dir);
-  fs::create_directories(out.lidar_dir);
+  create_output_folder(out.radar_dir.string());
+  create_output_folder(out.lidar_dir.string());
   out.motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
                      : "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n");
   const std::int64_t epoch_us = orr ? kOrrEpochUs : kBoreasEpochUs;
@@ -202,16 +203,16 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
   }
   const fs::path& root = out.root;
   if (orr) {
-    fs::create_directories(root / "extrinsics");
-    fs::create_directories(root / "gt");
+    create_output_folder((root / "extrinsics").string());
+    create_output_folder((root / "gt").string());
     write_text(root / "radar.timestamps", out.radar_stamps.str());
     write_text(root / "velodyne_left.timestamps", out.lidar_stamps.str());
     write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
     write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
     write_text(root / "gt" / "radar_odometry.csv", out.motion.str());
   } else {
-    fs::create_directories(root / "calib");
-    fs::create_directories(root / "applanix");
+    create_output_folder((root / "calib").string());
+    create_output_folder((root / "applanix").string());
     write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
     write_text(root / "applanix" / "radar_poses.csv", out.motion.str());
   }

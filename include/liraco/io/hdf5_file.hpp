@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "liraco/io/pending_output.hpp"
+
 namespace liraco {
 
 class Hdf5Handle {
@@ -29,9 +31,11 @@ class Hdf5Handle {
 
 class Hdf5File {
  public:
-  // Creates (truncating) or opens read-write; throws InputError naming the path.
-  static Hdf5File create(const std::string& path);
-  static Hdf5File open_read_write(const std::string& path);
+  // Creates a file that must not exist yet (O_EXCL: never through a link); throws InputError
+  // naming the path.
+  static Hdf5File create_new(const std::string& path);
+  // Creates the file at an output's temporary name; close it, then commit the output.
+  static Hdf5File create_output(PendingOutput& output);
   static Hdf5File open_read_only(const std::string& path);
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.id(); }
@@ -61,6 +65,8 @@ class Hdf5File {
   void set_attribute(const std::string& object, const std::string& name, const std::vector<double>& values);
   void set_attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values);
   std::string string_attribute(const std::string& object, const std::string& name) const;
+  // A numeric attribute of any size, converted to doubles.
+  std::vector<double> double_attribute(const std::string& object, const std::string& name) const;
 
  private:
   Hdf5File(std::string path, Hdf5Handle file) : path_(std::move(path)), file_(std::move(file)) {}

@@ -1,8 +1,8 @@
 #pragma once
 // Cost landscapes: 1-D curves, 2-D slices and N-D grids of the cost around a centre xi,
-// written to HDF5 (docs/hdf5-schema.md). Resumable: rows are written in order into
-// OUT.partial with progress in OUT.progress; a rerun with the same arguments continues from
-// the last completed row, and OUT appears only when every row is done.
+// written to HDF5 (docs/hdf5-schema.md). Resumable: each row is checkpointed in order into
+// OUT.partial (io/landscape_checkpoint.hpp, every row checksummed); a rerun with the same
+// arguments continues after the last good row, and OUT appears only when every row is done.
 #include <functional>
 #include <string>
 #include <vector>
@@ -37,8 +37,12 @@ struct LandscapeSpec {
   std::vector<LandscapeSweep> sweeps;
 };
 
-// Offsets -range..range in `step` (both ends included).
+// At most this many samples on one axis; the whole landscape's size is the caller's to check.
+constexpr std::size_t kMaxAxisSamples = 1000001;
+// Offsets -range..range in `step` (both ends included when range is a whole number of steps).
 std::vector<double> symmetric_offsets(double range, double step);
+// `samples` offsets spaced evenly from -range to +range (both ends included).
+std::vector<double> evenly_spaced_offsets(double range, int samples);
 // The paper's six curves: +-range_deg in step_deg for angles, +-range_m in step_m for translations.
 // The time offset's axis spans +-range_ms (curves: in step_ms).
 void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double step_deg,
@@ -67,7 +71,13 @@ struct LandscapeRunInfo {
 
 using LandscapeProgress = std::function<void(std::size_t rows_done, std::size_t rows_total)>;
 
-// Writes OUT; throws InputError on HDF5 faults. `stop_after_rows` (tests) ends early, leaving
+// A run holds every sample in memory (32 bytes each): never more than this.
+constexpr double kMaxLandscapeSamples = 2.5e8;
+// Cost evaluations the spec asks for (a double: it may exceed any integer type).
+double landscape_evaluations(const LandscapeSpec& spec);
+
+// Writes OUT; throws InputError on HDF5 faults, std::invalid_argument for a spec beyond
+// kMaxLandscapeSamples. `stop_after_rows` (tests) ends early, leaving
 // a resumable partial file, when > 0.
 LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress = {},

@@ -1,0 +1,53 @@
+#pragma once
+// The checkpoint of a landscape run (OUT.partial): a header with the run's digest, then one
+// record per evaluated row, each with its own checksum. A row counts as done only when its
+// record is whole, is the next row in order, has the row's length and its checksum holds, so a
+// file that was cut mid-write, tampered with or claims more than it holds resumes from its last
+// good row. Opened without following links; a link there is refused.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace liraco {
+
+struct CheckpointRow {
+  std::vector<double> phi, normalised, objective;
+  std::vector<std::int64_t> contained_points;
+};
+
+// The rows a run evaluates: per sweep, how many rows and how long each is.
+struct CheckpointShape {
+  std::uint64_t digest = 0;
+  std::vector<std::size_t> rows_per_sweep;
+  std::vector<std::size_t> row_length;
+};
+
+struct CheckpointContents {
+  bool same_run = false;                       // the header is whole and its digest matches
+  std::vector<std::vector<CheckpointRow>> rows;  // per sweep, the good rows from row 0
+  std::size_t good_bytes = 0;                  // the header and the good records
+};
+
+// Never throws: bytes of any kind give the good rows they hold (none for a foreign file).
+CheckpointContents parse_landscape_checkpoint(const std::vector<std::uint8_t>& bytes, const CheckpointShape& shape);
+std::vector<std::uint8_t> encode_checkpoint_header(std::uint64_t digest);
+std::vector<std::uint8_t> encode_checkpoint_row(std::size_t sweep, std::size_t row, const CheckpointRow& values);
+
+class LandscapeCheckpoint {
+ public:
+  // Resumes `path` when it holds rows of this run (cut back to its good rows), or starts it
+  // afresh; `resumed` receives the good rows. Throws InputError for a link or a non-file there.
+  LandscapeCheckpoint(const std::string& path, const CheckpointShape& shape, CheckpointContents& resumed);
+  ~LandscapeCheckpoint();
+  LandscapeCheckpoint(const LandscapeCheckpoint&) = delete;
+  LandscapeCheckpoint& operator=(const LandscapeCheckpoint&) = delete;
+  // Appends one row's record with a single write (a kill leaves at most one partial record).
+  void append(std::size_t sweep, std::size_t row, const CheckpointRow& values);
+  void remove();  // the run is finished
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace liraco
