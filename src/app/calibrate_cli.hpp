@@ -4,6 +4,7 @@
 
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
+#include "work_budget.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
 
@@ -23,6 +24,7 @@ struct CalibrateCli {
   bool no_profile = false;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;
+  WorkBudget budget;
   std::string estimate_time_offset;   // "RANGE_MS:STEP_MS" around --lidar-time-offset-ms
   std::string estimate_range_offset;  // "RANGE_M:STEP_M" around the dataset's range offset
 };

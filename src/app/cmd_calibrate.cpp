@@ -19,7 +19,9 @@
 #include "liraco/search/reported_uncertainty.hpp"
 #include "liraco/search/secondary_search.hpp"
 #include "liraco/search/uncertainty.hpp"
+#include "liraco/io/pending_output.hpp"
 #include "report_format.hpp"
+#include "work_budget.hpp"
 
 namespace liraco::app {
 namespace {
@@ -231,7 +233,7 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
 // A figure that cannot be drawn is a warning: the calibration itself is already written.
 void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFunction& cost, const MountRotation& mount,
                    const CalibrationResult& result) {
-  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, cli.overlay_frame)), dataset.frames.size() - 1);
+  const auto k = static_cast<std::size_t>(cli.overlay_frame);  // checked against the frames before the search
   std::size_t prepared = k;  // motion-compensated: one prepared frame per scan; show the sweep's first
   if (cli.engine.prepare.motion.compensate) {
     prepared = 0;
@@ -306,11 +308,39 @@ nlohmann::json estimate_secondary_parameters(const CalibrateCli& cli, const Data
   return out;
 }
 
+// The output folder exists and takes files; checked first, so a long search does not end in a
+// write that fails.
+void prepare_output_folder(const std::string& out_dir) {
+  if (out_dir.empty()) throw InputError("--out", "an output folder must be named");
+  std::error_code error;
+  std::filesystem::create_directories(out_dir, error);
+  if (error) throw InputError(out_dir, "cannot create the output folder: " + error.message());
+  check_output_writable((std::filesystem::path(out_dir) / "calibration.json").string());
+}
+
+void check_global_budget(const CalibrateCli& cli) {
+  if (!cli.global) return;
+  if (cli.global_options.grid_steps < 2 || cli.global_options.grid_steps > 1000 || cli.global_options.candidates < 1 ||
+      cli.global_options.candidates > 10000)
+    throw std::invalid_argument("--grid-steps must be 2 to 1000 and --candidates 1 to 10000");
+  double grid = 1.0;
+  for (int i = 0; i < 6; ++i)
+    if (!cli.calibration.locked[i]) grid *= cli.global_options.grid_steps;
+  announce_work("global search coarse grid", grid, -1.0, cli.budget);
+}
+
 int run_calibrate(CalibrateCli& cli) {
     cli.calibration.locked = parse_locked_parameters(cli.lock);
     cli.calibration.validate();
     cli.engine.resolve();
+    if (cli.overlay_frame < 0) throw std::invalid_argument("--overlay-frame must not be negative");
+    check_global_budget(cli);
+    prepare_output_folder(cli.out_dir);
     const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
+    if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
+      throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
+                                  std::to_string(dataset.frames.size()) + " frames (0 to " +
+                                  std::to_string(dataset.frames.size() - 1) + ")");
     const MountRotation mount = cli.mount.empty() ? dataset.mount : mount_from_name(cli.mount);
     std::string init_source;
     const Xi initial = initial_guess(cli, dataset, mount, init_source);
@@ -338,7 +368,6 @@ int run_calibrate(CalibrateCli& cli) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const ReportedUncertainty reported = report_uncertainty(result, uncertainty, profile ? &*profile : nullptr);
     const nlohmann::json out = result_json(cli, dataset, mount, result, cost, init_source, seconds, uncertainty, reported);
-    std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
     nlohmann::json written = out;
     if (cli.global) written["global_search"] = global_json;
@@ -395,6 +424,7 @@ CommandRunner add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--candidates", cli->global_options.candidates, "global: distinct coarse maxima refined")
       ->capture_default_str();
+  cli->budget.add_to(*command);
   return [cli]() { return run_calibrate(*cli); };
 }
 

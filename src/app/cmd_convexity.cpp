@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "liraco/app/commands.hpp"
+#include "liraco/io/input_error.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/landscape_analysis.hpp"
@@ -28,6 +29,12 @@ int parameter_index(const std::string& name) {
   return -1;
 }
 
+// A sweep's values must match its axes (and not be empty) before any is read by index.
+void check_sizes(const std::string& file, const std::string& sweep, std::size_t values, std::size_t expected) {
+  if (values == 0 || values != expected)
+    throw InputError(file, sweep + " holds " + std::to_string(values) + " values for axes of " + std::to_string(expected));
+}
+
 // Samples of the curves and slices within the window around the centre, as 6-D offsets.
 void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::vector<double>& centre,
                      std::vector<Eigen::VectorXd>& offsets, std::vector<double>& values) {
@@ -36,6 +43,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
     const int p = parameter_index(name);
     if (p < 0) continue;  // the time offset: curve metrics only, not in the extrinsic's Hessian
     const auto axis = file.read_doubles("/curves/" + name + "/axis0"), v = file.read_doubles("/curves/" + name + "/" + cli.objective);
+    check_sizes(cli.file, "/curves/" + name, v.size(), axis.size());
     for (std::size_t i = 0; i < axis.size(); ++i) {
       Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
       d(p) = axis[i] - centre[static_cast<std::size_t>(p)];
@@ -52,6 +60,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
     if (a < 0 || b < 0) continue;
     const auto axis0 = file.read_doubles(path + "/axis0"), axis1 = file.read_doubles(path + "/axis1");
     const auto v = file.read_doubles(path + "/" + cli.objective);
+    check_sizes(cli.file, path, v.size(), axis0.size() * axis1.size());
     for (std::size_t r = 0; r < axis0.size(); ++r)
       for (std::size_t c = 0; c < axis1.size(); ++c) {
         Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
@@ -70,19 +79,17 @@ nlohmann::json analyse_file(const ConvexityCli& cli) {
   nlohmann::json out;
   out["file"] = cli.file;
   out["objective"] = cli.objective;
-  std::vector<double> centre(6, 0.0);
-  {
-    // centre_xi is a double array attribute
-    hid_t attribute = H5Aopen_by_name(file.id(), "/", "centre_xi", H5P_DEFAULT, H5P_DEFAULT);
-    if (attribute < 0) throw std::runtime_error(cli.file + ": not a liraco landscape (no centre_xi)");
-    H5Aread(attribute, H5T_NATIVE_DOUBLE, centre.data());
-    H5Aclose(attribute);
-  }
+  if (!H5Aexists_by_name(file.id(), "/", "centre_xi", H5P_DEFAULT))
+    throw InputError(cli.file, "not a liraco landscape (no centre_xi)");
+  const std::vector<double> centre = file.double_attribute("/", "centre_xi");
+  if (centre.size() != 6) throw InputError(cli.file, "centre_xi does not hold 6 values");
   out["centre_xi"] = centre;
   nlohmann::json curves = nlohmann::json::object();
   for (const std::string& name : file.children("/curves")) {
     const auto axis = file.read_doubles("/curves/" + name + "/axis0");
-    const CurveAnalysis a = analyse_curve(axis, file.read_doubles("/curves/" + name + "/" + cli.objective));
+    const auto v = file.read_doubles("/curves/" + name + "/" + cli.objective);
+    check_sizes(cli.file, "/curves/" + name, v.size(), axis.size());
+    const CurveAnalysis a = analyse_curve(axis, v);
     curves[name] = {{"peak_at", axis[a.peak_index]},
                     {"peak_offset_from_centre", axis[a.peak_index] - axis[axis.size() / 2]},  // curves are symmetric
                     {"local_maxima", a.local_maxima},
@@ -94,7 +101,9 @@ nlohmann::json analyse_file(const ConvexityCli& cli) {
   for (const std::string& name : file.children("/slices")) {
     const std::string path = "/slices/" + name;
     const auto axis0 = file.read_doubles(path + "/axis0"), axis1 = file.read_doubles(path + "/axis1");
-    const SliceAnalysis a = analyse_slice(axis0, axis1, file.read_doubles(path + "/" + cli.objective));
+    const auto v = file.read_doubles(path + "/" + cli.objective);
+    check_sizes(cli.file, path, v.size(), axis0.size() * axis1.size());
+    const SliceAnalysis a = analyse_slice(axis0, axis1, v);
     slices[name] = {{"peak_at", {axis0[a.peak_row], axis1[a.peak_column]}},
                     {"local_maxima", a.local_maxima},
                     {"basin_area", a.basin_area},
@@ -175,6 +184,8 @@ CommandRunner add_convexity_command(CLI::App& app) {
   command->add_flag("--json", cli->json, "print JSON");
   return [cli]() {
     if (cli->objective != "phi" && cli->objective != "normalised") throw std::invalid_argument("--objective: phi or normalised");
+    if (!(cli->window_deg > 0.0 && cli->window_deg <= 180.0) || !(cli->window_m > 0.0 && cli->window_m <= 100.0))
+      throw std::invalid_argument("--window-deg must be in (0, 180] and --window-m in (0, 100]");
     const nlohmann::json out = analyse_file(*cli);
     if (cli->json)
       std::cout << out.dump(2) << '\n';

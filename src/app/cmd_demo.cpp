@@ -37,7 +37,8 @@ CommandRunner add_demo_command(CLI::App& app) {
   command->add_option("--starts", cli->starts, "random starts besides the guess")->capture_default_str();
   command->add_option("--objective", cli->objective, "phi, normalised or coverage")->capture_default_str();
   return [cli]() {
-    if (cli->frames < 1 || cli->lidar_beams < 4) throw std::invalid_argument("--frames >= 1 and --lidar-beams >= 4");
+    if (cli->frames < 1 || cli->frames > 10000 || cli->lidar_beams < 4)
+      throw std::invalid_argument("--frames must be 1 to 10000 and --lidar-beams at least 4");
     SyntheticDatasetOptions sim;
     sim.layout = cli->layout == "orr" ? DatasetLayout::kOrr : DatasetLayout::kBoreas;
     if (cli->layout != "orr" && cli->layout != "boreas") throw std::invalid_argument("--layout: boreas or orr");

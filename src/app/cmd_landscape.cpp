@@ -1,12 +1,15 @@
 // liraco landscape DATASET --center ...: cost curves, slices and grids into HDF5.
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/search/landscape.hpp"
+#include "liraco/io/pending_output.hpp"
 #include "report_format.hpp"
+#include "work_budget.hpp"
 #include "xi_source.hpp"
 
 namespace liraco::app {
@@ -27,6 +30,7 @@ struct LandscapeCli {
   std::string grid = "none";
   double grid_range_deg = 2.0, grid_range_m = 0.5;
   int grid_steps = 9;
+  WorkBudget budget;
 };
 
 // Every engine setting (engine_cli's own list), plus provenance: the resume check covers all.
@@ -76,8 +80,10 @@ CommandRunner add_landscape_command(CLI::App& app) {
   command->add_option("--grid-range-deg", cli->grid_range_deg)->capture_default_str();
   command->add_option("--grid-range-m", cli->grid_range_m)->capture_default_str();
   command->add_option("--grid-steps", cli->grid_steps, "samples per grid axis")->capture_default_str();
+  cli->budget.add_to(*command);
   return [cli]() {
     cli->engine.resolve();
+    check_output_writable(cli->out);
     const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     LandscapeSpec spec;
@@ -90,7 +96,13 @@ CommandRunner add_landscape_command(CLI::App& app) {
                cli->curve_range_ms);
     add_grid(spec, parse_parameter_list(cli->grid), cli->grid_range_deg, cli->grid_range_m, cli->grid_steps,
              cli->curve_range_ms);
+    const double samples = landscape_evaluations(spec);
+    if (samples > kMaxLandscapeSamples)
+      throw std::invalid_argument("the landscape would have " + (std::ostringstream() << samples).str() +
+                                  " samples; at most 2.5e8 fit in memory");
     const CostFunction cost = build_cost(dataset, cli->engine);
+    const Eigen::Isometry3d T_centre = T_from_xi(spec.centre, mount);
+    announce_work("landscape", samples, seconds_per_call([&] { cost.evaluate(T_centre); }), cli->budget);
     Progress progress("landscape rows", 0);
     const LandscapeRunInfo info = run_landscape(cost, spec, metadata_of(*cli, dataset, cost), cli->out,
                                                 [&progress](std::size_t done, std::size_t total) {

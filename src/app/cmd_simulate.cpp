@@ -1,4 +1,5 @@
 // liraco simulate: a simulated rig and scene written in the real ORR or Boreas layout.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -73,7 +74,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
     options.lidar_model = cli->lidar_model;
     options.radar_model = cli->radar_model;
     options.radar_multipath = cli->radar_multipath;
-    if (cli->frames < 1) throw std::invalid_argument("--frames must be at least 1");
+    if (cli->frames < 1 || cli->frames > 10000) throw std::invalid_argument("--frames must be 1 to 10000");
     options.frames = cli->frames;
     if (!(cli->frame_spacing_m > 0.0 && cli->frame_spacing_m <= 1000.0))
       throw std::invalid_argument("--frame-spacing must be in (0, 1000] m");
@@ -87,6 +88,8 @@ CommandRunner add_simulate_command(CLI::App& app) {
       options.speed_mps = speed;
       options.yaw_rate_degps = yaw_rate;
       if (!(speed > 0.0)) throw std::invalid_argument("--drive: the speed must be positive");
+      if (!(speed <= 100.0 && std::abs(yaw_rate) <= 360.0))
+        throw std::invalid_argument("--drive: a vehicle's speed is at most 100 m/s and its yaw rate 360 deg/s");
     }
     if (!(cli->drive_sweep_spacing_m >= 0.0 && cli->drive_sweep_spacing_m <= 1000.0))
       throw std::invalid_argument("--sweep-spacing must be in [0, 1000] m");

@@ -10,8 +10,8 @@ void DatasetCli::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--azimuth-reading", azimuth_reading,
                      "centre (encoder angle is the row centre) or start; default: the dataset's");
-  command.add_option("--radar-resolution", resolution_m, "override the radar range resolution [m/bin]");
-  command.add_option("--radar-range-offset", range_offset_m, "override the radar range offset [m]");
+  resolution_option = command.add_option("--radar-resolution", resolution_m, "override the radar range resolution [m/bin]");
+  range_offset_option = command.add_option("--radar-range-offset", range_offset_m, "override the radar range offset [m]");
   command.add_option("--first-frame", first_frame, "skip frames before this index")->capture_default_str();
   command.add_option("--frames", max_frames, "use at most this many frames (0: all)")->capture_default_str();
   command.add_flag("--stationary-only", stationary_only, "keep only stationary frames");
@@ -28,11 +28,15 @@ DatasetOptions DatasetCli::options() const {
   DatasetOptions options;
   options.pairing = pairing_from_name(pairing);
   if (!azimuth_reading.empty()) options.azimuth_reading = azimuth_reading_from_name(azimuth_reading);
-  if (resolution_m != 0.0) {
-    if (!(resolution_m > 0.0)) throw std::invalid_argument("--radar-resolution must be positive");
+  if (resolution_option != nullptr && resolution_option->count() > 0) {
+    if (!(resolution_m > 0.0 && resolution_m <= 10.0))
+      throw std::invalid_argument("--radar-resolution must be in (0, 10] m per bin");
     options.radar_resolution_m = resolution_m;
   }
-  if (!std::isnan(range_offset_m)) options.radar_range_offset_m = range_offset_m;
+  if (range_offset_option != nullptr && range_offset_option->count() > 0) {
+    if (!(std::abs(range_offset_m) <= 100.0)) throw std::invalid_argument("--radar-range-offset must be within +-100 m");
+    options.radar_range_offset_m = range_offset_m;
+  }
   if (first_frame < 0 || max_frames < 0)
     throw std::invalid_argument("--first-frame and --frames must not be negative");
   options.first_frame = first_frame;

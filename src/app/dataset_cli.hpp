@@ -11,8 +11,10 @@ struct DatasetCli {
   std::string root;
   std::string pairing = "nearest";
   std::string azimuth_reading;
-  double resolution_m = 0.0;
-  double range_offset_m = std::numeric_limits<double>::quiet_NaN();
+  double resolution_m = 0.0;     // read only when given (resolution_option)
+  double range_offset_m = 0.0;   // read only when given (range_offset_option)
+  CLI::Option* resolution_option = nullptr;
+  CLI::Option* range_offset_option = nullptr;
   int first_frame = 0;
   int max_frames = 0;
   bool stationary_only = false;

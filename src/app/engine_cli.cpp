@@ -14,7 +14,7 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_option("--vertical-beamwidth", occ.vertical_beamwidth_deg, "dB_V [deg]")->capture_default_str();
   command.add_option("--horizontal-beamwidth", occ.horizontal_beamwidth_deg, "dB_H [deg]")->capture_default_str();
   command.add_option("--max-range", occ.max_range_m, "radar crop [m]")->capture_default_str();
-  command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
+  min_range_option = command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
   command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper or box")->capture_default_str();
   command.add_option("--objective", objective,
                      "what the searches maximise: phi (the paper's), normalised (phi / in-band weight) or coverage "
@@ -50,7 +50,11 @@ void EngineCli::resolve() {
   cost.coverage.validate();
   prepare.index = index_kind_from_name(index);
   prepare.lidar.ground.enabled = !no_ground_removal;
-  if (min_range_m >= 0.0) prepare.occupancy.min_range_m = min_range_m;
+  if (min_range_option != nullptr && min_range_option->count() > 0) {
+    if (!(min_range_m >= 0.0 && min_range_m < prepare.occupancy.max_range_m))
+      throw std::invalid_argument("--min-range must be >= 0 and below --max-range");
+    prepare.occupancy.min_range_m = min_range_m;
+  }
   if (!(prepare.lidar.min_range_m >= 0.0) || !(prepare.lidar.max_range_m > prepare.lidar.min_range_m))
     throw std::invalid_argument("--lidar-min-range must be >= 0 and below --lidar-max-range");
   if (motion_compensation != "auto" && motion_compensation != "on" && motion_compensation != "off")
@@ -59,7 +63,8 @@ void EngineCli::resolve() {
   prepare.restrainer = cost.restrainer;
   if (!std::isfinite(time_offset_ms) || std::abs(time_offset_ms) > 1000.0)
     throw std::invalid_argument("--lidar-time-offset-ms must be finite and within +-1000 ms");
-  if (cost.num_threads < 0) throw std::invalid_argument("--threads must not be negative");
+  if (cost.num_threads < 0 || cost.num_threads > kMaxThreads)
+    throw std::invalid_argument("--threads must be 0 (all cores) to " + std::to_string(kMaxThreads));
   prepare.occupancy.validate();
 }
 

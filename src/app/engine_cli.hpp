@@ -16,7 +16,8 @@ struct EngineCli {
   std::string objective = "phi";
   bool normalised = false;
   std::string index = "auto";
-  double min_range_m = -1.0;
+  double min_range_m = 0.0;  // read only when given (min_range_option)
+  CLI::Option* min_range_option = nullptr;
   bool no_ground_removal = false;
   double time_offset_ms = 0.0;
   std::string motion_compensation = "auto";

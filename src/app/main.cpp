@@ -1,9 +1,23 @@
 // liraco: targetless LiDAR / scanning-radar extrinsic calibration. Errors become one line on
-// stderr and a non-zero exit.
+// stderr and a non-zero exit: 2 for a command line the parser rejects, 1 for everything else.
 #include <iostream>
 #include <map>
 
 #include "liraco/app/commands.hpp"
+#include "liraco/io/input_error.hpp"
+#include "option_values.hpp"
+
+namespace {
+
+constexpr int kUsageExit = 2;
+constexpr int kFailureExit = 1;
+
+int usage_error(const std::string& message) {
+  std::cerr << "liraco: error: " << liraco::printable_excerpt(message, 400) << " (see --help)\n";
+  return kUsageExit;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"liraco " LIRACO_VERSION
@@ -23,13 +37,19 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    if (error.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(error);  // --help
+    return usage_error(error.what());
   }
   try {
-    for (CLI::App* command : app.get_subcommands()) return runners.at(command->get_name())();
+    for (CLI::App* command : app.get_subcommands()) {
+      liraco::app::check_option_values(*command);
+      return runners.at(command->get_name())();
+    }
+  } catch (const liraco::app::OptionValueError& error) {
+    return usage_error(error.what());
   } catch (const std::exception& error) {
-    std::cerr << "liraco: error: " << error.what() << '\n';
-    return 1;
+    std::cerr << "liraco: error: " << liraco::printable_excerpt(error.what(), 600) << '\n';
+    return kFailureExit;
   }
-  return 1;
+  return kFailureExit;
 }

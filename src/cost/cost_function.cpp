@@ -395,6 +395,8 @@ double CostValue::objective(const CostOptions& options) const {
 
 CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options)
     : frames_(std::move(frames)), options_(options) {
+  if (options_.num_threads < 0 || options_.num_threads > kMaxThreads)
+    throw std::invalid_argument("the thread count must be 0 (all cores) to " + std::to_string(kMaxThreads));
   for (const PreparedFrame& frame : frames_)
     if (frame.posed && frame.posed->restrainer() != options_.restrainer)
       throw std::invalid_argument("posed frusta were prepared for another restrainer");

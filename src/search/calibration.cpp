@@ -78,9 +78,12 @@ void CalibrationOptions::validate() const {
   algorithm_from_name(algorithm);
   if (!(bound_deg > 0.0) || !(bound_m > 0.0)) throw std::invalid_argument("bounds must be positive");
   if (!(initial_step_deg > 0.0) || !(initial_step_m > 0.0)) throw std::invalid_argument("initial steps must be positive");
-  if (max_evaluations < 1) throw std::invalid_argument("the evaluation budget must be at least 1");
-  if (random_starts < 0) throw std::invalid_argument("the number of random starts must not be negative");
-  if (polish_rounds < 0 || !(polish_step_deg > 0.0) || !(polish_step_m > 0.0))
+  if (max_evaluations < 1 || max_evaluations > 1000000)
+    throw std::invalid_argument("the evaluation budget per start must be 1 to 1000000");
+  if (random_starts < 0 || random_starts > 1000) throw std::invalid_argument("the number of random starts must be 0 to 1000");
+  if (!std::isfinite(bound_deg) || !std::isfinite(bound_m) || bound_deg > 180.0 || bound_m > 100.0)
+    throw std::invalid_argument("bounds must be at most 180 deg and 100 m");
+  if (polish_rounds < 0 || polish_rounds > 100 || !(polish_step_deg > 0.0) || !(polish_step_m > 0.0))
     throw std::invalid_argument("--polish-rounds must not be negative and the polish steps must be positive");
   if (start_spread_deg > bound_deg || start_spread_m > bound_m)
     throw std::invalid_argument("random starts must lie inside the bounds (spread <= bound)");

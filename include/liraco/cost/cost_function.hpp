@@ -14,11 +14,15 @@
 
 namespace liraco {
 
+// More threads than this only fail to start (each needs its own stack); no machine this runs
+// on has more cores.
+constexpr int kMaxThreads = 1024;
+
 struct CostOptions {
   Restrainer restrainer = Restrainer::kParabolic;
   Objective objective = Objective::kPhi;
   CoverageOptions coverage;  // used when objective is kCoverage
-  int num_threads = 0;      // 0: OpenMP's default
+  int num_threads = 0;      // 0: OpenMP's default; at most kMaxThreads
   // The LiDAR scans were taken this long after their stamps, in the radar's clock: each frame's
   // points are moved by the sweep's ego-motion over it (frames without ego-motion are not).
   double lidar_time_offset_s = 0.0;

@@ -1,0 +1,50 @@
+#include "option_values.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <string>
+
+namespace liraco::app {
+namespace {
+
+// Options whose documented values include 'inf' (a tolerance ignored, no range limit).
+const std::set<std::string> kInfinityAllowed = {"--tolerance", "--lidar-max-range"};
+
+// A token strtod reads whole as NaN or an infinity (also "1e999", which overflows).
+bool is_non_finite_number(const std::string& token) {
+  if (token.empty()) return false;
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  return end == token.c_str() + token.size() && !std::isfinite(value);
+}
+
+bool is_nan_token(const std::string& token) {
+  char* end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  return !token.empty() && end == token.c_str() + token.size() && std::isnan(value);
+}
+
+}  // namespace
+
+void check_option_values(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->get_lnames().empty()) continue;  // positional (a path) or short-only
+    const std::string long_name = "--" + option->get_lnames().front();
+    const bool infinity_allowed = kInfinityAllowed.count(long_name) > 0;
+    for (const std::string& value : option->results()) {
+      std::string token;
+      for (std::size_t i = 0; i <= value.size(); ++i) {
+        if (i < value.size() && value[i] != ',' && value[i] != ':') {
+          token += value[i];
+          continue;
+        }
+        if (infinity_allowed ? is_nan_token(token) : is_non_finite_number(token))
+          throw OptionValueError(long_name + ": '" + value + "' is not a finite number");
+        token.clear();
+      }
+    }
+  }
+}
+
+}  // namespace liraco::app
