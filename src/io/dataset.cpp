@@ -33,8 +33,13 @@ std::vector<TimedFile> list_timed_files(const std::string& folder, const std::st
       problems.push_back({entry.path().string(), "file name is not a timestamp in microseconds", false});
     }
   }
-  std::sort(files.begin(), files.end(),
-            [](const TimedFile& a, const TimedFile& b) { return a.time_us < b.time_us; });
+  std::sort(files.begin(), files.end(), [](const TimedFile& a, const TimedFile& b) {
+    return a.time_us < b.time_us || (a.time_us == b.time_us && a.path < b.path);
+  });
+  for (std::size_t i = 1; i < files.size(); ++i)
+    if (files[i].time_us == files[i - 1].time_us)
+      problems.push_back({files[i].path, "names the same time as " + fs::path(files[i - 1].path).filename().string() +
+                                             " (one scan counted twice?)", true});
   return files;
 }
 
@@ -114,8 +119,10 @@ EgoMotionByRadarTime read_ego_motion(Dataset& dataset) {
     return {};
   }
   try {
-    return dataset.layout == DatasetLayout::kOrr ? load_orr_radar_odometry(path.string())
-                                                 : load_boreas_radar_poses(path.string());
+    EgoMotionByRadarTime motions = dataset.layout == DatasetLayout::kOrr ? load_orr_radar_odometry(path.string())
+                                                                         : load_boreas_radar_poses(path.string());
+    if (motions.empty()) dataset.problems.push_back({path.string(), "has no rows: no ego-motion, so no speed per sweep", false});
+    return motions;
   } catch (const InputError& error) {
     dataset.problems.push_back({error.path(), error.problem(), true});
     return {};
@@ -158,6 +165,17 @@ void select_frames(Dataset& dataset, const DatasetOptions& options) {
   dataset.frames = std::move(selected);
 }
 
+// A sweep that contributes nothing, or is shaped unlike the dataset's first, is a fault.
+void check_sweep(const RadarSweep& sweep, const RadarSweep* first) {
+  if (std::none_of(sweep.row_valid.begin(), sweep.row_valid.end(), [](bool valid) { return valid; }))
+    throw InputError(sweep.source_path, "every row is flagged invalid: the sweep holds no data");
+  if (first != nullptr && (sweep.num_rows != first->num_rows || sweep.num_bins != first->num_bins))
+    throw InputError(sweep.source_path, "is " + std::to_string(sweep.num_rows) + " x " + std::to_string(sweep.num_bins) +
+                                            " (rows x bins); the dataset's first sweep, " +
+                                            fs::path(first->source_path).filename().string() + ", is " +
+                                            std::to_string(first->num_rows) + " x " + std::to_string(first->num_bins));
+}
+
 std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFile>& files,
                                     const DatasetOptions& options) {
   std::vector<RadarSweep> sweeps;
@@ -165,6 +183,7 @@ std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFil
     try {
       RadarSweep sweep = load_oxford_radar_png(file.path);
       set_radar_reading(sweep, dataset.layout, options);
+      check_sweep(sweep, sweeps.empty() ? nullptr : &sweeps.front());
       sweeps.push_back(std::move(sweep));
     } catch (const InputError& error) {
       dataset.problems.push_back({error.path(), error.problem(), true});

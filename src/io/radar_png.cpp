@@ -68,6 +68,16 @@ std::int64_t read_le64(const std::uint8_t* p) {
   return static_cast<std::int64_t>(value);
 }
 
+// A rotating antenna's encoder advances from row to row and wraps once at most; a sweep whose
+// counts mostly stand still or step back is not one turn of a radar.
+void check_encoder_advances(const RadarSweep& sweep, const std::string& name) {
+  int forward = 0;
+  for (int row = 1; row < sweep.num_rows; ++row) forward += sweep.encoder_count[row] > sweep.encoder_count[row - 1];
+  if (2 * forward < sweep.num_rows - 1)
+    throw InputError(name, "the encoder counts do not advance from row to row (" + std::to_string(forward) + " of " +
+                               std::to_string(sweep.num_rows - 1) + " steps forward): not a rotating sweep");
+}
+
 }  // namespace
 
 RadarSweep decode_oxford_radar_png(const std::vector<std::uint8_t>& png_bytes,
@@ -101,6 +111,7 @@ RadarSweep decode_oxford_radar_png(const std::vector<std::uint8_t>& png_bytes,
   for (int row = 1; row < height; ++row)
     if (sweep.row_time_us[row] < sweep.row_time_us[row - 1])
       throw InputError(name, "row timestamps go backwards at row " + std::to_string(row));
+  check_encoder_advances(sweep, name);
   return sweep;
 }
 

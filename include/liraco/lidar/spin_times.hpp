@@ -4,9 +4,10 @@
 //
 // The points are stored in firing order within each ring, every ring covering one turn from
 // the same start azimuth (checked on the ORR sample: every ring starts at ~93.7 deg and ends
-// at ~92.6 deg). So the first point's azimuth marks the start of the spin, the sign of most
-// consecutive azimuth steps gives its direction, and a point's share of the turn past the start
-// is its share of the spin period.
+// at ~92.6 deg). So the first points' azimuths mark the start of the spin (the first one that
+// agrees with those after it: one stray or zero point does not move every point's time), the
+// sign of most consecutive azimuth steps gives its direction, and a point's share of the turn
+// past the start is its share of the spin period.
 #include <string>
 #include <vector>
 
