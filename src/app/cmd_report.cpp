@@ -7,6 +7,13 @@
 #include "liraco/io/input_error.hpp"
 
 namespace liraco::app {
+namespace {
+
+// analysis/report.py's exit codes when it has printed the one line itself.
+constexpr int kReportedBadInput = 3;
+constexpr int kReportedMissingModules = 4;
+
+}  // namespace
 
 CommandRunner add_report_command(CLI::App& app) {
   auto folder = std::make_shared<std::string>();
@@ -15,10 +22,9 @@ CommandRunner add_report_command(CLI::App& app) {
   return [folder]() {
     if (!std::filesystem::is_directory(*folder)) throw InputError(*folder, "not a folder");
     const int status = run_analysis_script("report.py", {*folder}, false);
-    if (status != 0)
-      throw InputError(*folder, "analysis/report.py failed (exit " + std::to_string(status) +
-                                    "); it needs Debian's python3-numpy, python3-h5py and python3-matplotlib");
-    return 0;
+    if (status == 0) return 0;
+    if (status == kReportedBadInput || status == kReportedMissingModules) return 1;  // its one line is printed
+    throw InputError(*folder, "analysis/report.py failed (exit " + std::to_string(status) + ")");
   };
 }
 
