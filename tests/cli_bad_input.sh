@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad input and bad options: each gives exactly one line on stderr and a non-zero exit.
 set -u
-liraco="$1"
+liraco="$(realpath "$1")"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -62,6 +62,107 @@ expect_one_line_error "truncated LiDAR scan" "not a whole number" "$liraco" cost
 cp -r "$data" "$tmp/badpng" && f=$(ls "$tmp/badpng/radar/"*.png | head -1) && head -c 300 "$f" >"$f.cut" && mv "$f.cut" "$f"
 expect_one_line_error "truncated radar PNG" "PNG" "$liraco" cost "$tmp/badpng"
 [ ! -e "$tmp/r/calibration.json" ] || { echo "FAIL: a failed run left a result file"; failures=$((failures + 1)); }
+
+check() {  # description, then a test command that must succeed
+  local description="$1"
+  shift
+  if "$@"; then echo "ok: $description"; else echo "FAIL: $description"; failures=$((failures + 1)); fi
+}
+
+# Resource limits and options: every value checked, parser errors one line with exit 2.
+expect_one_line_error "absurd thread count" "--threads must be 0" "$liraco" cost "$data" --threads 100000
+"$liraco" cost "$data" --bogus >/dev/null 2>"$tmp/err"
+check "a parser error is one prefixed line with exit 2" test $? -eq 2 -a "$(wc -l <"$tmp/err")" -eq 1
+check "the parser error names liraco" grep -q "^liraco: error: " "$tmp/err"
+expect_one_line_error "nan option" "--v-th: 'nan' is not a finite number" "$liraco" cost "$data" --v-th nan
+expect_one_line_error "infinite weight" "--strong-weight: 'inf'" "$liraco" cost "$data" --strong-weight inf
+expect_one_line_error "zero radar resolution" "--radar-resolution must be" "$liraco" cost "$data" --radar-resolution 0
+expect_one_line_error "nan range offset" "--radar-range-offset" "$liraco" cost "$data" --radar-range-offset nan
+expect_one_line_error "nan minimum range" "--min-range" "$liraco" cost "$data" --min-range nan
+expect_one_line_error "negative minimum range" "--min-range must be" "$liraco" cost "$data" --min-range -3
+expect_one_line_error "yaw 1e20" "within +-360 deg" "$liraco" cost "$data" --xi 0,0,1e20,0,0,0
+printf -- '1 0 0 0\n0 1 0 0\n0 0 1 1e300\n0 0 0 1\n' >"$tmp/far.txt"
+expect_one_line_error "an extrinsic 1e300 m away" "far.txt: a translation beyond" "$liraco" calibrate "$data" --init "$tmp/far.txt" --out "$tmp/r"
+printf '1 0 0\0\001zz 0\n' >"$tmp/binary.txt"
+expect_one_line_error "a binary guess file: the NUL escaped, the line whole" "'0\\\\x00\\\\x01zz' is not a finite number" "$liraco" calibrate "$data" --init "$tmp/binary.txt" --out "$tmp/r"
+head -c 200000 /dev/zero | tr '\0' '[' >"$tmp/nested.json"
+"$liraco" calibrate "$data" --init "$tmp/nested.json" --out "$tmp/r" 2>"$tmp/err" >/dev/null
+check "a 200 KB nested guess gives a short line" test "$(wc -c <"$tmp/err")" -lt 1200 -a "$(wc -l <"$tmp/err")" -eq 1
+mkfifo "$tmp/fifo.json"
+expect_one_line_error "a FIFO as the guess" "not a regular file" timeout 20 "$liraco" calibrate "$data" --init "$tmp/fifo.json" --out "$tmp/r"
+expect_one_line_error "overlay frame out of range" "--overlay-frame 99" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --overlay-frame 99 --out "$tmp/r"
+start=$(date +%s)
+expect_one_line_error "unwritable output, before the search" "/proc/x" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --out /proc/x
+check "the unwritable output is found within 20 s" test $(( $(date +%s) - start )) -lt 20
+expect_one_line_error "curve sampling overflow" "more than 1000001 samples" "$liraco" landscape "$data" --curves yaw --curve-range-deg 1e9 --curve-step-deg 1e-9 --out "$tmp/l.h5"
+expect_one_line_error "a grid of 1e15 evaluations" "at most 2.5e8" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 100000 --out "$tmp/l.h5"
+expect_one_line_error "a grid beyond the budget" "give --force" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 300 --out "$tmp/l.h5"
+expect_one_line_error "a global grid beyond the budget" "give --force" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --global --grid-steps 30 --out "$tmp/r"
+expect_one_line_error "too many trials" "give --force" "$liraco" trials "$data" --trials 200000 --out "$tmp/t.h5"
+(cd "$tmp" && mkdir -p cwd && cd cwd && "$liraco" landscape "$data" --curves yaw --curve-range-deg 0.2 --out "" >/dev/null 2>"$tmp/err")
+check "an empty --out is refused" grep -q "output path must name a file" "$tmp/err"
+check "an empty --out leaves nothing in the folder" test -z "$(ls -A "$tmp/cwd")"
+expect_one_line_error "convexity window 0" "--window-deg must be" "$liraco" convexity "$tmp/none.h5" --window-deg 0
+expect_one_line_error "convexity window -1" "--window-deg must be" "$liraco" convexity "$tmp/none.h5" --window-deg -1
+expect_one_line_error "convexity window nan" "--window-deg: 'nan'" "$liraco" convexity "$tmp/none.h5" --window-deg nan
+
+# Numbers in the ego-motion CSV go through the checked parser.
+poses=applanix/radar_poses.csv
+for cell in nan inf 1e300; do
+  cp -r "$data" "$tmp/csv-$cell"
+  awk -F, -v OFS=, -v cell="$cell" 'NR == 3 { $5 = cell } { print }' "$data/$poses" >"$tmp/csv-$cell/$poses"
+  expect_one_line_error "a CSV cell $cell" "$poses: line 3" "$liraco" cost "$tmp/csv-$cell"
+done
+cp -r "$data" "$tmp/csv-header" && head -1 "$data/$poses" >"$tmp/csv-header/$poses"
+"$liraco" inspect "$tmp/csv-header" >"$tmp/out" 2>&1
+check "a CSV with only its header is a warning" grep -q "warning: .*has no rows" "$tmp/out"
+cp -r "$data" "$tmp/twice" && f=$(ls "$tmp/twice/radar/" | head -1) && cp "$tmp/twice/radar/$f" "$tmp/twice/radar/0$f"
+expect_one_line_error "the same sweep under two names" "names the same time as" "$liraco" cost "$tmp/twice"
+
+# Resume verifies the checkpoint instead of trusting it.
+largs=(landscape "$data" --curves yaw,x --curve-range-deg 0.3 --curve-range-m 0.1 --slices yaw:x --slice-steps 5)
+head -c 5000 /dev/urandom >"$tmp/lie.h5.partial"
+"$liraco" "${largs[@]}" --out "$tmp/lie.h5" >"$tmp/out" 2>&1
+check "a foreign checkpoint is not resumed" grep -q "(0 resumed)" "$tmp/out"
+
+# Every output the CLI writes: a link planted at its name or its old temporary name is never
+# written through.
+echo precious >"$tmp/victim"
+victim_intact() { [ "$(cat "$tmp/victim")" = precious ]; }
+mkdir -p "$tmp/linked"
+for name in calibration.json T_radar_lidar.txt overlay.h5 overlay.png; do
+  ln -s "$tmp/victim" "$tmp/linked/$name.partial"
+done
+ln -s "$tmp/victim" "$tmp/linked/calibration.json"
+"$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --starts 0 --max-evals 30 --no-profile --out "$tmp/linked" >/dev/null 2>&1
+check "calibrate: planted links not written through" victim_intact
+check "calibrate: calibration.json is a file, not the link" test -f "$tmp/linked/calibration.json" -a ! -L "$tmp/linked/calibration.json"
+ln -s "$tmp/victim" "$tmp/landscape.h5.partial"
+expect_one_line_error "landscape: a link at the checkpoint" "symbolic link" "$liraco" "${largs[@]}" --out "$tmp/landscape.h5"
+rm "$tmp/landscape.h5.partial" && ln -s "$tmp/victim" "$tmp/landscape.h5"
+"$liraco" "${largs[@]}" --out "$tmp/landscape.h5" >/dev/null 2>&1
+check "landscape: a link at the output is replaced" test -f "$tmp/landscape.h5" -a ! -L "$tmp/landscape.h5"
+ln -s "$tmp/victim" "$tmp/trials.h5.partial" && ln -s "$tmp/victim" "$tmp/trials.h5"
+"$liraco" trials "$data" --trials 1 --starts 0 --max-evals 20 --no-profile --out "$tmp/trials.h5" >/dev/null 2>&1
+check "trials: planted links not written through" test -f "$tmp/trials.h5" -a ! -L "$tmp/trials.h5"
+mkdir -p "$tmp/sim" "$tmp/elsewhere" && ln -s "$tmp/elsewhere" "$tmp/sim/radar"
+expect_one_line_error "simulate: a planted subfolder" "exists and is not empty" "$liraco" simulate --frames 1 --lidar-beams 8 --out "$tmp/sim"
+check "simulate: nothing written through the linked folder" test -z "$(ls -A "$tmp/elsewhere")"
+ln -s "$tmp/victim" "$tmp/linked/report.html" && ln -s "$tmp/victim" "$tmp/linked/report.html.partial"
+"$liraco" report "$tmp/linked" >/dev/null 2>&1
+check "report: planted links not written through" test -f "$tmp/linked/report.html" -a ! -L "$tmp/linked/report.html"
+rm -rf "$tmp/linked/figures" && ln -s "$tmp/elsewhere" "$tmp/linked/figures"
+expect_one_line_error "report: a linked figures folder" "symbolic link" "$liraco" report "$tmp/linked"
+check "no output wrote through any planted link" victim_intact
+
+# report on broken result folders: one line, nothing created.
+mkdir -p "$tmp/empty" "$tmp/braces" "$tmp/corrupt"
+expect_one_line_error "report on an empty folder" "nothing to report" "$liraco" report "$tmp/empty"
+check "report on an empty folder creates nothing" test -z "$(ls -A "$tmp/empty")"
+echo '{}' >"$tmp/braces/calibration.json"
+expect_one_line_error "report on {}" "not a liraco calibration result" "$liraco" report "$tmp/braces"
+head -c 3000 /dev/urandom >"$tmp/corrupt/overlay.h5"
+expect_one_line_error "report on a corrupt overlay" "overlay.h5" "$liraco" report "$tmp/corrupt"
 
 echo "$failures failures"
 [ "$failures" -eq 0 ]
