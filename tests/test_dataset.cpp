@@ -6,7 +6,7 @@
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/synth/sensor_models.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
 #include "test_support.hpp"

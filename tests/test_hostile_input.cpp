@@ -20,7 +20,7 @@
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/hdf5_file.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/io/landscape_checkpoint.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "liraco/io/radar_png.hpp"

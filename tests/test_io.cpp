@@ -16,7 +16,7 @@
 #include "liraco/io/dataset.hpp"
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/io/lidar_bin.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "test_support.hpp"

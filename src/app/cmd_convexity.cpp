@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "liraco/app/commands.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/search/landscape_analysis.hpp"

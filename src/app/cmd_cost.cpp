@@ -5,7 +5,7 @@
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco::app {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "analysis_scripts.hpp"
 #include "liraco/app/commands.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco::app {
 namespace {

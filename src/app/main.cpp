@@ -4,7 +4,7 @@
 #include <map>
 
 #include "liraco/app/commands.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "option_values.hpp"
 
 namespace {

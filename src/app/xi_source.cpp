@@ -4,7 +4,7 @@
 
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco::app {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/lidar/beam_density.hpp"
 #include "liraco/motion/planar_motion.hpp"
 #include "liraco/util/parallel_for_each.hpp"

@@ -9,7 +9,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/geometry/extrinsic.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/util/checked_number.hpp"
 
 namespace liraco {

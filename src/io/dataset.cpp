@@ -8,7 +8,7 @@
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/ego_motion_files.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "liraco/lidar/spin_times.hpp"
 

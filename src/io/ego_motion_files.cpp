@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "liraco/io/csv_table.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {

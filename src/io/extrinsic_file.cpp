@@ -5,7 +5,7 @@
 
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco {
 

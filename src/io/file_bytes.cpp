@@ -8,7 +8,7 @@
 #include <iterator>
 #include <sstream>
 
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/io/pending_output.hpp"
 
 namespace liraco {

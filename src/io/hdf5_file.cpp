@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco {
 namespace {

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco {
 namespace {

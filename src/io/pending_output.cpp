@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace fs = std::filesystem;
 

@@ -8,7 +8,7 @@
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco {
 namespace {

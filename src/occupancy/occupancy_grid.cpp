@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "liraco/geometry/rotation.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace liraco {
 namespace {

@@ -9,7 +9,7 @@ if(NOT LIRACO_FUZZ OR NOT LIRACO_CLANGXX)
 endif()
 set(LIRACO_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz harness runs in the tests")
 set(src ${PROJECT_SOURCE_DIR}/src)
-set(common_sources ${src}/io/input_error.cpp ${src}/io/file_bytes.cpp ${src}/io/pending_output.cpp
+set(common_sources ${src}/util/input_error.cpp ${src}/io/file_bytes.cpp ${src}/io/pending_output.cpp
     ${src}/util/checked_number.cpp)
 set(extrinsic_sources ${src}/io/calib_files.cpp ${src}/io/extrinsic_file.cpp ${src}/geometry/extrinsic.cpp
     ${src}/geometry/rotation.cpp)

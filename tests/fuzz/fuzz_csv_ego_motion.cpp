@@ -6,7 +6,7 @@
 
 #include "liraco/io/csv_table.hpp"
 #include "liraco/io/ego_motion_files.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/calib_files.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "fuzz_checks.hpp"
 
 namespace {

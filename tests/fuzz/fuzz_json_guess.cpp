@@ -5,7 +5,7 @@
 
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/io/extrinsic_file.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "fuzz_checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

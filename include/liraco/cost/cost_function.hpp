@@ -10,7 +10,7 @@
 #include "liraco/cost/objective.hpp"
 #include "liraco/cost/direction_groups.hpp"
 #include "liraco/cost/prepared_frame.hpp"
-#include "liraco/cost/restrainer.hpp"
+#include "liraco/occupancy/restrainer.hpp"
 
 namespace liraco {
 

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "liraco/cost/restrainer.hpp"
+#include "liraco/occupancy/restrainer.hpp"
 #include "liraco/data/frame.hpp"
 #include "liraco/index/containment_index.hpp"
 #include "liraco/index/posed_frusta_index.hpp"

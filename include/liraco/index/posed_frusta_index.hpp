@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "liraco/cost/restrainer.hpp"
+#include "liraco/occupancy/restrainer.hpp"
 #include "liraco/index/embree_user_scene.hpp"
 #include "liraco/index/frustum_runs.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"

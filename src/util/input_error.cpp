@@ -1,4 +1,4 @@
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "liraco/cost/restrainer.hpp"
+#include "liraco/occupancy/restrainer.hpp"
 
 #include <stdexcept>
 

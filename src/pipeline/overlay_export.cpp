@@ -1,4 +1,4 @@
-#include "liraco/io/overlay_export.hpp"
+#include "liraco/pipeline/overlay_export.hpp"
 
 #include <filesystem>
 
