@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "liraco/io/hdf5_file.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/search/landscape.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/landscape_analysis.hpp"
 #include "liraco/search/occupancy_pyramid.hpp"
 #include "liraco/search/profile_uncertainty.hpp"
-#include "liraco/search/trials.hpp"
+#include "liraco/pipeline/trials.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"

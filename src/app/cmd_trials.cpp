@@ -11,7 +11,7 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/hdf5_file.hpp"
-#include "liraco/search/trials.hpp"
+#include "liraco/pipeline/trials.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
@@ -91,6 +91,8 @@ void write_result(Hdf5File& file, const std::string& group, const TrialsResult& 
   write_vector("/objective_start", r.objective_start);
   write_vector("/objective_end", r.objective_end);
   write_vector("/evaluations", std::vector<double>(r.evaluations.begin(), r.evaluations.end()));
+  file.create_int64_dataset(group + "/trial_seed", {n});
+  file.write_int64_row(group + "/trial_seed", 0, std::vector<std::int64_t>(r.seeds.begin(), r.seeds.end()));
   if (!r.reported_sigma.empty()) write_matrix("/reported_sigma", r.reported_sigma);
   std::vector<double> success;
   for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);

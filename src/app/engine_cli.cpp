@@ -31,7 +31,7 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_flag("--beam-density-weighting", prepare.lidar.beam_density_weighting,
                    "weigh each LiDAR point by its ring's elevation spacing (undoes dense-ring bias; not the paper's cost)");
   command.add_option("--index", index, "containment index: auto, polar or embree")->capture_default_str();
-  command.add_option("--motion-compensation", motion_compensation,
+  command.add_option("--motion-compensation", motion_compensation_text,
                      "on: pose each radar row by its time and deskew the LiDAR (needs ego-motion; one frame per "
                      "scan); off; auto: on when the vehicle moves")
       ->capture_default_str();
@@ -47,7 +47,6 @@ void EngineCli::resolve() {
     if (cost.objective == Objective::kCoverage) throw std::invalid_argument("--normalised contradicts --objective coverage");
     cost.objective = Objective::kNormalised;
   }
-  cost.coverage.validate();
   prepare.index = index_kind_from_name(index);
   prepare.lidar.ground.enabled = !no_ground_removal;
   if (min_range_option != nullptr && min_range_option->count() > 0) {
@@ -55,17 +54,11 @@ void EngineCli::resolve() {
       throw std::invalid_argument("--min-range must be >= 0 and below --max-range");
     prepare.occupancy.min_range_m = min_range_m;
   }
-  if (!(prepare.lidar.min_range_m >= 0.0) || !(prepare.lidar.max_range_m > prepare.lidar.min_range_m))
-    throw std::invalid_argument("--lidar-min-range must be >= 0 and below --lidar-max-range");
-  if (motion_compensation != "auto" && motion_compensation != "on" && motion_compensation != "off")
-    throw std::invalid_argument("--motion-compensation must be auto, on or off");
-  cost.lidar_time_offset_s = time_offset_ms * 1e-3;
-  prepare.restrainer = cost.restrainer;
+  motion_compensation = motion_compensation_from_name(motion_compensation_text);
   if (!std::isfinite(time_offset_ms) || std::abs(time_offset_ms) > 1000.0)
     throw std::invalid_argument("--lidar-time-offset-ms must be finite and within +-1000 ms");
-  if (cost.num_threads < 0 || cost.num_threads > kMaxThreads)
-    throw std::invalid_argument("--threads must be 0 (all cores) to " + std::to_string(kMaxThreads));
-  prepare.occupancy.validate();
+  cost.lidar_time_offset_s = time_offset_ms * 1e-3;
+  validate();
 }
 
 nlohmann::json EngineCli::to_json() const {
@@ -88,23 +81,14 @@ nlohmann::json EngineCli::to_json() const {
           {"ground_removal_seed", static_cast<double>(prepare.lidar.ground.seed)},
           {"lidar_max_range_m", std::isfinite(prepare.lidar.max_range_m) ? nlohmann::json(prepare.lidar.max_range_m) : nlohmann::json("none")},
           {"index_requested", index},
-          {"motion_compensation_requested", motion_compensation},
+          {"motion_compensation_requested", motion_compensation_text},
           {"motion_compensation", prepare.motion.compensate},
           {"lidar_time_offset_ms", time_offset_ms}};
 }
 
-bool dataset_moves(const Dataset& dataset) {
-  constexpr double kMovingMps = 0.05;  // the paper's stationary threshold
-  return std::any_of(dataset.frames.begin(), dataset.frames.end(), [](const Frame& frame) {
-    return frame.ego_motion && frame.ego_motion->speed_mps > kMovingMps;
-  });
-}
-
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine) {
   engine.resolve();
-  engine.prepare.motion.compensate =
-      engine.motion_compensation == "on" || (engine.motion_compensation == "auto" && dataset_moves(dataset));
-  return CostFunction(prepare_frames(dataset.frames, engine.prepare, dataset.radar_min_range_m), engine.cost);
+  return build_cost_function(dataset, engine);
 }
 
 }  // namespace liraco::app

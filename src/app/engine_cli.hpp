@@ -6,12 +6,12 @@
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/io/dataset.hpp"
+#include "liraco/pipeline/engine_settings.hpp"
 
 namespace liraco::app {
 
-struct EngineCli {
-  PrepareOptions prepare;
-  CostOptions cost;
+// The names and raw values of the options; resolve() turns them into the library's settings.
+struct EngineCli : EngineSettings {
   std::string restrainer = "parabolic";
   std::string objective = "phi";
   bool normalised = false;
@@ -20,18 +20,15 @@ struct EngineCli {
   CLI::Option* min_range_option = nullptr;
   bool no_ground_removal = false;
   double time_offset_ms = 0.0;
-  std::string motion_compensation = "auto";
+  std::string motion_compensation_text = "auto";
 
   void add_to(CLI::App& command);
-  // Resolves names; throws std::invalid_argument on bad options.
+  // Resolves names into the settings and validates them; throws std::invalid_argument.
   void resolve();
   nlohmann::json to_json() const;
 };
 
-// Whether any frame's ego-motion is faster than the paper's stationary threshold.
-bool dataset_moves(const Dataset& dataset);
-
-// Loads the dataset and prepares its frames (deciding "auto" motion compensation); prints nothing.
+// Resolves the options and prepares the dataset's frames (pipeline/engine_settings); prints nothing.
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine);
 
 }  // namespace liraco::app

@@ -1,4 +1,4 @@
-#include "liraco/search/trials.hpp"
+#include "liraco/pipeline/trials.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,38 +8,35 @@
 
 #include <Eigen/Geometry>
 
-#include "liraco/search/reported_uncertainty.hpp"
-#include "liraco/search/uncertainty.hpp"
+#include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"
 
 namespace liraco {
 
 namespace {
 
-// Calibrates one trial (its own seed for the random starts) and records it.
+// Calibrates one trial exactly as `liraco calibrate` would from its guess (its own seed for the
+// random starts) and records it.
 void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& start, const Xi& truth, int trial,
              const TrialsOptions& options, TrialsResult& result) {
-  CalibrationOptions calibration = options.calibration;
-  calibration.seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(trial);
-  const CalibrationResult one = calibrate(cost, mount, start, calibration);
+  PipelineSettings settings;
+  settings.calibration = options.calibration;
+  settings.calibration.seed = trial_seed(options.seed, trial);
+  settings.profile = options.profile;
+  const CalibrationReport report = calibrate_cost(cost, mount, start, settings);
   result.starts.push_back(start);
   result.truths.push_back(truth);
-  result.ends.push_back(one.xi);
-  result.objective_start.push_back(one.objective_initial);
-  result.objective_end.push_back(one.objective);
-  result.evaluations.push_back(one.evaluations);
-  std::vector<int> free;
-  for (int k = 0; k < 6; ++k)
-    if (!calibration.locked[k]) free.push_back(k);
-  const Uncertainty curvature = estimate_uncertainty(cost, mount, one.xi, free);
-  std::optional<ProfileResult> profile;
-  if (options.profile)
-    profile = profile_intervals(cost, mount, one.xi, one.objective, calibration, profile_options_for(curvature, one.objective));
-  const ReportedUncertainty reported = report_uncertainty(one, curvature, profile ? &*profile : nullptr);
-  result.reported_sigma.push_back(reported.sigma);
+  result.ends.push_back(report.result.xi);
+  result.objective_start.push_back(report.result.objective_initial);
+  result.objective_end.push_back(report.result.objective);
+  result.evaluations.push_back(report.result.evaluations);
+  result.seeds.push_back(settings.calibration.seed);
+  result.reported_sigma.push_back(report.reported.sigma);
 }
 
 }  // namespace
+
+std::uint64_t trial_seed(std::uint64_t seed, int trial) { return seed * 1000003ULL + static_cast<std::uint64_t>(trial); }
 
 int TrialsResult::successes() const {
   int n = 0;

@@ -22,7 +22,9 @@ std::vector<int> free_parameters(const std::array<bool, 6>& locked) {
   return free;
 }
 
-double half_box(int parameter, const GlobalSearchOptions& o) { return xi_param_is_angle(parameter) ? o.bound_deg : o.bound_m; }
+double half_box(int parameter, const GlobalSearchOptions& o) {
+  return xi_param_is_angle(parameter) ? o.refinement.bound_deg : o.refinement.bound_m;
+}
 
 std::vector<GridSample> evaluate_grid(const CostFunction& coarse, const MountRotation& mount, const Xi& centre,
                                       const std::vector<int>& free, const GlobalSearchOptions& o) {
@@ -107,17 +109,16 @@ LocalResult refine_at(const CostFunction& cost, const MountRotation& mount, cons
 GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& mount, const Xi& centre,
                                  const GlobalSearchOptions& options) {
   if (options.grid_steps < 2 || options.candidates < 1) throw std::invalid_argument("global search: grid steps >= 2, candidates >= 1");
-  const std::vector<int> free = free_parameters(options.locked);
+  const std::vector<int> free = free_parameters(options.refinement.locked);
   if (free.empty()) throw std::invalid_argument("global search: every parameter is locked");
   const CostFunction coarse(coarsen_frames(cost.frames(), options.coarse_factor, options.coarse_point_stride), cost.options());
   const CostFunction middle(coarsen_frames(cost.frames(), options.middle_factor, options.middle_point_stride), cost.options());
   GlobalSearchResult result;
   const std::vector<GridSample> grid = evaluate_grid(coarse, mount, centre, free, options);
   result.coarse_evaluations = static_cast<int>(grid.size());
-  const double step_deg = 2.0 * options.bound_deg / (options.grid_steps - 1);
-  const double step_m = 2.0 * options.bound_m / (options.grid_steps - 1);
-  CalibrationOptions refinement = options.refinement;
-  refinement.locked = options.locked;
+  const double step_deg = 2.0 * options.refinement.bound_deg / (options.grid_steps - 1);
+  const double step_m = 2.0 * options.refinement.bound_m / (options.grid_steps - 1);
+  const CalibrationOptions& refinement = options.refinement;
   std::size_t refined = 0;
   for (const GridSample& candidate : distinct_maxima(grid, options.grid_steps, options.candidates)) {
     if (options.progress) options.progress(grid.size() + refined++, grid.size() + static_cast<std::size_t>(options.candidates));

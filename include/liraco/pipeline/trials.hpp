@@ -1,6 +1,8 @@
 #pragma once
 // Robustness trials (the paper's experiment): N seeded random initial guesses around a
-// reference xi, each calibrated; every start, end, cost and evaluation count is kept.
+// reference xi, each calibrated exactly as `liraco calibrate` would from it (calibrate_cost:
+// multi-start, profile intervals, a better profile point adopted); every start, end, cost,
+// seed and evaluation count is kept.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -26,6 +28,7 @@ struct TrialsResult {
   std::vector<Xi> starts, ends, truths;  // truths: the reference, or the moved truth (noise)
   std::vector<double> objective_start, objective_end;
   std::vector<int> evaluations;
+  std::vector<std::uint64_t> seeds;  // of each trial's random starts (trial_seed)
   std::vector<Xi> reported_sigma;  // what calibrate would report per trial (reported_uncertainty.hpp); 0: locked
   std::vector<bool> success;  // against the reference, free parameters only
   std::array<double, 6> mean_error{}, std_error{};
@@ -37,6 +40,9 @@ struct TrialsResult {
   std::array<int, 6> within_two_sigma{};
   int successes() const;
 };
+
+// The seed of trial `trial`'s random starts: `liraco calibrate --seed` with it reproduces the trial.
+std::uint64_t trial_seed(std::uint64_t seed, int trial);
 
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                         const TrialsOptions& options, const std::function<void(int, int)>& progress = {});

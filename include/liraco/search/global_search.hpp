@@ -11,8 +11,6 @@
 namespace liraco {
 
 struct GlobalSearchOptions {
-  double bound_deg = 10.0;  // the box: centre +- these
-  double bound_m = 2.0;
   int grid_steps = 5;       // per free parameter on the coarse grid
   int candidates = 6;       // kept after non-maximum suppression
   int coarse_factor = 8;    // radar cells merged f x f
@@ -20,8 +18,9 @@ struct GlobalSearchOptions {
   int middle_factor = 2;
   int middle_point_stride = 4;
   int middle_evaluations = 250;
-  std::array<bool, 6> locked{};
-  CalibrationOptions refinement;  // the full-resolution refinement (its bounds apply around each candidate)
+  // The box (centre +- its bounds), the locked parameters and the full-resolution refinement
+  // (whose bounds also apply around each candidate).
+  CalibrationOptions refinement;
   std::function<void(std::size_t done, std::size_t total)> progress;  // coarse grid and candidates
 };
 

@@ -1,0 +1,145 @@
+#include "liraco/pipeline/calibrate_dataset.hpp"
+
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+
+namespace liraco {
+namespace {
+
+// The global search in the shape of a multi-start result: one start per distinct optimum (from
+// its coarse grid candidate), the best kept.
+CalibrationResult global_calibration(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
+                                     const PipelineSettings& settings, GlobalSearchResult& search) {
+  GlobalSearchOptions options = settings.global_options;
+  options.refinement = settings.calibration;
+  options.progress = settings.progress;
+  search = global_search(cost, mount, initial, options);
+  CalibrationResult result;
+  result.initial_xi = initial;
+  result.objective_initial = cost.objective(T_from_xi(initial, mount));
+  result.xi = search.xi;
+  result.objective = search.objective;
+  result.evaluations = search.coarse_evaluations + search.middle_evaluations + search.fine_evaluations;
+  for (const LocalOptimum& optimum : search.optima) {
+    LocalResult start;
+    start.start = optimum.coarse_start;
+    start.xi = optimum.xi;
+    start.objective = optimum.objective;
+    start.nlopt_status = "global search";
+    result.starts.push_back(start);
+  }
+  return result;
+}
+
+CalibrationResult search(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
+                         const PipelineSettings& settings, CalibrationReport& report) {
+  if (!settings.global) return calibrate(cost, mount, initial, settings.calibration);
+  GlobalSearchResult global;
+  CalibrationResult result = global_calibration(cost, mount, initial, settings, global);
+  report.global = std::move(global);
+  return result;
+}
+
+// The curvature, the profile intervals (adopting a better point on them) and the reported sigma.
+void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
+                           CalibrationReport& report) {
+  std::vector<int> free_parameters;
+  for (int i = 0; i < 6; ++i)
+    if (!settings.calibration.locked[i]) free_parameters.push_back(i);
+  CalibrationResult& result = report.result;
+  report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+  if (settings.profile) {
+    report.profile = profile_intervals(cost, mount, result.xi, result.objective, settings.calibration,
+                                       profile_options_for(report.uncertainty, result.objective));
+    result.evaluations += report.profile->evaluations;
+    if (report.profile->found_better) {
+      result.xi = report.profile->better_xi;
+      result.objective = report.profile->better_objective;
+      report.profile_point_adopted = true;
+      report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+    }
+  }
+  report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void PipelineSettings::validate() const {
+  calibration.validate();
+  if (global && (global_options.grid_steps < 2 || global_options.grid_steps > 1000 || global_options.candidates < 1 ||
+                 global_options.candidates > 10000))
+    throw std::invalid_argument("--grid-steps must be 2 to 1000 and --candidates 1 to 10000");
+  if (!range_offset_grid.empty()) secondary_grid(range_offset_grid, 0.0);
+  if (!time_offset_grid.empty()) secondary_grid(time_offset_grid, 0.0);
+}
+
+Dataset with_range_offset(const Dataset& dataset, double offset_m) {
+  Dataset copy = dataset;
+  for (Frame& frame : copy.frames) frame.radar.range.offset_m = offset_m;
+  return copy;
+}
+
+CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
+                                 const PipelineSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  settings.validate();
+  CalibrationReport report;
+  report.result = search(cost, mount, initial, settings, report);
+  report_uncertainty_of(cost, mount, settings, report);
+  report.seconds = seconds_since(start);
+  return report;
+}
+
+DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
+                                     const Xi& initial, const PipelineSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  settings.validate();
+  EngineSettings used = engine;
+  DatasetCalibration out{CalibrationReport{}, build_cost_function(dataset, used), used};
+  CalibrationReport& report = out.report;
+  report.result = search(out.cost, mount, initial, settings, report);
+  Xi xi = report.result.xi;
+  if (!settings.range_offset_grid.empty()) {
+    const std::vector<double> grid = secondary_grid(settings.range_offset_grid, dataset.frames.front().radar.range.offset_m);
+    std::unique_ptr<CostFunction> current;
+    const auto cost_at = [&](double offset_m) -> const CostFunction& {
+      EngineSettings at = engine;
+      current = std::make_unique<CostFunction>(build_cost_function(with_range_offset(dataset, offset_m), at));
+      return *current;
+    };
+    report.range_offset_m = search_secondary("range_offset_m", grid, cost_at, mount, xi, settings.calibration);
+    out.engine = engine;
+    out.cost = build_cost_function(with_range_offset(dataset, report.range_offset_m->estimate), out.engine);
+    xi = report.range_offset_m->xi;
+  }
+  if (!settings.time_offset_grid.empty()) {
+    const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
+    const auto cost_at = [&](double offset_ms) -> const CostFunction& {
+      out.cost.set_lidar_time_offset_s(offset_ms * 1e-3);
+      return out.cost;
+    };
+    report.time_offset_ms = search_secondary("time_offset_ms", grid, cost_at, mount, xi, settings.calibration);
+    out.cost.set_lidar_time_offset_s(report.time_offset_ms->estimate * 1e-3);
+    out.engine.cost.lidar_time_offset_s = report.time_offset_ms->estimate * 1e-3;
+    xi = report.time_offset_ms->xi;
+  }
+  if (report.range_offset_m || report.time_offset_ms) {
+    // The multi-start again, around the incumbent: its starts are then comparable with each other
+    // under the final cost (the reported uncertainty uses their spread).
+    CalibrationResult final_result = calibrate(out.cost, mount, xi, settings.calibration);
+    final_result.initial_xi = initial;
+    final_result.objective_initial = out.cost.objective(T_from_xi(initial, mount));
+    final_result.evaluations += report.result.evaluations;
+    report.result = std::move(final_result);
+  }
+  report_uncertainty_of(out.cost, mount, settings, report);
+  report.seconds = seconds_since(start);
+  return out;
+}
+
+}  // namespace liraco

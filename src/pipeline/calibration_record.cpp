@@ -1,0 +1,148 @@
+#include "liraco/pipeline/calibration_record.hpp"
+
+#include <cmath>
+
+#include "liraco/io/extrinsic_file.hpp"
+
+namespace liraco {
+namespace {
+
+nlohmann::json error_json(const Xi& xi, const Xi& truth) {
+  nlohmann::json out;
+  for (int i = 0; i < 6; ++i) out[kXiNames[i]] = xi[i] - truth[i];
+  return out;
+}
+
+nlohmann::json finite_or_unbounded(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("unbounded");
+}
+
+nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported) {
+  nlohmann::json out;
+  out["method"] = "sigma = max(curvature_sigma, start_spread, profile_half_width). curvature_sigma: quadratic "
+                  "least-squares fit on a central composite design around the estimate, sqrt(2 roughness "
+                  "[(-H)^-1]_ii), roughness = the fit's residual RMS. start_spread: half the range of the multi-start "
+                  "optima whose objective is within near_optimal_tolerance of the best. profile_half_width: half the "
+                  "interval over which the parameter can move, the others re-optimised step by step, with the "
+                  "objective within profile_tolerance of the best (the roughness as a share of the best, doubled, "
+                  "1% .. 5%; 0: not computed, --no-profile). fitted_peak: the quadratic fit's value at the estimate";
+  out["roughness"] = u.roughness;
+  out["fitted_peak"] = u.peak;
+  out["near_optimal_tolerance"] = reported.tolerance;
+  out["near_optimal_starts"] = reported.near_optimal_starts;
+  out["profile_tolerance"] = reported.profile_tolerance;
+  nlohmann::json per = nlohmann::json::object();
+  for (std::size_t k = 0; k < u.parameters.size(); ++k) {
+    const int p = u.parameters[k];
+    per[kXiNames[p]] = {{"sigma", finite_or_unbounded(reported.sigma[p])},
+                        {"curvature_sigma", finite_or_unbounded(reported.curvature_sigma[p])},
+                        {"start_spread", reported.start_spread[p]},
+                        {"profile_half_width", reported.profile_half_width[p]},
+                        {"poorly_constrained", static_cast<bool>(reported.poorly_constrained[p])}};
+  }
+  out["parameters"] = per;
+  nlohmann::json directions = nlohmann::json::array();
+  for (int e = 0; e < u.eigenvalues.size(); ++e) {
+    nlohmann::json vector = nlohmann::json::object();
+    for (std::size_t k = 0; k < u.parameters.size(); ++k) vector[kXiNames[u.parameters[k]]] = u.eigenvectors(static_cast<int>(k), e);
+    directions.push_back({{"curvature", u.eigenvalues(e)},
+                          {"sigma", std::isfinite(u.eigen_sigma[static_cast<std::size_t>(e)]) ? nlohmann::json(u.eigen_sigma[static_cast<std::size_t>(e)]) : nlohmann::json("unbounded")},
+                          {"direction", vector}});
+  }
+  out["directions_weakest_first"] = directions;
+  return out;
+}
+
+nlohmann::json cost_to_json(const CostValue& value, const CostOptions& options) {
+  return {{"phi", value.phi},
+          {"normalised", value.normalised()},
+          {"objective_value", value.objective(options)},
+          {"contained_points", value.contained_points}};
+}
+
+nlohmann::json global_json(const GlobalSearchResult& search, const GlobalSearchOptions& options) {
+  nlohmann::json optima = nlohmann::json::array();
+  for (const LocalOptimum& optimum : search.optima)
+    optima.push_back({{"xi", optimum.xi}, {"objective", optimum.objective},
+                      {"candidates_converged", optimum.candidates_converged}, {"coarse_start_xi", optimum.coarse_start}});
+  return {{"optima_best_first", optima},
+          {"coarse_evaluations", search.coarse_evaluations},
+          {"middle_evaluations", search.middle_evaluations},
+          {"fine_evaluations", search.fine_evaluations},
+          {"grid_steps", options.grid_steps},
+          {"candidates", options.candidates},
+          {"coarse_factor", options.coarse_factor},
+          {"coarse_point_stride", options.coarse_point_stride},
+          {"middle_factor", options.middle_factor},
+          {"middle_point_stride", options.middle_point_stride}};
+}
+
+}  // namespace
+
+nlohmann::json curve_json(const SecondaryCurve& curve) {
+  return {{"estimate", curve.estimate}, {"values", curve.values}, {"objectives", curve.objectives},
+          {"method", "grid with the extrinsic refined locally at each value; parabola through the best three"}};
+}
+
+nlohmann::json secondary_json(const CalibrationReport& report) {
+  nlohmann::json out = nlohmann::json::object();
+  if (report.range_offset_m) out["range_offset_m"] = curve_json(*report.range_offset_m);
+  if (report.time_offset_ms) out["time_offset_ms"] = curve_json(*report.time_offset_ms);
+  return out;
+}
+
+nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& mount, const DatasetCalibration& calibration,
+                                  const PipelineSettings& settings, const std::string& init_source,
+                                  const nlohmann::json& reading_options) {
+  const CalibrationReport& report = calibration.report;
+  const CalibrationResult& result = report.result;
+  const CostFunction& cost = calibration.cost;
+  nlohmann::json out;
+  out["liraco_version"] = LIRACO_VERSION;
+  out["dataset"] = dataset.root;
+  out["layout"] = dataset_layout_name(dataset.layout);
+  out["frames"] = cost.frames().size();
+  out["lidar_points"] = cost.point_count();
+  out["index"] = cost.frames().front().index_name();
+  out["estimate"] = extrinsic_to_json(T_from_xi(result.xi, mount), mount);
+  out["initial_guess"] = extrinsic_to_json(T_from_xi(result.initial_xi, mount), mount);
+  out["initial_guess"]["source"] = init_source;
+  const CostValue at_start = cost.evaluate(T_from_xi(result.initial_xi, mount));
+  const CostValue at_end = cost.evaluate(T_from_xi(result.xi, mount));
+  out["cost"] = {{"objective", objective_name(cost.options().objective)},
+                 {"initial", cost_to_json(at_start, cost.options())},
+                 {"estimate", cost_to_json(at_end, cost.options())}};
+  out["evaluations"] = result.evaluations;
+  out["seconds"] = report.seconds;
+  out["seed"] = settings.calibration.seed;
+  nlohmann::json starts = nlohmann::json::array();
+  for (const LocalResult& start : result.starts)
+    starts.push_back({{"start_xi", start.start}, {"end_xi", start.xi}, {"objective_start", start.objective_start},
+                      {"objective", start.objective}, {"evaluations", start.evaluations}, {"status", start.nlopt_status}});
+  out["starts"] = starts;
+  out["best_start"] = result.best_start;
+  out["uncertainty"] = uncertainty_json(report.uncertainty, report.reported);
+  out["uncertainty"]["profile_point_adopted"] = report.profile_point_adopted;
+  const CalibrationOptions& c = settings.calibration;
+  nlohmann::json locked = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i)
+    if (c.locked[i]) locked.push_back(kXiNames[i]);
+  nlohmann::json options = {{"algorithm", c.algorithm}, {"bound_deg", c.bound_deg}, {"bound_m", c.bound_m},
+                            {"initial_step_deg", c.initial_step_deg}, {"initial_step_m", c.initial_step_m},
+                            {"xtol_deg", c.xtol_deg}, {"xtol_m", c.xtol_m}, {"max_evaluations_per_start", c.max_evaluations},
+                            {"random_starts", c.random_starts}, {"phi_stage", c.phi_stage}, {"polish_rounds", c.polish_rounds},
+                            {"start_spread_deg", c.start_spread_deg}, {"start_spread_m", c.start_spread_m}, {"locked", locked}};
+  for (const auto& [key, value] : reading_options.items()) options[key] = value;
+  out["options"] = options;
+  if (dataset.T_radar_lidar_truth) {
+    const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, mount);
+    out["ground_truth"] = extrinsic_to_json(*dataset.T_radar_lidar_truth, mount);
+    out["ground_truth"]["source"] = dataset.truth_source;
+    out["error_vs_truth"] = {{"initial", error_json(result.initial_xi, truth)}, {"estimate", error_json(result.xi, truth)}};
+  }
+  if (report.global) out["global_search"] = global_json(*report.global, settings.global_options);
+  if (report.range_offset_m || report.time_offset_ms) out["secondary_parameters"] = secondary_json(report);
+  return out;
+}
+
+}  // namespace liraco
