@@ -10,7 +10,7 @@
 
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/hdf5_file.hpp"
-#include "liraco/io/input_error.hpp"
+#include "liraco/util/input_error.hpp"
 #include "liraco/io/landscape_checkpoint.hpp"
 #include "liraco/io/pending_output.hpp"
 
@@ -120,12 +120,6 @@ void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const Lan
   }
 }
 
-// The values of every row of every sweep, in memory (row-major, the last axis fastest).
-struct SweepValues {
-  std::vector<double> phi, normalised, objective;
-  std::vector<std::int64_t> contained_points;
-};
-
 void store_row(SweepValues& values, std::size_t row, std::size_t row_length, const CheckpointRow& row_values) {
   const std::size_t begin = row * row_length;
   std::copy(row_values.phi.begin(), row_values.phi.end(), values.phi.begin() + static_cast<std::ptrdiff_t>(begin));
@@ -164,6 +158,22 @@ void write_final(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetad
   file.set_attribute("/timing", "evaluations_last_run", static_cast<std::int64_t>(info.evaluations));
   file.set_attribute("/timing", "evaluations_per_second",
                      info.seconds > 0.0 ? static_cast<double>(info.evaluations) / info.seconds : 0.0);
+}
+
+std::vector<SweepValues> empty_values(const LandscapeSpec& spec) {
+  std::vector<SweepValues> values(spec.sweeps.size());
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
+    const std::size_t samples = spec.sweeps[s].samples();
+    values[s] = {std::vector<double>(samples), std::vector<double>(samples), std::vector<double>(samples),
+                 std::vector<std::int64_t>(samples)};
+  }
+  return values;
+}
+
+void check_size(const LandscapeSpec& spec) {
+  if (spec.sweeps.empty()) throw std::invalid_argument("the landscape has no curves, slices or grids");
+  if (landscape_evaluations(spec) > kMaxLandscapeSamples)
+    throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
 }
 
 CheckpointShape checkpoint_shape(const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
@@ -294,23 +304,35 @@ double landscape_evaluations(const LandscapeSpec& spec) {
   return total;
 }
 
+std::vector<SweepValues> sample_landscape(const CostFunction& cost, const LandscapeSpec& spec,
+                                          const LandscapeProgress& progress) {
+  check_size(spec);
+  std::vector<SweepValues> values = empty_values(spec);
+  std::size_t rows_total = 0, rows_done = 0;
+  for (const LandscapeSweep& sweep : spec.sweeps) rows_total += rows_of(sweep);
+  CheckpointRow row_values;
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s)
+    for (std::size_t row = 0; row < rows_of(spec.sweeps[s]); ++row) {
+      evaluate_row(cost, spec, spec.sweeps[s], row, row_values.phi, row_values.normalised, row_values.objective,
+                   row_values.contained_points);
+      store_row(values[s], row, spec.sweeps[s].axes.back().offsets.size(), row_values);
+      if (progress) progress(++rows_done, rows_total);
+    }
+  return values;
+}
+
 LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress_callback,
                                std::size_t stop_after_rows) {
-  if (spec.sweeps.empty()) throw std::invalid_argument("the landscape has no curves, slices or grids");
-  if (landscape_evaluations(spec) > kMaxLandscapeSamples)
-    throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
+  check_size(spec);
   check_output_writable(out_path);
   const auto start = std::chrono::steady_clock::now();
   const CheckpointShape shape = checkpoint_shape(spec, metadata);
   CheckpointContents resumed;
   LandscapeCheckpoint checkpoint(out_path + ".partial", shape, resumed);
   LandscapeRunInfo info;
-  std::vector<SweepValues> values(spec.sweeps.size());
+  std::vector<SweepValues> values = empty_values(spec);
   for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
-    const std::size_t samples = spec.sweeps[s].samples();
-    values[s] = {std::vector<double>(samples), std::vector<double>(samples), std::vector<double>(samples),
-                 std::vector<std::int64_t>(samples)};
     for (std::size_t row = 0; row < resumed.rows[s].size(); ++row) store_row(values[s], row, shape.row_length[s], resumed.rows[s][row]);
     info.rows_total += shape.rows_per_sweep[s];
     info.rows_resumed += resumed.rows[s].size();

@@ -76,6 +76,16 @@ constexpr double kMaxLandscapeSamples = 2.5e8;
 // Cost evaluations the spec asks for (a double: it may exceed any integer type).
 double landscape_evaluations(const LandscapeSpec& spec);
 
+// The values of one sweep, row-major (the last axis fastest), as the HDF5 file stores them.
+struct SweepValues {
+  std::vector<double> phi, normalised, objective;
+  std::vector<std::int64_t> contained_points;
+};
+
+// Every sweep's values in memory, in spec order (no file; the same numbers run_landscape writes).
+std::vector<SweepValues> sample_landscape(const CostFunction& cost, const LandscapeSpec& spec,
+                                          const LandscapeProgress& progress = {});
+
 // Writes OUT; throws InputError on HDF5 faults, std::invalid_argument for a spec beyond
 // kMaxLandscapeSamples. `stop_after_rows` (tests) ends early, leaving
 // a resumable partial file, when > 0.
