@@ -4,6 +4,7 @@ project(liraco VERSION 0.1.0 LANGUAGES C CXX)
 option(LIRACO_BUILD_TESTS "Build the unit tests" ON)
 option(LIRACO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIRACO_FUZZ "Build the libFuzzer harnesses with clang (found automatically)" ON)
+option(LIRACO_PYTHON_MODULE "Build the Python module (when pybind11 is found)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,7 +18,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(NLopt REQUIRED PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
+# Debian ships NLopt's C and C++ builds side by side; the C++ one's config lives under nlopt_cxx/.
+find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -62,11 +64,15 @@ const std::map<std::string, std::string>& embedded_presets() {
 file(GLOB_RECURSE LIRACO_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER LIRACO_LIB_SOURCES EXCLUDE REGEX "src/app/.*")
 add_library(liraco_core STATIC ${LIRACO_LIB_SOURCES} ${LIRACO_PRESETS_CPP})
-target_include_directories(liraco_core PUBLIC include)
+add_library(liraco::liraco ALIAS liraco_core)
+set_target_properties(liraco_core PROPERTIES EXPORT_NAME liraco POSITION_INDEPENDENT_CODE ON)
+target_include_directories(liraco_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(liraco_core PRIVATE ${LIRACO_WARNINGS})
 target_compile_definitions(liraco_core PUBLIC LIRACO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(liraco_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX embree NLopt::nlopt_cxx
-  PNG::PNG nlohmann_json::nlohmann_json hdf5::hdf5)
+# Public: what the installed headers include. Private: used inside the library only.
+target_link_libraries(liraco_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX embree nlohmann_json::nlohmann_json hdf5::hdf5
+                                  PRIVATE NLopt::nlopt_cxx PNG::PNG)
 
 file(GLOB LIRACO_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(liraco ${LIRACO_APP_SOURCES})
@@ -81,6 +87,38 @@ if(NOT LIRACO_PYTHON)
 endif()
 target_compile_definitions(liraco PRIVATE LIRACO_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis"
                                           LIRACO_PYTHON_EXE="${LIRACO_PYTHON}")
+
+# The Python module `liraco` (python/liraco_module.cpp), built beside the CLI into
+# build/python/ when pybind11 (Debian's pybind11-dev) and python3-dev are installed.
+if(LIRACO_PYTHON_MODULE)
+  set(Python3_EXECUTABLE ${LIRACO_PYTHON})  # the module must match the python3 that runs the tests
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+endif()
+if(LIRACO_PYTHON_MODULE AND pybind11_FOUND AND Python3_Development.Module_FOUND)
+  pybind11_add_module(liraco_python python/liraco_module.cpp)
+  set_target_properties(liraco_python PROPERTIES OUTPUT_NAME liraco LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  target_compile_options(liraco_python PRIVATE ${LIRACO_WARNINGS})
+  target_link_libraries(liraco_python PRIVATE liraco_core)
+  set(LIRACO_PYTHON_MODULE_DIR ${PROJECT_BINARY_DIR}/python)
+else()
+  message(STATUS "liraco: the Python module is not built (LIRACO_PYTHON_MODULE=OFF, or no pybind11 / python3-dev)")
+endif()
+
+# cmake --install: the headers (the CLI's own excepted), the library, the liraco executable and
+# liracoConfig.cmake for find_package(liraco) with the target liraco::liraco.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS liraco_core EXPORT liracoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS liraco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/liraco DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "app" EXCLUDE)
+set(LIRACO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/liraco)
+install(EXPORT liracoTargets NAMESPACE liraco:: DESTINATION ${LIRACO_CMAKE_DIR})
+configure_package_config_file(cmake/liracoConfig.cmake.in ${PROJECT_BINARY_DIR}/liracoConfig.cmake
+                              INSTALL_DESTINATION ${LIRACO_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/liracoConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/liracoConfig.cmake ${PROJECT_BINARY_DIR}/liracoConfigVersion.cmake
+        DESTINATION ${LIRACO_CMAKE_DIR})
 
 if(LIRACO_BUILD_TESTS)
   enable_testing()
