@@ -36,7 +36,18 @@ set_tests_properties(reference_cost_orr PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli_landscape COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_landscape.sh $<TARGET_FILE:liraco> ${LIRACO_PYTHON}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+add_test(NAME layering COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME downstream_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream_install.sh ${PROJECT_BINARY_DIR})
+add_test(NAME trials_match_calibrate COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_trials_match_calibrate.py
+         $<TARGET_FILE:liraco> ${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME analysis_scripts_and_report COMMAND ${LIRACO_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis.py
          $<TARGET_FILE:liraco> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+if(LIRACO_PYTHON_MODULE_DIR)
+  add_test(NAME python_module COMMAND ${LIRACO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${LIRACO_PYTHON_MODULE_DIR};LIRACO_EXE=$<TARGET_FILE:liraco>;LIRACO_ORR=${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48")
+endif()
 
 add_subdirectory(fuzz)
