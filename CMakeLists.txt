@@ -61,6 +61,7 @@ const std::map<std::string, std::string>& embedded_presets() {
 }  // namespace liraco
 ")
 
+include(GNUInstallDirs)  # before any target names an install directory
 file(GLOB_RECURSE LIRACO_LIB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER LIRACO_LIB_SOURCES EXCLUDE REGEX "src/app/.*")
 add_library(liraco_core STATIC ${LIRACO_LIB_SOURCES} ${LIRACO_PRESETS_CPP})
@@ -107,7 +108,6 @@ endif()
 
 # cmake --install: the headers (the CLI's own excepted), the library, the liraco executable and
 # liracoConfig.cmake for find_package(liraco) with the target liraco::liraco.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS liraco_core EXPORT liracoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS liraco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
