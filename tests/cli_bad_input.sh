@@ -61,7 +61,7 @@ cp -r "$data" "$tmp/truncated" && f=$(ls "$tmp/truncated/lidar/"*.bin | head -1)
 expect_one_line_error "truncated LiDAR scan" "not a whole number" "$liraco" cost "$tmp/truncated"
 cp -r "$data" "$tmp/badpng" && f=$(ls "$tmp/badpng/radar/"*.png | head -1) && head -c 300 "$f" >"$f.cut" && mv "$f.cut" "$f"
 expect_one_line_error "truncated radar PNG" "PNG" "$liraco" cost "$tmp/badpng"
-[ ! -e "$tmp/r/calibration.json" ] || { echo "FAIL: a failed run left a result file"; failures=$((failures + 1)); }
+[ ! -e "$tmp/r" ] || { echo "FAIL: a failed run left its output folder"; failures=$((failures + 1)); }
 
 check() {  # description, then a test command that must succeed
   local description="$1"
@@ -94,6 +94,7 @@ expect_one_line_error "overlay frame out of range" "--overlay-frame 99" "$liraco
 start=$(date +%s)
 expect_one_line_error "unwritable output, before the search" "/proc/x" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --out /proc/x
 check "the unwritable output is found within 20 s" test $(( $(date +%s) - start )) -lt 20
+check "no failed calibrate left its output folder" test ! -e "$tmp/r"
 expect_one_line_error "curve sampling overflow" "more than 1000001 samples" "$liraco" landscape "$data" --curves yaw --curve-range-deg 1e9 --curve-step-deg 1e-9 --out "$tmp/l.h5"
 expect_one_line_error "a grid of 1e15 evaluations" "at most 2.5e8" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 100000 --out "$tmp/l.h5"
 expect_one_line_error "a grid beyond the budget" "give --force" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 300 --out "$tmp/l.h5"

@@ -138,14 +138,27 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   return settings;
 }
 
-// The output folder exists and takes files; checked first, so a long search does not end in a
-// write that fails.
-void prepare_output_folder(const std::string& out_dir) {
+// The output folder can be made and takes files; checked first, so a long search does not end
+// in a write that fails. The folders the probe makes are removed again, so a run that fails
+// later leaves nothing behind.
+void probe_output_folder(const std::string& out_dir) {
   if (out_dir.empty()) throw InputError("--out", "an output folder must be named");
   std::error_code error;
+  std::filesystem::path first_made;
+  for (std::filesystem::path p = std::filesystem::absolute(out_dir, error); !p.empty() && !std::filesystem::exists(p, error);
+       p = p.parent_path()) {
+    first_made = p;
+    if (p == p.parent_path()) break;
+  }
   std::filesystem::create_directories(out_dir, error);
   if (error) throw InputError(out_dir, "cannot create the output folder: " + error.message());
-  check_output_writable((std::filesystem::path(out_dir) / "calibration.json").string());
+  try {
+    check_output_writable((std::filesystem::path(out_dir) / "calibration.json").string());
+  } catch (const InputError&) {
+    if (!first_made.empty()) std::filesystem::remove_all(first_made, error);
+    throw;
+  }
+  if (!first_made.empty()) std::filesystem::remove_all(first_made, error);
 }
 
 void check_global_budget(const CalibrateCli& cli) {
@@ -165,7 +178,7 @@ int run_calibrate(CalibrateCli& cli) {
     const PipelineSettings settings = pipeline_settings(cli, progress);
     settings.validate();
     check_global_budget(cli);
-    prepare_output_folder(cli.out_dir);
+    probe_output_folder(cli.out_dir);
     const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
     if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
       throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
@@ -181,6 +194,7 @@ int run_calibrate(CalibrateCli& cli) {
     print_secondary("LiDAR time offset: ", calibration.report.time_offset_ms, "ms");
     const CalibrationResult& result = calibration.report.result;
     const nlohmann::json out = result_json(cli, dataset, mount, calibration, settings, init_source);
+    std::filesystem::create_directories(cli.out_dir);
     const std::string path = (std::filesystem::path(cli.out_dir) / "calibration.json").string();
     write_file_atomically(path, out.dump(2) + "\n");
     write_file_atomically((std::filesystem::path(cli.out_dir) / "T_radar_lidar.txt").string(),
