@@ -55,8 +55,6 @@ void EngineCli::resolve() {
     prepare.occupancy.min_range_m = min_range_m;
   }
   motion_compensation = motion_compensation_from_name(motion_compensation_text);
-  if (!std::isfinite(time_offset_ms) || std::abs(time_offset_ms) > 1000.0)
-    throw std::invalid_argument("--lidar-time-offset-ms must be finite and within +-1000 ms");
   cost.lidar_time_offset_s = time_offset_ms * 1e-3;
   validate();
 }

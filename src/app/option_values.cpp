@@ -11,18 +11,14 @@ namespace {
 // Options whose documented values include 'inf' (a tolerance ignored, no range limit).
 const std::set<std::string> kInfinityAllowed = {"--tolerance", "--lidar-max-range"};
 
-// A token strtod reads whole as NaN or an infinity (also "1e999", which overflows).
-bool is_non_finite_number(const std::string& token) {
+// Whether strtod reads the whole token as a number that is NaN, or (unless infinities are
+// allowed) infinite -- "1e999" overflows to one.
+bool is_refused_number(const std::string& token, bool infinity_allowed) {
   if (token.empty()) return false;
   char* end = nullptr;
   const double value = std::strtod(token.c_str(), &end);
-  return end == token.c_str() + token.size() && !std::isfinite(value);
-}
-
-bool is_nan_token(const std::string& token) {
-  char* end = nullptr;
-  const double value = std::strtod(token.c_str(), &end);
-  return !token.empty() && end == token.c_str() + token.size() && std::isnan(value);
+  if (end != token.c_str() + token.size()) return false;
+  return infinity_allowed ? std::isnan(value) : !std::isfinite(value);
 }
 
 }  // namespace
@@ -39,7 +35,7 @@ void check_option_values(const CLI::App& command) {
           token += value[i];
           continue;
         }
-        if (infinity_allowed ? is_nan_token(token) : is_non_finite_number(token))
+        if (is_refused_number(token, infinity_allowed))
           throw OptionValueError(long_name + ": '" + value + "' is not a finite number");
         token.clear();
       }
