@@ -14,6 +14,7 @@
 #include "liraco/synth/scene_ray_caster.hpp"
 #include "liraco/synth/sensor_models.hpp"
 #include "liraco/synth/sensor_simulation.hpp"
+#include "liraco/synth/sensor_variants.hpp"
 #include "liraco/synth/embedded_presets.hpp"
 
 namespace liraco {
@@ -155,9 +156,53 @@ TEST(Presets, BadFilesGiveOneLineNamingTheFileAndTheProblem) {
   EXPECT_NE(message([&] { load_lidar_model(radar_as_lidar); }).find("not a lidar model"), std::string::npos);
   EXPECT_NE(message([&] { load_scene_preset("mars"); }).find("unknown scene 'mars'"), std::string::npos);
   EXPECT_NE(message([&] { load_radar_model(dir + "/absent.json"); }).find("absent.json: no such radar model file"), std::string::npos);
+  const std::string bad_shape = write("shape.json", R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"elevation_shape": "cone"}})");
+  EXPECT_NE(message([&] { load_radar_model(bad_shape); }).find("elevation_shape must be gaussian, flat or sinc2"), std::string::npos);
+  const std::string bad_tilt = write("tilt.json", R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"tilt_deg": 9}})");
+  EXPECT_NE(message([&] { load_radar_model(bad_tilt); }).find("tilt_deg"), std::string::npos);
   const std::string bad_rows = write("rows.json", R"({"type": "radar", "name": "r", "rows": 399, "bins": 100, "resolution_m": 0.05})");
   EXPECT_NE(message([&] { load_radar_model(bad_rows); }).find("rows must divide"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+TEST(RadarBeam, EveryLobeShapeIsHalfPowerAtItsHalfWidth) {
+  RadarBeam beam;
+  beam.elevation_fwhm_deg = 2.0;
+  beam.elevation_shape = ElevationShape::kGaussian;
+  EXPECT_NEAR(elevation_lobe(beam, 1.0), 0.5, 1e-12);
+  EXPECT_NEAR(elevation_lobe(beam, 0.0), 1.0, 1e-12);
+  beam.elevation_shape = ElevationShape::kSinc2;
+  EXPECT_NEAR(elevation_lobe(beam, 1.0), 0.5, 1e-4);
+  EXPECT_NEAR(elevation_lobe(beam, -1.0), 0.5, 1e-4);
+  EXPECT_NEAR(elevation_lobe(beam, 2.0 * 3.14159265 / (2.0 * 1.39156)), 0.0, 1e-9);  // the first null
+  beam.elevation_shape = ElevationShape::kFlat;
+  EXPECT_EQ(elevation_lobe(beam, 0.99), 1.0);
+  EXPECT_EQ(elevation_lobe(beam, 1.01), 0.0);
+}
+
+TEST(RadarBeam, VariantsAreSeededAndStayInTheFamily) {
+  const RadarModel base = load_radar_model("navtech-cir304h");
+  const RadarVariantRanges ranges;
+  int shapes[3] = {0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const RadarModel m = radar_variant(base, seed, ranges);
+    const RadarModel again = radar_variant(base, seed, ranges);
+    EXPECT_EQ(describe_radar_beam(m), describe_radar_beam(again));
+    ++shapes[static_cast<int>(m.beam.elevation_shape)];
+    EXPECT_GE(m.beam.elevation_fwhm_deg, ranges.fwhm_min_deg);
+    EXPECT_LE(m.beam.elevation_fwhm_deg, ranges.fwhm_max_deg);
+    EXPECT_LE(std::abs(m.beam.tilt_deg), ranges.tilt_max_deg);
+    ASSERT_EQ(m.beam.elevation_sidelobe_offsets_deg.size(), 1u);
+    EXPECT_GE(m.beam.elevation_sidelobe_offsets_deg[0], ranges.sidelobe_min_deg);
+    EXPECT_LE(m.beam.elevation_sidelobe_level_db, ranges.sidelobe_max_db);
+    EXPECT_GE(m.beam.elevation_sidelobe_level_db, ranges.sidelobe_min_db);
+    // The lobe is sampled out past its 3 dB points.
+    EXPECT_GE(m.beam.elevation_offsets_deg.back(), m.beam.elevation_fwhm_deg);
+    EXPECT_EQ(m.rows, base.rows);
+    EXPECT_EQ(m.range.resolution_m, base.range.resolution_m);
+  }
+  for (int count : shapes) EXPECT_GT(count, 5);
+  EXPECT_NE(describe_radar_beam(radar_variant(base, 1)), describe_radar_beam(radar_variant(base, 2)));
 }
 
 RadarModel quiet_radar() {

@@ -16,6 +16,7 @@ struct SimulateCli {
   int frames = 8;
   double frame_spacing_m = 12.0;
   std::string truth_xi;
+  std::uint64_t radar_variant_seed = 0;
   std::string drive;
   double drive_sweep_spacing_m = 0.0;
   std::uint64_t seed = 1;
@@ -65,6 +66,10 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--lidar-beams", cli->lidar_beams, "fewer LiDAR beams (0: the model's)")->capture_default_str();
   command->add_flag("--lidar-uniform-beams", cli->lidar_uniform_beams,
                     "the LiDAR's beams evenly spaced over its span (the Alpha-Prime's -25..+15 deg instead of dense near 0)");
+  command->add_option("--radar-variant", cli->radar_variant_seed,
+                      "not 0: draw the radar's beam (elevation lobe shape and width, side lobes, tilt), range spread, "
+                      "speckle and noise floor from the sensor family by this seed (docs/simulation.md)")
+      ->capture_default_str();
   command->add_option("--out", cli->out, "dataset folder to write")->required();
   return [cli]() {
     SyntheticDatasetOptions options;
@@ -74,6 +79,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
     options.lidar_model = cli->lidar_model;
     options.radar_model = cli->radar_model;
     options.radar_multipath = cli->radar_multipath;
+    options.radar_variant_seed = cli->radar_variant_seed;
     if (cli->frames < 1 || cli->frames > 10000) throw std::invalid_argument("--frames must be 1 to 10000");
     options.frames = cli->frames;
     if (!(cli->frame_spacing_m > 0.0 && cli->frame_spacing_m <= 1000.0))

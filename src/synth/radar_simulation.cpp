@@ -19,21 +19,24 @@ struct BeamRay {
 };
 
 // The bundle of rays cast per row, weighted by the beam pattern so that a target filling the
-// main lobe receives weight 1 in all.
+// main lobe receives weight 1 in all; every ray tilted by the antenna's tilt.
 std::vector<BeamRay> beam_rays(const RadarBeam& beam) {
   double main_sum = 0.0;
   for (double a : beam.azimuth_offsets_deg)
-    for (double e : beam.elevation_offsets_deg)
-      main_sum += gaussian_lobe(a, beam.azimuth_fwhm_deg) * gaussian_lobe(e, beam.elevation_fwhm_deg);
+    for (double e : beam.elevation_offsets_deg) main_sum += gaussian_lobe(a, beam.azimuth_fwhm_deg) * elevation_lobe(beam, e);
   std::vector<BeamRay> rays;
-  const auto add = [&](double a_deg, double e_deg, double azimuth_gain) {
-    rays.push_back({deg_to_rad(a_deg), deg_to_rad(e_deg), azimuth_gain * gaussian_lobe(e_deg, beam.elevation_fwhm_deg) / main_sum});
+  const auto add = [&](double a_deg, double e_deg, double gain) {
+    if (gain > 0.0) rays.push_back({deg_to_rad(a_deg), deg_to_rad(e_deg + beam.tilt_deg), gain / main_sum});
   };
   for (double a : beam.azimuth_offsets_deg)
-    for (double e : beam.elevation_offsets_deg) add(a, e, gaussian_lobe(a, beam.azimuth_fwhm_deg));
+    for (double e : beam.elevation_offsets_deg) add(a, e, gaussian_lobe(a, beam.azimuth_fwhm_deg) * elevation_lobe(beam, e));
   for (double a : beam.sidelobe_offsets_deg)
     for (double sign : {-1.0, 1.0})
-      for (double e : beam.elevation_offsets_deg) add(sign * a, e, db_to_linear(beam.sidelobe_level_db));
+      for (double e : beam.elevation_offsets_deg) add(sign * a, e, db_to_linear(beam.sidelobe_level_db) * elevation_lobe(beam, e));
+  for (double e : beam.elevation_sidelobe_offsets_deg)
+    for (double sign : {-1.0, 1.0})
+      for (double a : beam.azimuth_offsets_deg)
+        add(a, sign * e, db_to_linear(beam.elevation_sidelobe_level_db) * gaussian_lobe(a, beam.azimuth_fwhm_deg));
   return rays;
 }
 

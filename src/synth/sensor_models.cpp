@@ -77,6 +77,13 @@ LidarModel parse_lidar(const json& j, int beams, bool uniform) {
   return m;
 }
 
+ElevationShape parse_elevation_shape(const std::string& name) {
+  if (name == "gaussian") return ElevationShape::kGaussian;
+  if (name == "flat") return ElevationShape::kFlat;
+  if (name == "sinc2") return ElevationShape::kSinc2;
+  throw std::invalid_argument("beam: elevation_shape must be gaussian, flat or sinc2, not \"" + name + "\"");
+}
+
 RadarModel parse_radar(const json& j) {
   RadarModel m;
   m.name = j.at("name").get<std::string>();
@@ -103,6 +110,14 @@ RadarModel parse_radar(const json& j) {
   m.beam.azimuth_offsets_deg = json_numbers(beam, "azimuth_offsets_deg", m.beam.azimuth_offsets_deg);
   m.beam.elevation_offsets_deg = json_numbers(beam, "elevation_offsets_deg", m.beam.elevation_offsets_deg);
   m.beam.sidelobe_offsets_deg = json_numbers(beam, "sidelobe_offsets_deg", m.beam.sidelobe_offsets_deg);
+  read_json_numbers(beam, m.beam, {{"elevation_sidelobe_level_db", &RadarBeam::elevation_sidelobe_level_db},
+                                   {"tilt_deg", &RadarBeam::tilt_deg}});
+  m.beam.elevation_sidelobe_offsets_deg =
+      json_numbers(beam, "elevation_sidelobe_offsets_deg", m.beam.elevation_sidelobe_offsets_deg);
+  m.beam.elevation_shape = parse_elevation_shape(beam.value("elevation_shape", std::string("gaussian")));
+  require(std::abs(m.beam.tilt_deg) <= 5.0, "beam: tilt_deg must be within +-5 deg");
+  require(m.beam.sidelobe_level_db <= 0.0 && m.beam.elevation_sidelobe_level_db <= 0.0,
+          "beam: side lobe levels must be at most 0 dB");
   require(m.beam.azimuth_fwhm_deg > 0.0 && m.beam.elevation_fwhm_deg > 0.0, "beam widths must be positive");
   require(!m.beam.azimuth_offsets_deg.empty() && !m.beam.elevation_offsets_deg.empty(), "the beam needs rays");
   const json power = j.value("power", json::object());
@@ -143,6 +158,22 @@ LidarModel load_lidar_model(const std::string& name_or_path, int beams, bool uni
 
 RadarModel load_radar_model(const std::string& name_or_path) {
   return load(name_or_path, "radar", [](const json& j) { return parse_radar(j); });
+}
+
+double elevation_lobe(const RadarBeam& beam, double offset_deg) {
+  const double x = offset_deg / beam.elevation_fwhm_deg;  // in 3 dB full widths
+  switch (beam.elevation_shape) {
+    case ElevationShape::kFlat:
+      return std::abs(x) <= 0.5 ? 1.0 : 0.0;
+    case ElevationShape::kSinc2: {
+      // sinc^2(u) is 1/2 at u = 1.3916: the 3 dB points at x = +-1/2.
+      const double u = 2.0 * 1.39156 * x;
+      return std::abs(u) < 1e-9 ? 1.0 : std::pow(std::sin(u) / u, 2);
+    }
+    case ElevationShape::kGaussian:
+      break;
+  }
+  return std::exp(-4.0 * std::log(2.0) * x * x);
 }
 
 }  // namespace liraco

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "liraco/geometry/rotation.hpp"
@@ -16,6 +17,7 @@
 #include "liraco/synth/procedural_scene.hpp"
 #include "liraco/synth/scene_ray_caster.hpp"
 #include "liraco/synth/sensor_simulation.hpp"
+#include "liraco/synth/sensor_variants.hpp"
 #include "liraco/util/seeded_random.hpp"
 
 namespace fs = std::filesystem;
@@ -141,6 +143,33 @@ struct Writer {
   }
 };
 
+std::string simulation_record(const SyntheticDatasetOptions& options, const LidarModel& lidar, const RadarModel& radar) {
+  const RadarBeam& b = radar.beam;
+  nlohmann::json j;
+  j["truth_xi"] = options.truth_xi;
+  j["seed"] = options.seed;
+  j["scene"] = options.scene;
+  j["frames"] = options.frames;
+  j["driving"] = options.driving;
+  j["lidar"] = {{"name", lidar.name}, {"beams", lidar.elevations_deg.size()}, {"elevations_deg", lidar.elevations_deg}};
+  j["radar"] = {{"name", radar.name},
+                {"variant_seed", options.radar_variant_seed},
+                {"description", describe_radar_beam(radar)},
+                {"elevation_fwhm_deg", b.elevation_fwhm_deg},
+                {"elevation_offsets_deg", b.elevation_offsets_deg},
+                {"elevation_sidelobe_offsets_deg", b.elevation_sidelobe_offsets_deg},
+                {"elevation_sidelobe_level_db", b.elevation_sidelobe_level_db},
+                {"azimuth_fwhm_deg", b.azimuth_fwhm_deg},
+                {"sidelobe_offsets_deg", b.sidelobe_offsets_deg},
+                {"sidelobe_level_db", b.sidelobe_level_db},
+                {"tilt_deg", b.tilt_deg},
+                {"noise_pixel", radar.power.noise_pixel},
+                {"range_spread", radar.power.range_spread},
+                {"speckle", radar.power.speckle},
+                {"multipath", radar.power.multipath}};
+  return j.dump(2) + "\n";
+}
+
 }  // namespace
 
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options) {
@@ -155,6 +184,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       options.lidar_beams, options.lidar_uniform_beams);
   if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
   RadarModel radar = load_radar_model(!options.radar_model.empty() ? options.radar_model : orr ? "navtech-cts350x" : "navtech-cir304h");
+  if (options.radar_variant_seed != 0) radar = radar_variant(radar, options.radar_variant_seed);
   if (options.radar_multipath) radar.power.multipath = true;
   const SimulatedWorld world = make_world(load_scene_preset(options.scene), route_m, options.seed);
   const SceneRayCaster scene(world.mesh);
@@ -202,6 +232,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
     }
   }
   const fs::path& root = out.root;
+  write_text(root / "simulation.json", simulation_record(options, lidar, radar));
   if (orr) {
     create_output_folder((root / "extrinsics").string());
     create_output_folder((root / "gt").string());

@@ -24,16 +24,28 @@ struct LidarModel {
   bool z_down = false;  // the sensor frame's z axis points down (ORR)
 };
 
+// The elevation main lobe's shape, each with its 3 dB full width `elevation_fwhm_deg`: Gaussian,
+// flat (a rectangle as wide as the 3 dB width, the cost model's own band) or sinc^2 (a uniformly
+// lit aperture; its own -13.3 dB side lobes when sampled beyond the first null, 1.13 FWHM out).
+enum class ElevationShape { kGaussian, kFlat, kSinc2 };
+
 struct RadarBeam {
   double azimuth_fwhm_deg = 1.8;
   double elevation_fwhm_deg = 1.8;
-  // Rays per row, relative to the row's centre: a Gaussian main lobe sampled at these offsets,
+  ElevationShape elevation_shape = ElevationShape::kGaussian;
+  // Rays per row, relative to the row's centre: the main lobe sampled at these offsets,
   // plus side lobes at +-each sidelobe offset at a flat level.
   std::vector<double> azimuth_offsets_deg{-0.9, -0.6, -0.3, 0.0, 0.3, 0.6, 0.9};
   std::vector<double> elevation_offsets_deg{-1.35, -0.75, -0.25, 0.25, 0.75, 1.35};
-  std::vector<double> sidelobe_offsets_deg{1.8, 2.7};
+  std::vector<double> sidelobe_offsets_deg{1.8, 2.7};  // azimuth side lobes
   double sidelobe_level_db = -25.0;
+  std::vector<double> elevation_sidelobe_offsets_deg{};  // elevation side lobes, +- each, none by default
+  double elevation_sidelobe_level_db = -25.0;
+  double tilt_deg = 0.0;  // the antenna's elevation in its housing, up positive: every ray moves by it
 };
+
+// The main lobe's relative power at an elevation offset.
+double elevation_lobe(const RadarBeam& beam, double offset_deg);
 
 struct RadarPower {
   // 8-bit log compression: pixel = noise_pixel + pixels_per_db * 10 log10(P / mean noise),

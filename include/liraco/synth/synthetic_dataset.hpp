@@ -18,6 +18,7 @@ struct SyntheticDatasetOptions {
   std::string lidar_model;  // a preset of data/sensors or a .json file; empty: the rig's own
   std::string radar_model;  // (ORR: velodyne-hdl32e, navtech-cts350x; Boreas: velodyne-alpha-prime, navtech-cir304h)
   bool radar_multipath = false;  // ghosts behind smooth surfaces, whatever the model says
+  std::uint64_t radar_variant_seed = 0;  // not 0: the radar model's beam and power drawn by radar_variant()
   int frames = 8;
   Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
   double frame_spacing_m = 12.0;  // stationary frames along the route
@@ -36,7 +37,8 @@ struct SyntheticDatasetOptions {
   double drive_sweep_spacing_m = 0.0;
 };
 
-// Writes the dataset with ego-motion in the layout's own files. Returns the ground-truth
+// Writes the dataset with ego-motion in the layout's own files, and simulation.json: the truth,
+// the seed and the sensor models as simulated (a study reads what each variant was). Returns the ground-truth
 // T_radar_lidar. Throws std::invalid_argument naming a preset file that cannot be used.
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options);
 
