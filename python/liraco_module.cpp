@@ -9,6 +9,7 @@
 
 #include "liraco/util/input_error.hpp"
 #include "liraco/pipeline/calibrate_dataset.hpp"
+#include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/calibration_record.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/search/landscape.hpp"
@@ -131,6 +132,8 @@ PipelineSettings pipeline_settings(const py::kwargs& settings, EngineSettings& e
     else if (name == "bound_deg") out.calibration.bound_deg = value.cast<double>();
     else if (name == "bound_m") out.calibration.bound_m = value.cast<double>();
     else if (name == "profile") out.profile = value.cast<bool>();
+    else if (name == "model_spread") out.model_spread = value.cast<bool>();
+    else if (name == "prior") out.prior = parse_prior(value.cast<std::string>());
     else if (name == "global_search") out.global = value.cast<bool>();
     else if (name == "estimate_range_offset") out.range_offset_grid = value.cast<std::string>();
     else if (name == "estimate_time_offset") out.time_offset_grid = value.cast<std::string>();
@@ -233,7 +236,8 @@ PYBIND11_MODULE(liraco, m) {
       },
       py::arg("dataset"), py::arg("init"),
       "calibrate(dataset, init, lock='', starts=4, max_evals=1500, seed=1, algorithm='bobyqa', bound_deg=10,\n"
-      "          bound_m=2, profile=True, global_search=False, estimate_range_offset='', estimate_time_offset='',\n"
+      "          bound_m=2, profile=True, model_spread=True, prior='', global_search=False, estimate_range_offset='',\n"
+      "          estimate_time_offset='',\n"
       "          objective=..., restrainer=..., index=..., motion_compensation=..., threads=...) -> dict\n"
       "The pipeline `liraco calibrate` runs; the dict holds what calibration.json holds.");
 
@@ -268,7 +272,7 @@ PYBIND11_MODULE(liraco, m) {
   m.def(
       "trials",
       [](const PyObjective& objective, const py::object& reference, int trials, double spread_deg, double spread_m,
-         std::uint64_t seed, const std::string& lock, int starts, int max_evals, bool profile) {
+         std::uint64_t seed, const std::string& lock, int starts, int max_evals, bool profile, bool model_spread) {
         TrialsOptions options;
         options.trials = trials;
         options.spread_deg = spread_deg;
@@ -282,6 +286,8 @@ PYBIND11_MODULE(liraco, m) {
         options.calibration.bound_m = std::max(options.calibration.bound_m, 2.0 * spread_m);
         if (trials < 1) throw std::invalid_argument("trials must be at least 1");
         const Xi xi = xi_of(reference, objective.mount);
+        const ModelVariants variants = model_variants_of(*objective.dataset, objective.engine);
+        if (model_spread) options.model_variants = &variants;
         TrialsResult r;
         {
           py::gil_scoped_release release;
@@ -302,6 +308,7 @@ PYBIND11_MODULE(liraco, m) {
       },
       py::arg("objective"), py::arg("reference"), py::arg("trials") = 10, py::arg("spread_deg") = 5.0,
       py::arg("spread_m") = 1.0, py::arg("seed") = 1, py::arg("lock") = "", py::arg("starts") = 4,
-      py::arg("max_evals") = 1500, py::arg("profile") = true,
-      "Seeded random guesses around `reference`, each calibrated as liraco calibrate would: dict of numpy arrays.");
+      py::arg("max_evals") = 1500, py::arg("profile") = true, py::arg("model_spread") = true,
+      "Seeded random guesses around `reference`, each calibrated as liraco calibrate would (model_spread: the\n"
+      "alternative sensor models in each sigma, as calibrate has them): dict of numpy arrays.");
 }

@@ -51,6 +51,10 @@ expect_one_line_error "unknown pairing" "unknown pairing" "$liraco" inspect "$da
 expect_one_line_error "unknown motion compensation" "must be auto, on or off" "$liraco" cost "$data" --motion-compensation yes
 expect_one_line_error "unknown LiDAR stamp" "unknown LiDAR stamp" "$liraco" cost "$data" --lidar-stamp late
 expect_one_line_error "absurd time offset" "within +-1000 ms" "$liraco" cost "$data" --lidar-time-offset-ms 5000
+expect_one_line_error "prior without a sigma" "not NAME=VALUE:SIGMA" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --prior z=0.2 --out "$tmp/r"
+expect_one_line_error "prior of an unknown parameter" "--prior: unknown parameter" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --prior w=1:1 --out "$tmp/r"
+expect_one_line_error "zero prior sigma" "positive finite" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --prior z=0.2:0 --out "$tmp/r"
+expect_one_line_error "prior in trials" "--prior: " "$liraco" trials "$data" --trials 1 --prior roll=nan:1 --out "$tmp/r.h5"
 expect_one_line_error "bad offset grid" "RANGE:STEP" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --estimate-time-offset 40 --out "$tmp/r"
 cp -r "$data" "$tmp/no-motion" && rm -f "$tmp/no-motion/applanix/radar_poses.csv"
 expect_one_line_error "compensation without ego-motion" "no ego-motion for this sweep" "$liraco" cost "$tmp/no-motion" --motion-compensation on

@@ -22,6 +22,8 @@ struct CalibrateCli {
   bool global = false;
   bool no_figures = false;
   bool no_profile = false;
+  bool no_model_spread = false;
+  std::string prior;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;
   WorkBudget budget;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <iomanip>
+#include <sstream>
 #include <iostream>
 
 #include "analysis_scripts.hpp"
@@ -86,9 +87,28 @@ void print_summary(const nlohmann::json& out) {
     any_poor = any_poor || poor;
     std::cout << (poor ? "  POORLY CONSTRAINED" : "") << '\n';
   }
+  if (out.contains("prior")) {
+    const auto& prior = out["prior"];
+    std::cout << "prior (estimate = MAP): per parameter, moved by the data (guess -> data's estimate), by the prior "
+                 "(-> MAP), and sigma from the data alone -> with the prior\n";
+    for (const char* name : kXiNames) {
+      if (!per.contains(name)) continue;
+      const auto text = [](const nlohmann::json& v) {
+        std::ostringstream s;
+        s << std::fixed << std::setprecision(4);
+        if (v.is_number()) s << v.get<double>(); else s << v.get<std::string>();
+        return s.str();
+      };
+      std::cout << std::setw(10) << name << std::setw(12) << text(prior["moved_by_data"][name]) << std::setw(12)
+                << text(prior["moved_by_prior"][name]) << std::setw(12) << text(prior["data_sigma"][name]) << " ->"
+                << std::setw(10) << text(prior["map_sigma"][name])
+                << (prior["given"].contains(name) ? "  (prior given)" : "") << '\n';
+    }
+  }
   if (any_poor)
-    std::cout << "warning: the parameters marked POORLY CONSTRAINED are not determined by this data (the cost is "
-                 "flat along them, or equally good optima disagree); do not use them as estimates: lock them (--lock) at CAD values, or add data.\n";
+    std::cout << "warning: the parameters marked POORLY CONSTRAINED are not determined by this data (resampling the "
+                 "sweeps, plausible variants of the sensor model or equally good optima disagree by more than 0.3 deg / "
+                 "0.05 m); do not use them as estimates: lock them (--lock) or give a --prior at CAD values, or add data.\n";
   print_extrinsic("estimate T_radar_lidar", out["estimate"]);
 }
 
@@ -129,6 +149,8 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.global = cli.global;
   settings.global_options = cli.global_options;
   settings.profile = !cli.no_profile;
+  settings.model_spread = !cli.no_model_spread;
+  if (!cli.prior.empty()) settings.prior = parse_prior(cli.prior);
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
   settings.progress = [&progress](std::size_t done, std::size_t total) {
@@ -242,7 +264,12 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--estimate-range-offset", cli->estimate_range_offset,
                       "also estimate the radar range offset: RANGE_M:STEP_M around the dataset's");
   command->add_flag("--no-profile", cli->no_profile,
-                    "skip the profile intervals of the reported uncertainty (faster; sigma then misses ridges)");
+                    "skip the profile intervals (faster; a better point on them is not adopted)");
+  command->add_option("--prior", cli->prior,
+                      "Gaussian prior NAME=VALUE:SIGMA,... (deg / m, e.g. roll=0:1,pitch=0:1,z=0.21:0.05): the estimate "
+                      "becomes the MAP with it, and the output says how far the data and the prior moved each parameter");
+  command->add_flag("--no-model-spread", cli->no_model_spread,
+                    "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

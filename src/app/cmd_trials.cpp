@@ -11,9 +11,11 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/hdf5_file.hpp"
+#include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "report_format.hpp"
+#include "trials_output.hpp"
 #include "work_budget.hpp"
 #include "xi_source.hpp"
 
@@ -33,6 +35,8 @@ struct TrialsCli {
   std::string out = "trials.h5";
   std::string experiment = "guesses";
   std::string thresholds = "30:60,50:80,70:100";
+  bool no_model_spread = false;
+  std::string prior;
   WorkBudget budget;
 };
 
@@ -73,42 +77,6 @@ std::vector<std::pair<double, double>> parse_threshold_pairs(const std::string& 
   }
   if (pairs.empty()) throw std::invalid_argument("--thresholds: give at least one V_th:W_th pair");
   return pairs;
-}
-
-void write_result(Hdf5File& file, const std::string& group, const TrialsResult& r) {
-  const std::size_t n = r.starts.size();
-  auto write_matrix = [&](const std::string& name, const std::vector<Xi>& rows) {
-    file.create_double_dataset(group + name, {n, 6});
-    for (std::size_t i = 0; i < n; ++i) file.write_double_row(group + name, i, std::vector<double>(rows[i].begin(), rows[i].end()));
-  };
-  auto write_vector = [&](const std::string& name, const std::vector<double>& values) {
-    file.create_double_dataset(group + name, {n});
-    file.write_double_row(group + name, 0, values);
-  };
-  write_matrix("/start_xi", r.starts);
-  write_matrix("/end_xi", r.ends);
-  write_matrix("/truth_xi", r.truths);
-  write_vector("/objective_start", r.objective_start);
-  write_vector("/objective_end", r.objective_end);
-  write_vector("/evaluations", std::vector<double>(r.evaluations.begin(), r.evaluations.end()));
-  file.create_int64_dataset(group + "/trial_seed", {n});
-  file.write_int64_row(group + "/trial_seed", 0, std::vector<std::int64_t>(r.seeds.begin(), r.seeds.end()));
-  if (!r.reported_sigma.empty()) write_matrix("/reported_sigma", r.reported_sigma);
-  std::vector<double> success;
-  for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
-  write_vector("/success", success);
-  const std::string object = group.empty() ? "/" : group;
-  file.set_attribute(object, "mean_error", std::vector<double>(r.mean_error.begin(), r.mean_error.end()));
-  file.set_attribute(object, "std_error", std::vector<double>(r.std_error.begin(), r.std_error.end()));
-  if (!r.reported_sigma.empty()) {
-    file.set_attribute(object, "median_reported_sigma",
-                       std::vector<double>(r.median_reported_sigma.begin(), r.median_reported_sigma.end()));
-    file.set_attribute(object, "rms_reported_sigma",
-                       std::vector<double>(r.rms_reported_sigma.begin(), r.rms_reported_sigma.end()));
-    file.set_attribute(object, "within_two_sigma",
-                       std::vector<double>(r.within_two_sigma.begin(), r.within_two_sigma.end()));
-  }
-  file.set_attribute(object, "successes", static_cast<std::int64_t>(r.successes()));
 }
 
 void write_settings(Hdf5File& file, const TrialsCli& cli, const Dataset& dataset, const Xi& reference) {
@@ -162,13 +130,13 @@ void write_curves(Hdf5File& file, const std::string& group, const CostFunction& 
 void print_table(const TrialsCli& cli, const TrialsResult& r) {
   std::cout << "error against the reference over " << r.ends.size()
             << " trials, mean (std); the sigma calibrate reported (median, root mean square of the finite ones) and\n"
-            << "how many trials lie within twice their own sigma of the mean error:\n" << std::fixed;
+            << "how many trials lie within twice their own sigma of the mean error, and of the reference:\n" << std::fixed;
   for (int k = 0; k < 6; ++k) {
     std::cout << std::setw(10) << kXiNames[k] << std::setprecision(xi_param_is_angle(k) ? 3 : 4) << std::setw(10)
               << r.mean_error[k] << " (" << r.std_error[k] << ")";
     if (!r.reported_sigma.empty() && !cli.trials.calibration.locked[k])
       std::cout << "  sigma " << r.median_reported_sigma[k] << ", rms " << r.rms_reported_sigma[k] << ", "
-                << r.within_two_sigma[k] << " of " << r.ends.size() << " within 2 sigma";
+                << r.within_two_sigma[k] << " / " << r.truth_within_two_sigma[k] << " of " << r.ends.size() << " within 2 sigma";
     std::cout << (cli.trials.calibration.locked[k] ? "  locked" : "") << '\n';
   }
   std::cout << "success (|error| <= " << std::setprecision(2);
@@ -191,7 +159,11 @@ CommandRunner add_trials_command(CLI::App& app) {
   add_optimiser_options(*command, t.calibration);
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
-  command->add_flag("!--no-profile", t.profile, "skip the profile intervals in the reported sigma (faster)");
+  command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster; a better point on them is not adopted)");
+  command->add_option("--prior", cli->prior, "Gaussian prior NAME=VALUE:SIGMA,... as calibrate --prior (deg / m)");
+  command->add_flag("--no-model-spread", cli->no_model_spread,
+                    "leave the alternative sensor models' optima out of each trial's sigma (faster; sigma then misses "
+                    "the model's bias)");
   command->add_option("--tolerance", cli->tolerance,
                       "success: |error| within these roll,pitch,yaw [deg],x,y,z [m]; 'inf' ignores one")
       ->capture_default_str();
@@ -209,6 +181,7 @@ CommandRunner add_trials_command(CLI::App& app) {
     check_output_writable(cli->out);
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
+    if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
     cli->trials.success_tolerance = parse_tolerance(cli->tolerance);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);
@@ -235,11 +208,14 @@ CommandRunner add_trials_command(CLI::App& app) {
         engine.prepare.occupancy.w_threshold = w;
         const CostFunction cost = build_cost(dataset, engine);
         index_name = cost.frames().front().index_name();
-        const TrialsResult result = run_trials(cost, mount, reference, cli->trials, on_trial);
+        TrialsOptions options = cli->trials;
+        const ModelVariants variants = model_variants_of(dataset, engine);
+        if (!cli->no_model_spread) options.model_variants = &variants;
+        const TrialsResult result = run_trials(cost, mount, reference, options, on_trial);
         std::ostringstream group;
         group << "/thresholds/v" << v << "_w" << w;
         file.create_group(group.str());
-        write_result(file, group.str(), result);
+        write_trials_result(file, group.str(), result);
         file.set_attribute(group.str(), "v_threshold", v);
         file.set_attribute(group.str(), "w_threshold", w);
         write_curves(file, group.str(), cost, mount, reference);
@@ -250,9 +226,12 @@ CommandRunner add_trials_command(CLI::App& app) {
     } else {
       const CostFunction cost = build_cost(dataset, cli->engine);
       index_name = cost.frames().front().index_name();
-      const TrialsResult result = cli->experiment == "noise" ? run_noise_trials(cost, mount, reference, cli->trials, on_trial)
-                                                             : run_trials(cost, mount, reference, cli->trials, on_trial);
-      write_result(file, "", result);
+      TrialsOptions options = cli->trials;
+      const ModelVariants variants = model_variants_of(dataset, cli->engine);
+      if (!cli->no_model_spread) options.model_variants = &variants;
+      const TrialsResult result = cli->experiment == "noise" ? run_noise_trials(cost, mount, reference, options, on_trial)
+                                                             : run_trials(cost, mount, reference, options, on_trial);
+      write_trials_result(file, "", result);
       progress.finish();
       print_table(*cli, result);
     }

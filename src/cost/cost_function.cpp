@@ -446,6 +446,14 @@ double CostFunction::objective_as(const Eigen::Isometry3d& T_radar_lidar, Object
 
 CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s,
                                       Objective objective) const {
+  CostValue total;
+  for (const CostValue& value : evaluate_parts(T_radar_lidar, lidar_time_offset_s, objective)) total.add(value);
+  return total;
+}
+
+// Per block (per frame for coverage), in order: the total is their sum in this order.
+std::vector<CostValue> CostFunction::evaluate_parts(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s,
+                                                    Objective objective) const {
   std::vector<Eigen::Matrix3d> R(frames_.size());
   std::vector<Eigen::Vector3d> t(frames_.size());
   for (std::size_t f = 0; f < frames_.size(); ++f) {
@@ -459,23 +467,68 @@ CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, do
 #pragma omp parallel for schedule(guided) num_threads(threads)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
     partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
-  CostValue total;
-  for (const CostValue& value : partial) total.add(value);
-  return total;
+  return partial;
 }
 
-// Coverage needs each frame's cells whole: one frame per task, added in frame order.
-CostValue CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
-                                          const std::vector<Eigen::Vector3d>& t, int threads) const {
+std::vector<CostValue> CostFunction::evaluate_frames(const Eigen::Isometry3d& T_radar_lidar) const {
+  std::vector<CostValue> parts = evaluate_parts(T_radar_lidar, options_.lidar_time_offset_s, options_.objective);
+  if (options_.objective == Objective::kCoverage) return parts;
+  std::vector<CostValue> per_frame(frames_.size());
+  for (std::size_t b = 0; b < blocks_.size(); ++b) per_frame[blocks_[b].frame].add(parts[b]);
+  return per_frame;
+}
+
+std::vector<CostValue> CostFunction::evaluate_sectors(const Eigen::Isometry3d& T_radar_lidar, int& sectors) const {
+  if (options_.objective == Objective::kCoverage || sectors <= 1) {
+    sectors = 1;
+    return evaluate_frames(T_radar_lidar);
+  }
+  const std::vector<CostValue> parts = evaluate_parts(T_radar_lidar, options_.lidar_time_offset_s, options_.objective);
+  std::vector<std::size_t> first_block(frames_.size() + 1, blocks_.size());
+  for (std::size_t b = blocks_.size(); b-- > 0;) first_block[blocks_[b].frame] = b;
+  for (std::size_t f = frames_.size(); f-- > 0;) first_block[f] = std::min(first_block[f], first_block[f + 1]);
+  std::vector<CostValue> values(frames_.size() * static_cast<std::size_t>(sectors));
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const std::size_t f = blocks_[b].frame;
+    const std::size_t count = first_block[f + 1] - first_block[f];
+    const std::size_t sector = (b - first_block[f]) * static_cast<std::size_t>(sectors) / std::max<std::size_t>(count, 1);
+    values[f * static_cast<std::size_t>(sectors) + sector].add(parts[b]);
+  }
+  return values;
+}
+
+std::vector<std::size_t> CostFunction::sweep_of_frame() const {
+  std::vector<std::size_t> sweep(frames_.size());
+  std::vector<const OccupancyGrid*> seen;
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    const auto found = std::find(seen.begin(), seen.end(), frames_[f].grid.get());
+    sweep[f] = static_cast<std::size_t>(found - seen.begin());
+    if (found == seen.end()) seen.push_back(frames_[f].grid.get());
+  }
+  return sweep;
+}
+
+std::vector<double> frame_shares(const std::vector<CostValue>& per_frame, const CostValue& total, const CostOptions& options) {
+  std::vector<double> shares;
+  shares.reserve(per_frame.size());
+  const double F = total.normalised(), D = total.band_weight;
+  for (const CostValue& value : per_frame)
+    shares.push_back(options.objective != Objective::kNormalised ? value.objective(options)
+                     : D > 0.0                                   ? (value.phi - F * value.band_weight) / D
+                                                                 : 0.0);
+  return shares;
+}
+
+// Coverage needs each frame's cells whole: one frame per task.
+std::vector<CostValue> CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
+                                                       const std::vector<Eigen::Vector3d>& t, int threads) const {
   std::vector<CostValue> per_frame(frames_.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
     thread_local CellCoverage coverage;
     per_frame[f] = accumulate_coverage(frames_[f], groups_[f], R[f], t[f], options_, coverage);
   }
-  CostValue total;
-  for (const CostValue& value : per_frame) total.add(value);
-  return total;
+  return per_frame;
 }
 
 std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar) {

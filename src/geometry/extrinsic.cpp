@@ -13,6 +13,14 @@ namespace liraco {
 const std::array<const char*, 6> kXiNames = {"roll_deg", "pitch_deg", "yaw_deg",
                                              "tx_m",     "ty_m",      "tz_m"};
 
+int xi_param_from_name(const std::string& name) {
+  static const std::array<std::array<const char*, 2>, 6> kAliases = {
+      {{"roll", "rx"}, {"pitch", "ry"}, {"yaw", "rz"}, {"x", "tx"}, {"y", "ty"}, {"z", "tz"}}};
+  for (int i = 0; i < 6; ++i)
+    if (name == kAliases[i][0] || name == kAliases[i][1] || name == kXiNames[i]) return i;
+  return -1;
+}
+
 bool xi_param_is_angle(int index) { return index < 3; }
 
 MountRotation mount_from_name(const std::string& name) {

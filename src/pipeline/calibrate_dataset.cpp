@@ -1,6 +1,9 @@
 #include "liraco/pipeline/calibrate_dataset.hpp"
 
+#include "liraco/pipeline/model_variants.hpp"
+
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -41,9 +44,40 @@ CalibrationResult search(const CostFunction& cost, const MountRotation& mount, c
   return result;
 }
 
+// The correlation of the estimate's parameters from the resampling covariance (identity where
+// there is none).
+Eigen::MatrixXd estimate_correlation(const Uncertainty& u) {
+  Eigen::MatrixXd correlation = Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::MatrixXd& c = u.data_covariance;
+  if (c.rows() != static_cast<Eigen::Index>(u.parameters.size())) return correlation;
+  for (Eigen::Index a = 0; a < c.rows(); ++a)
+    for (Eigen::Index b = 0; b < c.rows(); ++b)
+      if (a != b && c(a, a) > 0.0 && c(b, b) > 0.0)
+        correlation(u.parameters[a], u.parameters[b]) = c(a, b) / std::sqrt(c(a, a) * c(b, b));
+  return correlation;
+}
+
+// The MAP with the prior replaces the estimate; its posterior sigma the reported one.
+void apply_prior(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
+                 CalibrationReport& report) {
+  const PriorFusion fused = fuse_prior(report.result.xi, report.reported.sigma, estimate_correlation(report.uncertainty),
+                                       settings.calibration.locked, settings.prior);
+  report.prior = fused;
+  report.result.xi = fused.map_xi;
+  report.result.objective = cost.objective(T_from_xi(fused.map_xi, mount));
+  report.result.evaluations += 1;
+  const ConstraintThresholds thresholds;
+  for (int k = 0; k < 6; ++k) {
+    report.reported.sigma[k] = fused.map_sigma[k];
+    report.reported.poorly_constrained[k] =
+        !settings.calibration.locked[k] &&
+        fused.map_sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
+  }
+}
+
 // The curvature, the profile intervals (adopting a better point on them) and the reported sigma.
 void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
-                           CalibrationReport& report) {
+                           const ModelVariants* variants, CalibrationReport& report) {
   std::vector<int> free_parameters;
   for (int i = 0; i < 6; ++i)
     if (!settings.calibration.locked[i]) free_parameters.push_back(i);
@@ -60,7 +94,13 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
       report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
     }
   }
-  report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr);
+  if (settings.model_spread && variants && !variants->empty()) {
+    report.model_spread = fit_model_variants(*variants, mount, result.xi, settings.calibration);
+    result.evaluations += report.model_spread->evaluations;
+  }
+  report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr,
+                                       report.model_spread ? &report.model_spread->sigma : nullptr);
+  if (!settings.prior.empty()) apply_prior(cost, mount, settings, report);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -85,12 +125,12 @@ Dataset with_range_offset(const Dataset& dataset, double offset_m) {
 }
 
 CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
-                                 const PipelineSettings& settings) {
+                                 const PipelineSettings& settings, const ModelVariants* variants) {
   const auto start = std::chrono::steady_clock::now();
   settings.validate();
   CalibrationReport report;
   report.result = search(cost, mount, initial, settings, report);
-  report_uncertainty_of(cost, mount, settings, report);
+  report_uncertainty_of(cost, mount, settings, variants, report);
   report.seconds = seconds_since(start);
   return report;
 }
@@ -137,7 +177,11 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     final_result.evaluations += report.result.evaluations;
     report.result = std::move(final_result);
   }
-  report_uncertainty_of(out.cost, mount, settings, report);
+  // The model variants on the dataset as finally used (the estimated range offset applied).
+  std::shared_ptr<const Dataset> shifted;
+  if (report.range_offset_m) shifted = std::make_shared<const Dataset>(with_range_offset(dataset, report.range_offset_m->estimate));
+  const ModelVariants variants = model_variants_of(shifted ? *shifted : dataset, out.engine);
+  report_uncertainty_of(out.cost, mount, settings, &variants, report);
   report.seconds = seconds_since(start);
   return out;
 }

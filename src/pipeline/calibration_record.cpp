@@ -17,15 +17,29 @@ nlohmann::json finite_or_unbounded(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("unbounded");
 }
 
-nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported) {
+nlohmann::json model_spread_json(const ModelSpread& spread) {
+  nlohmann::json fits = nlohmann::json::array();
+  for (const ModelVariantFit& fit : spread.fits)
+    fits.push_back({{"model", fit.name}, {"xi", fit.xi}, {"objective", fit.objective}, {"evaluations", fit.evaluations}});
+  return fits;
+}
+
+nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported, const ModelSpread* spread) {
   nlohmann::json out;
-  out["method"] = "sigma = max(curvature_sigma, start_spread, profile_half_width). curvature_sigma: quadratic "
-                  "least-squares fit on a central composite design around the estimate, sqrt(2 roughness "
-                  "[(-H)^-1]_ii), roughness = the fit's residual RMS. start_spread: half the range of the multi-start "
-                  "optima whose objective is within near_optimal_tolerance of the best. profile_half_width: half the "
-                  "interval over which the parameter can move, the others re-optimised step by step, with the "
-                  "objective within profile_tolerance of the best (the roughness as a share of the best, doubled, "
-                  "1% .. 5%; 0: not computed, --no-profile). fitted_peak: the quadratic fit's value at the estimate";
+  out["method"] = "sigma = max(sqrt(resampling_sigma^2 + model_sigma^2), start_spread, and profile_half_width with fewer than 10 sweeps); poorly_constrained: sigma above "
+                  "0.3 deg / 0.05 m. resampling_sigma: the sandwich covariance over resampled sweeps ((-H)^-1 J (-H)^-1, "
+                  "J the covariance of each sweep's gradient of its share of the objective, from the same quadratic fit; "
+                  "batches of consecutive sweeps too, the largest kept; scaled by t(0.975, batches - 1) / 1.96), the "
+                  "curvature_sigma when it cannot be formed; fewer than 10 sweeps are cut into 16 sectors each, the units then. model_sigma: the largest |variant optimum - "
+                  "estimate| over model_variants, each variant refined from the estimate. start_spread: half the range of the multi-start "
+                  "optima whose objective is within near_optimal_tolerance of the best. Reported beside it: "
+                  "curvature_sigma (quadratic fit on a central composite design, sqrt(2 roughness [(-H)^-1]_ii), "
+                  "roughness = the fit's residual RMS) and profile_half_width (half the interval over which the "
+                  "parameter can move, the others re-optimised, with the objective within profile_tolerance of the "
+                  "best; 0: not computed, --no-profile). fitted_peak: the quadratic fit's value at the estimate";
+  out["sweeps"] = u.sweeps;
+  out["resampled_units"] = u.units;
+  if (spread) out["model_variants"] = model_spread_json(*spread);
   out["roughness"] = u.roughness;
   out["fitted_peak"] = u.peak;
   out["near_optimal_tolerance"] = reported.tolerance;
@@ -35,6 +49,8 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
   for (std::size_t k = 0; k < u.parameters.size(); ++k) {
     const int p = u.parameters[k];
     per[kXiNames[p]] = {{"sigma", finite_or_unbounded(reported.sigma[p])},
+                        {"resampling_sigma", finite_or_unbounded(reported.resampling_sigma[p])},
+                        {"model_sigma", reported.model_sigma[p]},
                         {"curvature_sigma", finite_or_unbounded(reported.curvature_sigma[p])},
                         {"start_spread", reported.start_spread[p]},
                         {"profile_half_width", reported.profile_half_width[p]},
@@ -51,6 +67,30 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
   }
   out["directions_weakest_first"] = directions;
   return out;
+}
+
+nlohmann::json per_parameter(const Xi& values) {
+  nlohmann::json out;
+  for (int k = 0; k < 6; ++k) out[kXiNames[k]] = finite_or_unbounded(values[k]);
+  return out;
+}
+
+nlohmann::json prior_json(const PriorFusion& fused, const GaussianPrior& prior, const Xi& guess) {
+  nlohmann::json given = nlohmann::json::object();
+  for (int k = 0; k < 6; ++k)
+    if (prior.given[k]) given[kXiNames[k]] = {{"value", prior.mean[k]}, {"sigma", prior.sigma[k]}};
+  Xi moved_by_data{};
+  for (int k = 0; k < 6; ++k) moved_by_data[k] = fused.data_xi[k] - guess[k];
+  return {{"method", "MAP of a Gaussian prior and the data's Laplace approximation: Gaussian at the data's estimate "
+                     "with the reported sigmas, correlated as the resampling covariance; estimate = map_xi, sigma = "
+                     "map_sigma"},
+          {"given", given},
+          {"data_xi", per_parameter(fused.data_xi)},
+          {"data_sigma", per_parameter(fused.data_sigma)},
+          {"map_xi", per_parameter(fused.map_xi)},
+          {"map_sigma", per_parameter(fused.map_sigma)},
+          {"moved_by_data", per_parameter(moved_by_data)},
+          {"moved_by_prior", per_parameter(fused.moved_by_prior)}};
 }
 
 nlohmann::json cost_to_json(const CostValue& value, const CostOptions& options) {
@@ -121,8 +161,9 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
                       {"objective", start.objective}, {"evaluations", start.evaluations}, {"status", start.nlopt_status}});
   out["starts"] = starts;
   out["best_start"] = result.best_start;
-  out["uncertainty"] = uncertainty_json(report.uncertainty, report.reported);
+  out["uncertainty"] = uncertainty_json(report.uncertainty, report.reported, report.model_spread ? &*report.model_spread : nullptr);
   out["uncertainty"]["profile_point_adopted"] = report.profile_point_adopted;
+  if (report.prior) out["prior"] = prior_json(*report.prior, settings.prior, result.initial_xi);
   const CalibrationOptions& c = settings.calibration;
   nlohmann::json locked = nlohmann::json::array();
   for (int i = 0; i < 6; ++i)

@@ -18,12 +18,13 @@ namespace {
 // Calibrates one trial exactly as `liraco calibrate` would from its guess (its own seed for the
 // random starts) and records it.
 void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& start, const Xi& truth, int trial,
-             const TrialsOptions& options, TrialsResult& result) {
+             const TrialsOptions& options, const ModelVariants* variants, TrialsResult& result) {
   PipelineSettings settings;
   settings.calibration = options.calibration;
   settings.calibration.seed = trial_seed(options.seed, trial);
   settings.profile = options.profile;
-  const CalibrationReport report = calibrate_cost(cost, mount, start, settings);
+  settings.prior = options.prior;
+  const CalibrationReport report = calibrate_cost(cost, mount, start, settings, variants);
   result.starts.push_back(start);
   result.truths.push_back(truth);
   result.ends.push_back(report.result.xi);
@@ -52,7 +53,7 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
     const Xi offset = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
     Xi start = reference;
     for (int k = 0; k < 6; ++k) start[k] += offset[k];
-    run_one(cost, mount, start, reference, trial, options, result);
+    run_one(cost, mount, start, reference, trial, options, options.model_variants, result);
     if (progress) progress(trial + 1, options.trials);
   }
   summarise_trials(result, options);
@@ -64,7 +65,8 @@ namespace {
 void summarise_sigmas(TrialsResult& result, int k) {
   std::vector<double> sigmas;
   double finite_sum2 = 0.0;
-  int finite = 0, within = 0;
+  int finite = 0, within = 0, truth_within = 0;
+  double error_sum2 = 0.0;
   for (std::size_t t = 0; t < result.reported_sigma.size(); ++t) {
     const double sigma = result.reported_sigma[t][k];
     sigmas.push_back(sigma);
@@ -74,8 +76,13 @@ void summarise_sigmas(TrialsResult& result, int k) {
     }
     const double deviation = result.ends[t][k] - result.truths[t][k] - result.mean_error[k];
     if (std::abs(deviation) <= 2.0 * sigma) ++within;
+    const double error = result.ends[t][k] - result.truths[t][k];
+    if (std::abs(error) <= 2.0 * sigma) ++truth_within;
+    error_sum2 += error * error;
   }
   result.within_two_sigma[k] = within;
+  result.truth_within_two_sigma[k] = truth_within;
+  result.rms_error[k] = result.reported_sigma.empty() ? 0.0 : std::sqrt(error_sum2 / static_cast<double>(result.reported_sigma.size()));
   if (sigmas.empty()) return;
   std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
   result.median_reported_sigma[k] = sigmas[sigmas.size() / 2];
@@ -124,7 +131,7 @@ TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mou
         frame.z_m[i] = static_cast<float>(p.z());
       }
     const CostFunction moved_cost(std::move(moved), cost.options());
-    run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), trial, options, result);
+    run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), trial, options, nullptr, result);
     if (progress) progress(trial + 1, options.trials);
   }
   summarise_trials(result, options);

@@ -107,12 +107,9 @@ std::array<bool, 6> parse_locked_parameters(const std::string& text) {
   std::string name;
   while (std::getline(stream, name, ',')) {
     if (name.empty()) continue;
-    const std::vector<std::vector<std::string>> aliases = {{"roll", "rx"}, {"pitch", "ry"}, {"yaw", "rz"},
-                                                           {"x", "tx"},    {"y", "ty"},     {"z", "tz"}};
-    bool found = false;
-    for (int i = 0; i < 6; ++i)
-      if (std::find(aliases[i].begin(), aliases[i].end(), name) != aliases[i].end()) locked[i] = found = true;
-    if (!found) throw std::invalid_argument("--lock: unknown parameter '" + name + "' (roll pitch yaw x y z)");
+    const int index = xi_param_from_name(name);
+    if (index < 0) throw std::invalid_argument("--lock: unknown parameter '" + name + "' (roll pitch yaw x y z)");
+    locked[static_cast<std::size_t>(index)] = true;
   }
   return locked;
 }

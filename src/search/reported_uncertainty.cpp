@@ -6,8 +6,8 @@
 namespace liraco {
 
 ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
-                                       const ProfileResult* profile, const ConstraintThresholds& thresholds,
-                                       double tolerance) {
+                                       const ProfileResult* profile, const std::array<double, 6>* model_sigma,
+                                       const ConstraintThresholds& thresholds, double tolerance) {
   ReportedUncertainty out;
   out.tolerance = tolerance;
   out.profile_tolerance = profile ? profile->tolerance : 0.0;
@@ -26,7 +26,11 @@ ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Un
     const int k = curvature.parameters[i];
     out.curvature_sigma[k] = curvature.sigma[i];
     if (profile) out.profile_half_width[k] = profile->interval[k].half_width();
-    out.sigma[k] = std::max({curvature.sigma[i], out.start_spread[k], out.profile_half_width[k]});
+    out.resampling_sigma[k] = curvature.data_sigma.empty() ? curvature.sigma[i] : curvature.data_sigma[i];
+    if (model_sigma) out.model_sigma[k] = (*model_sigma)[k];
+    const bool few_sweeps = curvature.data_sigma.empty() || curvature.sweeps < static_cast<int>(kMinSweepUnits);
+    out.sigma[k] = std::max({std::hypot(out.resampling_sigma[k], out.model_sigma[k]), out.start_spread[k],
+                             few_sweeps ? out.profile_half_width[k] : 0.0});
     out.poorly_constrained[k] =
         out.sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
   }

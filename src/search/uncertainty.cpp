@@ -1,6 +1,7 @@
 #include "liraco/search/uncertainty.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -25,10 +26,61 @@ double sigma_of(double lambda, double roughness) {
   return lambda > 0.0 ? std::sqrt(2.0 * std::max(roughness, 1e-12) / lambda) : kInfinity;
 }
 
+// J from batches of `batch` consecutive sweeps' centred gradients (columns of `gradients`).
+Eigen::MatrixXd batched_score_covariance(const Eigen::MatrixXd& gradients, int batch, int& batches) {
+  const Eigen::Index sweeps = gradients.cols();
+  const Eigen::VectorXd mean = gradients.rowwise().mean();
+  batches = static_cast<int>(sweeps / batch);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(gradients.rows(), gradients.rows());
+  for (int b = 0; b < batches; ++b) {
+    const Eigen::Index first = static_cast<Eigen::Index>(b) * batch;
+    // The last batch takes the remainder, so every sweep counts once.
+    const Eigen::Index count = b + 1 == batches ? sweeps - first : batch;
+    const Eigen::VectorXd score = gradients.middleCols(first, count).rowwise().sum() - static_cast<double>(count) * mean;
+    J += score * score.transpose();
+  }
+  return J * (static_cast<double>(batches) / std::max(1, batches - 1));
+}
+
+// The sandwich covariance over sweeps; parameters that lean on an unconstrained direction of
+// -H get an infinite sigma.
+void add_resampling_sigma(const Eigen::MatrixXd& gradients, const std::vector<bool>& unconstrained, Uncertainty& out) {
+  const int n = static_cast<int>(out.parameters.size());
+  Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < n; ++e)
+    if (out.eigenvalues(e) > 0.0) inverse += out.eigenvectors.col(e) * out.eigenvectors.col(e).transpose() / out.eigenvalues(e);
+  out.units = out.sweeps = static_cast<int>(gradients.cols());
+  out.data_sigma.assign(static_cast<std::size_t>(n), 0.0);
+  out.data_covariance = Eigen::MatrixXd::Zero(n, n);
+  for (int batch = 1; gradients.cols() / batch >= (batch == 1 ? 2 : 5); batch *= 2) {
+    int batches = 0;
+    const Eigen::MatrixXd covariance = inverse * batched_score_covariance(gradients, batch, batches) * inverse;
+    const double scale = student_t975(batches - 1) / 1.959964;
+    for (int i = 0; i < n; ++i) {
+      const double sigma = scale * std::sqrt(std::max(0.0, covariance(i, i)));
+      if (sigma > out.data_sigma[static_cast<std::size_t>(i)]) {
+        out.data_sigma[static_cast<std::size_t>(i)] = sigma;
+        out.data_covariance = scale * scale * covariance;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (unconstrained[static_cast<std::size_t>(i)]) out.data_sigma[static_cast<std::size_t>(i)] = kInfinity;
+}
+
 }  // namespace
 
+double student_t975(int dof) {
+  static constexpr double kTable[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228};
+  if (dof < 1) return kInfinity;
+  if (dof <= 10) return kTable[dof - 1];
+  const double v = dof;
+  return 1.959964 + 2.3722 / v + 2.822 / (v * v);  // Cornish-Fisher: within 0.002 for dof > 10
+}
+
 Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vector<Eigen::VectorXd>& offsets,
-                            const std::vector<double>& values, const ConstraintThresholds& thresholds) {
+                            const std::vector<double>& values, const ConstraintThresholds& thresholds,
+                            const Eigen::MatrixXd& sweep_shares) {
   const int n = static_cast<int>(parameters.size());
   const int terms = 1 + n + n * (n + 1) / 2;
   Eigen::MatrixXd A(static_cast<int>(offsets.size()), terms);
@@ -37,7 +89,8 @@ Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vecto
     A.row(static_cast<int>(s)) = quadratic_terms(offsets[s]).transpose();
     b(static_cast<int>(s)) = values[s];
   }
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+  const auto qr = A.colPivHouseholderQr();
+  const Eigen::VectorXd c = qr.solve(b);
   Uncertainty out;
   out.parameters = parameters;
   out.peak = c(0);
@@ -54,6 +107,7 @@ Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vecto
   out.eigenvalues = solver.eigenvalues();
   out.eigenvectors = solver.eigenvectors();
   for (int e = 0; e < n; ++e) out.eigen_sigma.push_back(sigma_of(out.eigenvalues(e), out.roughness));
+  std::vector<bool> leans_on_flat;
   // Marginal sigma: sqrt(2 delta [(-H)^-1]_ii) where -H is positive definite; a direction with
   // lambda <= 0 that involves parameter i leaves it unconstrained.
   for (int i = 0; i < n; ++i) {
@@ -67,9 +121,14 @@ Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vecto
       }
       variance += weight / out.eigenvalues(e);
     }
+    leans_on_flat.push_back(unconstrained);
     const double sigma = unconstrained ? kInfinity : std::sqrt(2.0 * std::max(out.roughness, 1e-12) * variance);
     out.sigma.push_back(sigma);
     out.poorly_constrained.push_back(sigma > (xi_param_is_angle(parameters[i]) ? thresholds.sigma_deg : thresholds.sigma_m));
+  }
+  if (sweep_shares.cols() >= 2 && sweep_shares.rows() == A.rows()) {
+    const Eigen::MatrixXd coefficients = qr.solve(sweep_shares);
+    add_resampling_sigma(coefficients.middleRows(1, n), leans_on_flat, out);
   }
   return out;
 }
@@ -118,13 +177,31 @@ Uncertainty estimate_uncertainty(const CostFunction& cost, const MountRotation& 
           d(j) = fj * step_of(j);
           offsets.push_back(d);
         }
+  // The resampled units: sweeps, or with fewer than kMinSweepUnits of them, sectors of each sweep.
+  const std::vector<std::size_t> sweep = cost.sweep_of_frame();
+  const std::size_t sweeps = sweep.empty() ? 0 : *std::max_element(sweep.begin(), sweep.end()) + 1;
+  int sectors = sweeps >= kMinSweepUnits ? 1 : kSectorsPerSweep;
   std::vector<double> values;
-  for (const Eigen::VectorXd& d : offsets) {
+  Eigen::MatrixXd shares;
+  CostValue reference;
+  for (std::size_t s = 0; s < offsets.size(); ++s) {
     Xi sample = xi;
-    for (int i = 0; i < n; ++i) sample[parameters[i]] += d(i);
-    values.push_back(cost.objective(T_from_xi(sample, mount)));
+    for (int i = 0; i < n; ++i) sample[parameters[i]] += offsets[s](i);
+    const std::vector<CostValue> parts = cost.evaluate_sectors(T_from_xi(sample, mount), sectors);
+    if (s == 0) shares = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(offsets.size()), static_cast<Eigen::Index>(sweeps * sectors));
+    CostValue total;
+    for (const CostValue& value : parts) total.add(value);
+    if (s == 0) reference = total;  // offsets[0] is the estimate itself
+    values.push_back(total.objective(cost.options()));
+    const std::vector<double> share = frame_shares(parts, reference, cost.options());
+    for (std::size_t p = 0; p < share.size(); ++p) {
+      const std::size_t unit = sweep[p / static_cast<std::size_t>(sectors)] * static_cast<std::size_t>(sectors) + p % static_cast<std::size_t>(sectors);
+      shares(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(unit)) += share[p];
+    }
   }
-  return fit_uncertainty(parameters, offsets, values, thresholds);
+  Uncertainty out = fit_uncertainty(parameters, offsets, values, thresholds, shares);
+  out.sweeps = static_cast<int>(sweeps);
+  return out;
 }
 
 }  // namespace liraco

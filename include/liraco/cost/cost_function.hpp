@@ -53,6 +53,17 @@ class CostFunction {
   double objective(const Eigen::Isometry3d& T_radar_lidar) const {
     return evaluate(T_radar_lidar).objective(options_);
   }
+  // The value per prepared frame (frame order; their sum is evaluate's value, summed in the same
+  // block order, so it does not depend on the thread count either).
+  std::vector<CostValue> evaluate_frames(const Eigen::Isometry3d& T_radar_lidar) const;
+  // Each frame's points in `sectors` runs of consecutive direction blocks (the points' order is
+  // by direction, so a run is a sector of the sweep), frame-major: values[f * sectors + s].
+  // The coverage objective needs each frame's cells whole: it always has one sector a frame, and
+  // `sectors` is set to 1.
+  std::vector<CostValue> evaluate_sectors(const Eigen::Isometry3d& T_radar_lidar, int& sectors) const;
+  // Each prepared frame's sweep, numbered from 0 in order of first use: the frames of one sweep
+  // (a motion-compensated sweep is paired with several LiDAR scans) share a number.
+  std::vector<std::size_t> sweep_of_frame() const;
   // The value of another objective than the configured one (the staged search's first stage).
   double objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const;
   const CostOptions& options() const { return options_; }
@@ -68,15 +79,23 @@ class CostFunction {
     std::size_t frame, begin, end;
   };
   CostValue evaluate_with(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s, Objective objective) const;
+  std::vector<CostValue> evaluate_parts(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s,
+                                        Objective objective) const;
   CostValue evaluate_block(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const;
-  CostValue evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
-                              int threads) const;
+  std::vector<CostValue> evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
+                                           int threads) const;
 
   std::vector<PreparedFrame> frames_;  // points in direction order (direction_groups.hpp)
   std::vector<DirectionGroups> groups_;  // per frame
   CostOptions options_;
   std::vector<Block> blocks_;
 };
+
+// Each frame's linearised share of the total objective around `total` (the value at a reference
+// pose): phi and coverage are sums over frames, so a frame's share is its own objective; the
+// normalised cost N / D is not, and frame k's share is (n_k - F d_k) / D with F = N / D and D
+// taken at the reference -- the shares' gradients then sum to the objective's gradient there.
+std::vector<double> frame_shares(const std::vector<CostValue>& per_frame, const CostValue& total, const CostOptions& options);
 
 // The contained frustum of every point of one frame under T (for tests and analysis).
 std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar);

@@ -14,6 +14,9 @@ using Xi = std::array<double, 6>;
 constexpr int kNumExtrinsicParams = 6;
 extern const std::array<const char*, 6> kXiNames;  // "roll_deg", ..., "tz_m"
 bool xi_param_is_angle(int index);
+// The xi index of a parameter named roll, pitch, yaw, x, y, z (or rx ry rz tx ty tz, or the
+// kXiNames); -1 for any other name.
+int xi_param_from_name(const std::string& name);
 
 // The nominal mount rotation a rig has before xi applies (an axis flip).
 struct MountRotation {

@@ -5,8 +5,11 @@
 //   search        multi-start NLopt refinement from the guess, or the multi-resolution global search
 //   offsets       optionally the radar range offset and the LiDAR time offset, each on a grid with
 //                 the extrinsic refined at every value, then the multi-start again at the chosen ones
-//   uncertainty   the curvature at the estimate, the profile intervals (a better point found on a
-//                 profile is adopted as the estimate), and the sigma reported from all of them
+//   uncertainty   the curvature and the resampling over sweeps at the estimate, the profile
+//                 intervals (a better point found on a profile is adopted as the estimate), the
+//                 optima of alternative sensor models (model_variants.hpp), and the sigma reported
+//                 from them (reported_uncertainty.hpp)
+//   prior         optionally a Gaussian prior: the estimate becomes the MAP and sigma its posterior
 #include <functional>
 #include <optional>
 #include <string>
@@ -14,6 +17,8 @@
 #include "liraco/pipeline/engine_settings.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
+#include "liraco/search/model_spread.hpp"
+#include "liraco/search/prior.hpp"
 #include "liraco/search/profile_uncertainty.hpp"
 #include "liraco/search/reported_uncertainty.hpp"
 #include "liraco/search/secondary_search.hpp"
@@ -25,7 +30,9 @@ struct PipelineSettings {
   CalibrationOptions calibration;  // the multi-start; its bounds and locks apply to every step
   bool global = false;             // the global search instead of the multi-start
   GlobalSearchOptions global_options;  // its grid and pyramid; bounds, locks and refinement from `calibration`
-  bool profile = true;                 // the profile intervals (slower; without them sigma misses ridges)
+  bool profile = true;                 // the profile intervals (a better point on them is adopted)
+  bool model_spread = true;            // the alternative sensor models' optima in sigma
+  GaussianPrior prior;                 // given: the estimate is the MAP with it (prior.hpp)
   std::string range_offset_grid;       // "RANGE_M:STEP_M" around the dataset's offset; empty: not estimated
   std::string time_offset_grid;        // "RANGE_MS:STEP_MS" around the engine's; empty: not estimated
   std::function<void(std::size_t done, std::size_t total)> progress;  // the global search's steps
@@ -36,6 +43,8 @@ struct CalibrationReport {
   CalibrationResult result;  // result.xi is the estimate; result.starts every start (or global optimum)
   Uncertainty uncertainty;   // the curvature at the estimate
   std::optional<ProfileResult> profile;
+  std::optional<ModelSpread> model_spread;
+  std::optional<PriorFusion> prior;  // the data's own estimate and sigma are in it
   ReportedUncertainty reported;
   bool profile_point_adopted = false;  // a profile step beat the search's optimum and became the estimate
   std::optional<GlobalSearchResult> global;
@@ -44,8 +53,9 @@ struct CalibrationReport {
 };
 
 // The search and the uncertainty on a prepared cost (no offsets: they need the dataset).
+// `variants` (may be null: no model spread) as model_variants_of(dataset, engine) gives them.
 CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
-                                 const PipelineSettings& settings);
+                                 const PipelineSettings& settings, const ModelVariants* variants = nullptr);
 
 struct DatasetCalibration {
   CalibrationReport report;

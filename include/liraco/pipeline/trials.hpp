@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/model_spread.hpp"
+#include "liraco/search/prior.hpp"
 
 namespace liraco {
 
@@ -20,6 +22,11 @@ struct TrialsOptions {
   std::uint64_t seed = 1;
   CalibrationOptions calibration;  // its random starts take seeds derived from `seed`
   bool profile = true;             // profile intervals in each trial's reported sigma
+  // The dataset's alternative sensor models (model_variants_of) for the model spread in each
+  // trial's sigma, as calibrate has it; null: none. The noise experiment never uses them (its
+  // clouds are moved, the variants' are not).
+  const ModelVariants* model_variants = nullptr;
+  GaussianPrior prior;  // given: each trial's end is the MAP with it, as calibrate --prior
   // Success: |error| within these, per parameter (yaw 0.1 deg, roll/pitch 0.3 deg, x/y 3 cm, z 5 cm).
   std::array<double, 6> success_tolerance{0.3, 0.3, 0.1, 0.03, 0.03, 0.05};
 };
@@ -38,6 +45,8 @@ struct TrialsResult {
   // twice their own sigma (95% of them if the sigmas describe a Gaussian spread).
   std::array<double, 6> rms_reported_sigma{};
   std::array<int, 6> within_two_sigma{};
+  std::array<int, 6> truth_within_two_sigma{};  // |error| within twice the trial's sigma: bias counts
+  std::array<double, 6> rms_error{};
   int successes() const;
 };
 

@@ -1,12 +1,25 @@
 #pragma once
-// The uncertainty calibrate reports: the largest of what the cost's local curvature says
-// (uncertainty.hpp), how far apart the equally good answers of the multi-start lie, and how far
-// a parameter moves along its profile before the cost drops 3% (profile_uncertainty.hpp).
+// The uncertainty calibrate reports, per parameter:
 //
-// Why both: on a 32-beam LiDAR the cost of roll, pitch and t_z is not one smooth peak but a
-// rough plateau of many near-equal maxima; the curvature at the best one sees a narrow peak,
-// while the starts end metres and degrees apart at costs within a few percent of each other.
-// That scatter is what a user would see on rerunning from another guess, so it is reported.
+//   sigma = max( sqrt(resampling^2 + model^2), start_spread [, profile_half_width] )
+//
+//   resampling    the estimate's spread over resampled sweeps (uncertainty.hpp: the sandwich over
+//                 sweeps, t-scaled for few of them); the curvature sigma when there is one sweep only
+//   model         the spread of the optima of alternative sensor models (model_spread.hpp): the bias
+//                 no resampling of the same data shows; 0 when not computed
+//   start_spread  half the range of the multi-start optima within `tolerance` of the best: what a
+//                 user sees on rerunning from another guess where the cost has near-equal maxima
+//
+//   profile_half_width  only with fewer than kMinSweepUnits sweeps: so few are too few for the
+//                 resampling to see a flat ridge (on a 6-sweep open road every sweep agreed on a
+//                 t_y 8 cm off, along a ridge the profile spans +-13 cm)
+//
+// A parameter is POORLY CONSTRAINED exactly when its sigma exceeds the threshold. The curvature
+// sigma (the cost's drop by its own roughness) and, with enough sweeps, the profile half-width
+// (how far a parameter moves before the objective drops by the profile tolerance) are reported
+// beside it; they say
+// how flat the cost is, in objective units, not how far the estimate is from the truth, and on
+// simulated and real rigs they overstated yaw / t_x / t_y errors 20-80 fold (docs/accuracy.md).
 #include <array>
 #include <vector>
 
@@ -19,6 +32,8 @@ namespace liraco {
 struct ReportedUncertainty {
   std::array<double, 6> sigma{};  // per xi entry; 0 for locked ones, inf: unbounded
   std::array<double, 6> curvature_sigma{};
+  std::array<double, 6> resampling_sigma{};    // inf: unbounded (a flat direction)
+  std::array<double, 6> model_sigma{};
   std::array<double, 6> start_spread{};        // half the range of near-optimal start optima
   std::array<double, 6> profile_half_width{};  // profile_uncertainty.hpp; 0 when not computed
   std::array<bool, 6> poorly_constrained{};
@@ -30,8 +45,10 @@ struct ReportedUncertainty {
 // `tolerance`: a start counts as near-optimal when its objective is within this share of the
 // best (default 3%, the cost's typical roughness between neighbouring maxima on real data).
 // `profile` (may be null) adds the profile intervals' half-widths to the maximum.
+// `model_sigma` (may be null): the model spread's per-parameter sigma.
 ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
                                        const ProfileResult* profile = nullptr,
+                                       const std::array<double, 6>* model_sigma = nullptr,
                                        const ConstraintThresholds& thresholds = {}, double tolerance = 0.03);
 
 }  // namespace liraco

@@ -26,7 +26,27 @@ struct Uncertainty {
   Eigen::VectorXd eigenvalues;        // of -H, ascending
   Eigen::MatrixXd eigenvectors;       // columns
   std::vector<double> eigen_sigma;    // sqrt(2 delta / lambda), inf for lambda <= 0
+  // The estimator's spread over resampled sweeps (empty when not computed: fewer than two
+  // sweeps, or only values of the total were given). Each sweep's share of the objective gets
+  // the same quadratic fit; its gradient g_s at the estimate is that sweep's influence, and
+  // the sandwich (-H)^-1 J (-H)^-1 with J the covariance of the g_s (the infinitesimal
+  // jackknife over sweeps) is the estimate's covariance. Neighbouring sweeps of a drive see the
+  // same scene, so J is also formed from batches of 2, 4, ... consecutive sweeps (at least 5
+  // batches) and each parameter takes the largest; a sigma is then scaled by t(0.975, batches-1)
+  // / 1.96 so that two of them cover 95% with few sweeps too.
+  std::vector<double> data_sigma;
+  Eigen::MatrixXd data_covariance;
+  int units = 0;   // the resampled units: sweeps, or sectors of them (kMinSweepUnits)
+  int sweeps = 0;  // distinct radar sweeps (estimate_uncertainty; fit_uncertainty: = units)
 };
+
+// Fewer sweeps than this are too few to resample: each is cut into kSectorsPerSweep sectors
+// (runs of points in direction order), and the units are the sectors (batched as sweeps are).
+constexpr std::size_t kMinSweepUnits = 10;
+constexpr int kSectorsPerSweep = 16;
+
+// The 97.5% quantile of Student's t with `dof` degrees of freedom (dof >= 1).
+double student_t975(int dof);
 
 // Thresholds above which a parameter is flagged as poorly constrained.
 struct ConstraintThresholds {
@@ -35,8 +55,11 @@ struct ConstraintThresholds {
 };
 
 // Fits the quadratic to samples (offsets from the optimum in xi units, objective values).
+// `sweep_shares` (optional, one row per sample, one column per sweep: each sweep's share of the
+// objective there, frame_shares summed per sweep) adds the resampling sigma.
 Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vector<Eigen::VectorXd>& offsets,
-                            const std::vector<double>& values, const ConstraintThresholds& thresholds = {});
+                            const std::vector<double>& values, const ConstraintThresholds& thresholds = {},
+                            const Eigen::MatrixXd& sweep_shares = {});
 
 // Samples the cost on a central composite design around xi (axial +-s, +-2s, and +-s corner
 // pairs) over the free parameters and fits it. Each parameter's s is the smallest of

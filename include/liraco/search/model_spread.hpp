@@ -1,0 +1,47 @@
+#pragma once
+// How far the estimate moves when the cost's model of the sensors changes within what real
+// sensors differ in: the same data, other plausible models (the radar's elevation beam narrower
+// or wider, its response flat instead of peaked, the LiDAR's points weighed by the surface they
+// stand for), each refined from the estimate. Their spread is the model-induced part of the
+// uncertainty: it is bias the data cannot reveal through any resampling, and it is largest
+// exactly where a calibration leans on the model (roll, pitch, t_z through the beam's edges).
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "liraco/search/calibration.hpp"
+
+namespace liraco {
+
+// The alternative models, built one at a time (each is a whole cost function; holding them all
+// would multiply the memory).
+struct ModelVariants {
+  std::vector<std::string> names;
+  std::function<CostFunction(std::size_t)> build;
+  bool empty() const { return names.empty(); }
+};
+
+struct ModelVariantFit {
+  std::string name;
+  Xi xi{};
+  double objective = 0.0;  // the variant's own objective at its optimum
+  int evaluations = 0;
+};
+
+struct ModelSpread {
+  std::vector<ModelVariantFit> fits;
+  // The largest |variant optimum - estimate| per parameter (0 locked): the variants span the
+  // plausible models, so the answer under any of them lies within this; an RMS would let the
+  // others' agreement hide the one model that disagrees.
+  std::array<double, 6> sigma{};
+  int evaluations = 0;
+};
+
+// Each variant refined from `xi` (free parameters and bounds as in `calibration` around xi; one
+// start, climbs of at most `max_evaluations`, the polish rounds for objectives other than phi,
+// no phi stage: the variant's own optimum next to the estimate).
+ModelSpread fit_model_variants(const ModelVariants& variants, const MountRotation& mount, const Xi& xi,
+                               const CalibrationOptions& calibration, int max_evaluations = 600);
+
+}  // namespace liraco
