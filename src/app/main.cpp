@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   runners["landscape"] = liraco::app::add_landscape_command(app);
   runners["convexity"] = liraco::app::add_convexity_command(app);
   runners["trials"] = liraco::app::add_trials_command(app);
+  runners["study"] = liraco::app::add_study_command(app);
   runners["report"] = liraco::app::add_report_command(app);
   runners["simulate"] = liraco::app::add_simulate_command(app);
   try {

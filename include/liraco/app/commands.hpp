@@ -15,6 +15,7 @@ CommandRunner add_demo_command(CLI::App& app);
 CommandRunner add_landscape_command(CLI::App& app);
 CommandRunner add_convexity_command(CLI::App& app);
 CommandRunner add_trials_command(CLI::App& app);
+CommandRunner add_study_command(CLI::App& app);
 CommandRunner add_report_command(CLI::App& app);
 CommandRunner add_simulate_command(CLI::App& app);
 
