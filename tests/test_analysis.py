@@ -39,7 +39,8 @@ def check_image(path, height, width):
 
 
 try:
-    for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py", "realism.py"]:
+    for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py", "realism.py",
+                   "study.py"]:
         run(python, os.path.join(analysis, script), "--help")
     result = os.path.join(tmp, "result")
     run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
@@ -69,6 +70,16 @@ try:
     run(python, os.path.join(analysis, "thresholds.py"), os.path.join(result, "trials-thresholds.h5"), "--out",
         os.path.join(figures, "thresholds.png"))
     check_image(os.path.join(figures, "thresholds.png"), 800, 1500)
+    run(liraco, "study", "--scenes", "urban", "--variants", "2", "--frames", "2", "--lidar-beams", "16", "--trials", "1",
+        "--starts", "0", "--max-evals", "60", "--no-profile", "--out", os.path.join(result, "study.h5"))
+    run(python, os.path.join(analysis, "study.py"), os.path.join(result, "study.h5"), "--out",
+        os.path.join(figures, "study.png"), "--table", os.path.join(figures, "study.md"))
+    check_image(os.path.join(figures, "study.png"), 800, 1500)
+    with open(os.path.join(figures, "study.md")) as handle:
+        rows = handle.read().splitlines()
+    ok = len(rows) == 5 and rows[2].startswith("| urban_v1 |") and "within 2 sigma" in rows[-1]
+    failures += 0 if ok else 1
+    print(f"{'ok' if ok else 'FAIL'}: study.md has a row per world x variant and the family's total")
     for seed in ("1", "2"):
         run(liraco, "simulate", "--rig", "orr", "--frames", "2", "--lidar-beams", "8", "--seed", seed,
             "--out", os.path.join(tmp, "orr-" + seed))

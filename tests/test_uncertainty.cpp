@@ -228,7 +228,8 @@ TEST(ModelSpread, VariantsAreRefinedFromTheEstimateAndTheirSpreadIsTheLargestMov
   const ModelVariants variants = model_variants_of(dataset, engine);
   CalibrationOptions calibration;
   calibration.locked = parse_locked_parameters("roll,pitch,z");
-  const ModelSpread spread = fit_model_variants(variants, dataset.mount, truth, calibration, 120);
+  const CostFunction cost = build_cost_function(dataset, engine);
+  const ModelSpread spread = fit_model_variants(cost, variants, dataset.mount, truth, calibration, kAntennaTiltSigmaDeg, 120);
   ASSERT_EQ(spread.fits.size(), 5u);
   for (int k : {0, 1, 5}) EXPECT_DOUBLE_EQ(spread.sigma[k], 0.0);  // locked
   for (int k : {2, 3, 4}) {
@@ -241,4 +242,20 @@ TEST(ModelSpread, VariantsAreRefinedFromTheEstimateAndTheirSpreadIsTheLargestMov
     EXPECT_DOUBLE_EQ(fit.xi[0], truth[0]);
     EXPECT_GT(fit.evaluations, 0);
   }
+  // The scoring range: a brute force over every contained point.
+  double sum = 0.0, weight = 0.0;
+  const Eigen::Isometry3d T = T_from_xi(truth, dataset.mount);
+  for (const PreparedFrame& frame : cost.frames()) {
+    const std::vector<Containment> found = locate_points(frame, T);
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      const Containment c = found[i];
+      if (c.weight <= 0.0f) continue;
+      sum += c.weight * frame.radar_point(i, T).head<2>().norm();
+      weight += c.weight;
+    }
+  }
+  ASSERT_GT(weight, 0.0);
+  EXPECT_NEAR(spread.scoring_range_m, sum / weight, 1e-9 * sum / weight);
+  EXPECT_NEAR(spread.tilt_tz_sigma, spread.scoring_range_m * std::tan(kAntennaTiltSigmaDeg * M_PI / 180.0), 1e-12);
+  EXPECT_DOUBLE_EQ(spread.sigma[5], 0.0);  // t_z locked: no tilt term either
 }

@@ -7,6 +7,7 @@
 #include "work_budget.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
+#include "liraco/search/model_spread.hpp"
 
 namespace liraco::app {
 
@@ -23,6 +24,7 @@ struct CalibrateCli {
   bool no_figures = false;
   bool no_profile = false;
   bool no_model_spread = false;
+  double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
   std::string prior;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;

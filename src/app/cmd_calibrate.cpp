@@ -150,6 +150,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.global_options = cli.global_options;
   settings.profile = !cli.no_profile;
   settings.model_spread = !cli.no_model_spread;
+  settings.antenna_tilt_sigma_deg = cli.antenna_tilt_sigma_deg;
   if (!cli.prior.empty()) settings.prior = parse_prior(cli.prior);
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
@@ -268,6 +269,10 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--prior", cli->prior,
                       "Gaussian prior NAME=VALUE:SIGMA,... (deg / m, e.g. roll=0:1,pitch=0:1,z=0.21:0.05): the estimate "
                       "becomes the MAP with it, and the output says how far the data and the prior moved each parameter");
+  command->add_option("--antenna-tilt-sigma", cli->antenna_tilt_sigma_deg,
+                      "the radar antenna's unknown tilt in its housing, a standard deviation [deg] (0.29: uniform over "
+                      "+-0.5 deg; 0 when known level): t_z's sigma takes it at the scoring points' range")
+      ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");

@@ -138,6 +138,8 @@ CommandRunner add_study_command(CLI::App& app) {
   add_optimiser_options(*command, t.calibration);
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster)");
   command->add_flag("--no-model-spread", cli->no_model_spread, "leave the alternative sensor models out of sigma");
+  command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
+      ->capture_default_str();
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
   return [cli]() {
     const std::vector<std::string> scenes = split(cli->scenes);
@@ -146,6 +148,8 @@ CommandRunner add_study_command(CLI::App& app) {
       throw std::invalid_argument("--variants must be 1 to 1000 and --first-variant at least 0");
     if (cli->frames < 1 || cli->frames > 10000) throw std::invalid_argument("--frames must be 1 to 10000");
     if (cli->trials.trials < 1 || cli->trials.trials > 100000) throw std::invalid_argument("--trials must be 1 to 100000");
+    if (!(cli->trials.antenna_tilt_sigma_deg >= 0.0 && cli->trials.antenna_tilt_sigma_deg <= 5.0))
+      throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
     for (const std::string& scene : scenes) load_scene_preset(scene);  // a bad name fails before any work
     check_output_writable(cli->out);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);

@@ -161,6 +161,8 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--lock", cli->lock, "parameters held at the reference");
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster; a better point on them is not adopted)");
   command->add_option("--prior", cli->prior, "Gaussian prior NAME=VALUE:SIGMA,... as calibrate --prior (deg / m)");
+  command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
+      ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of each trial's sigma (faster; sigma then misses "
                     "the model's bias)");
@@ -182,6 +184,8 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
+    if (!(cli->trials.antenna_tilt_sigma_deg >= 0.0 && cli->trials.antenna_tilt_sigma_deg <= 5.0))
+      throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
     cli->trials.success_tolerance = parse_tolerance(cli->tolerance);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);

@@ -95,7 +95,8 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
     }
   }
   if (settings.model_spread && variants && !variants->empty()) {
-    report.model_spread = fit_model_variants(*variants, mount, result.xi, settings.calibration);
+    report.model_spread = fit_model_variants(cost, *variants, mount, result.xi, settings.calibration,
+                                             settings.antenna_tilt_sigma_deg);
     result.evaluations += report.model_spread->evaluations;
   }
   report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr,
@@ -115,6 +116,8 @@ void PipelineSettings::validate() const {
                  global_options.candidates > 10000))
     throw std::invalid_argument("--grid-steps must be 2 to 1000 and --candidates 1 to 10000");
   if (!range_offset_grid.empty()) secondary_grid(range_offset_grid, 0.0);
+  if (!(antenna_tilt_sigma_deg >= 0.0 && antenna_tilt_sigma_deg <= 5.0))
+    throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
   if (!time_offset_grid.empty()) secondary_grid(time_offset_grid, 0.0);
 }
 

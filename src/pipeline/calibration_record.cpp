@@ -31,7 +31,9 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                   "J the covariance of each sweep's gradient of its share of the objective, from the same quadratic fit; "
                   "batches of consecutive sweeps too, the largest kept; scaled by t(0.975, batches - 1) / 1.96), the "
                   "curvature_sigma when it cannot be formed; fewer than 10 sweeps are cut into 16 sectors each, the units then. model_sigma: the largest |variant optimum - "
-                  "estimate| over model_variants, each variant refined from the estimate. start_spread: half the range of the multi-start "
+                  "estimate| over model_variants, each variant refined from the estimate; for tz_m combined in quadrature with "
+                  "antenna_tilt_tz_sigma = scoring_range_m * tan(0.29 deg), an antenna tilt of up to +-0.5 deg that t_z "
+                  "absorbs at the range of the scoring points. start_spread: half the range of the multi-start "
                   "optima whose objective is within near_optimal_tolerance of the best. Reported beside it: "
                   "curvature_sigma (quadratic fit on a central composite design, sqrt(2 roughness [(-H)^-1]_ii), "
                   "roughness = the fit's residual RMS) and profile_half_width (half the interval over which the "
@@ -39,7 +41,11 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                   "best; 0: not computed, --no-profile). fitted_peak: the quadratic fit's value at the estimate";
   out["sweeps"] = u.sweeps;
   out["resampled_units"] = u.units;
-  if (spread) out["model_variants"] = model_spread_json(*spread);
+  if (spread) {
+    out["model_variants"] = model_spread_json(*spread);
+    out["scoring_range_m"] = spread->scoring_range_m;
+    out["antenna_tilt_tz_sigma"] = spread->tilt_tz_sigma;
+  }
   out["roughness"] = u.roughness;
   out["fitted_peak"] = u.peak;
   out["near_optimal_tolerance"] = reported.tolerance;

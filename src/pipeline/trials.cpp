@@ -24,6 +24,7 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   settings.calibration.seed = trial_seed(options.seed, trial);
   settings.profile = options.profile;
   settings.prior = options.prior;
+  settings.antenna_tilt_sigma_deg = options.antenna_tilt_sigma_deg;
   const CalibrationReport report = calibrate_cost(cost, mount, start, settings, variants);
   result.starts.push_back(start);
   result.truths.push_back(truth);

@@ -32,6 +32,7 @@ struct PipelineSettings {
   GlobalSearchOptions global_options;  // its grid and pyramid; bounds, locks and refinement from `calibration`
   bool profile = true;                 // the profile intervals (a better point on them is adopted)
   bool model_spread = true;            // the alternative sensor models' optima in sigma
+  double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;  // the radar antenna's unknown tilt (model_spread.hpp)
   GaussianPrior prior;                 // given: the estimate is the MAP with it (prior.hpp)
   std::string range_offset_grid;       // "RANGE_M:STEP_M" around the dataset's offset; empty: not estimated
   std::string time_offset_grid;        // "RANGE_MS:STEP_MS" around the engine's; empty: not estimated

@@ -27,6 +27,7 @@ struct TrialsOptions {
   // clouds are moved, the variants' are not).
   const ModelVariants* model_variants = nullptr;
   GaussianPrior prior;  // given: each trial's end is the MAP with it, as calibrate --prior
+  double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
   // Success: |error| within these, per parameter (yaw 0.1 deg, roll/pitch 0.3 deg, x/y 3 cm, z 5 cm).
   std::array<double, 6> success_tolerance{0.3, 0.3, 0.1, 0.03, 0.03, 0.05};
 };

@@ -29,8 +29,16 @@ struct ModelVariantFit {
   int evaluations = 0;
 };
 
+// The antenna's tilt in its housing (up to +-0.5 deg on real units, and no cost models it) lifts
+// the beam by r tan(tilt) at range r: a cone, which no rotation of the LiDAR mimics, so t_z
+// absorbs it at the range of the points that score. Its sigma: that range times tan of the
+// tilt's standard deviation (0.5 / sqrt(3) deg: uniform over +-0.5).
+constexpr double kAntennaTiltSigmaDeg = 0.2887;
+
 struct ModelSpread {
   std::vector<ModelVariantFit> fits;
+  double scoring_range_m = 0.0;  // the mean range of the contained points, weighted by their cell weight
+  double tilt_tz_sigma = 0.0;    // scoring_range_m * tan(tilt sigma), folded into sigma[5]
   // The largest |variant optimum - estimate| per parameter (0 locked): the variants span the
   // plausible models, so the answer under any of them lies within this; an RMS would let the
   // others' agreement hide the one model that disagrees.
@@ -41,7 +49,14 @@ struct ModelSpread {
 // Each variant refined from `xi` (free parameters and bounds as in `calibration` around xi; one
 // start, climbs of at most `max_evaluations`, the polish rounds for objectives other than phi,
 // no phi stage: the variant's own optimum next to the estimate).
-ModelSpread fit_model_variants(const ModelVariants& variants, const MountRotation& mount, const Xi& xi,
-                               const CalibrationOptions& calibration, int max_evaluations = 600);
+// `cost` (the estimate's own) gives the scoring range for the tilt term, `tilt_sigma_deg` the
+// tilt's standard deviation (0: the antenna is known to be level).
+ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& variants, const MountRotation& mount,
+                               const Xi& xi, const CalibrationOptions& calibration,
+                               double tilt_sigma_deg = kAntennaTiltSigmaDeg, int max_evaluations = 600);
+
+// The mean horizontal range in the radar frame of the points inside a frustum at T, weighted by
+// the frustum's weight.
+double scoring_range_m(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar);
 
 }  // namespace liraco
