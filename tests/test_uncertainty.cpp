@@ -4,6 +4,7 @@
 // per-frame evaluation the resampling is built on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -234,12 +235,14 @@ TEST(ModelSpread, VariantsAreRefinedFromTheEstimateAndTheirSpreadIsTheLargestMov
   for (int k : {0, 1, 5}) EXPECT_DOUBLE_EQ(spread.sigma[k], 0.0);  // locked
   for (int k : {2, 3, 4}) {
     double largest = 0.0;
-    for (const ModelVariantFit& fit : spread.fits) largest = std::max(largest, std::abs(fit.xi[k] - truth[k]));
+    for (const ModelVariantFit& fit : spread.fits)
+      largest = std::max({largest, std::abs(fit.xi[k] - truth[k]), std::abs(fit.climbed_xi[k] - truth[k])});
     EXPECT_DOUBLE_EQ(spread.sigma[k], largest);
     EXPECT_LT(spread.sigma[k], xi_param_is_angle(k) ? 0.3 : 0.05);  // yaw, x, y do not lean on the model
   }
   for (const ModelVariantFit& fit : spread.fits) {
     EXPECT_DOUBLE_EQ(fit.xi[0], truth[0]);
+    EXPECT_DOUBLE_EQ(fit.climbed_xi[0], truth[0]);
     EXPECT_GT(fit.evaluations, 0);
   }
   // The scoring range: a brute force over every contained point.

@@ -20,7 +20,8 @@ nlohmann::json finite_or_unbounded(double value) {
 nlohmann::json model_spread_json(const ModelSpread& spread) {
   nlohmann::json fits = nlohmann::json::array();
   for (const ModelVariantFit& fit : spread.fits)
-    fits.push_back({{"model", fit.name}, {"xi", fit.xi}, {"objective", fit.objective}, {"evaluations", fit.evaluations}});
+    fits.push_back({{"model", fit.name}, {"climbed_xi", fit.climbed_xi}, {"xi", fit.xi}, {"objective", fit.objective},
+                    {"evaluations", fit.evaluations}});
   return fits;
 }
 
@@ -31,7 +32,7 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                   "J the covariance of each sweep's gradient of its share of the objective, from the same quadratic fit; "
                   "batches of consecutive sweeps too, the largest kept; scaled by t(0.975, batches - 1) / 1.96), the "
                   "curvature_sigma when it cannot be formed; fewer than 10 sweeps are cut into 16 sectors each, the units then. model_sigma: the largest |variant optimum - "
-                  "estimate| over model_variants, each variant refined from the estimate; for tz_m combined in quadrature with "
+                  "estimate| over model_variants (each climbed from the estimate, climbed_xi, then polished, xi; both count); for tz_m combined in quadrature with "
                   "antenna_tilt_tz_sigma = scoring_range_m * tan(0.29 deg), an antenna tilt of up to +-0.5 deg that t_z "
                   "absorbs at the range of the scoring points. start_spread: half the range of the multi-start "
                   "optima whose objective is within near_optimal_tolerance of the best. Reported beside it: "

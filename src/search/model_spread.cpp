@@ -30,15 +30,29 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
   local.random_starts = 0;
   local.initial_step_deg = 0.25 * calibration.initial_step_deg;
   local.initial_step_m = 0.25 * calibration.initial_step_m;
+  Xi lower, upper;
+  for (int k = 0; k < 6; ++k) {
+    const double bound = xi_param_is_angle(k) ? calibration.bound_deg : calibration.bound_m;
+    lower[k] = xi[k] - bound;
+    upper[k] = xi[k] + bound;
+  }
   std::array<double, 6> largest{};
+  const auto count = [&](const Xi& end) {
+    for (int k = 0; k < 6; ++k) largest[k] = std::max(largest[k], std::abs(end[k] - xi[k]));
+  };
   for (std::size_t v = 0; v < variants.names.size(); ++v) {
     const CostFunction variant_cost = variants.build(v);
-    // The guess alone, polished as calibrate polishes a rugged objective: a bare climb stops on
-    // the first bump of coverage's ridges, short of the variant's own optimum.
-    const CalibrationResult refined = calibrate(variant_cost, mount, xi, local);
-    spread.fits.push_back({variants.names[v], refined.xi, refined.objective, refined.evaluations});
-    spread.evaluations += refined.evaluations;
-    for (int k = 0; k < 6; ++k) largest[k] = std::max(largest[k], std::abs(refined.xi[k] - xi[k]));
+    // The climb from the estimate, then the polish from its end: on a rugged objective
+    // (coverage's ridges) the two are distinct near-equal optima of the same model, and either
+    // could be the model's answer, so both count (a simulated world had the climb 0.45 deg from
+    // the estimate's roll, nearly at the truth, and the polish back beside the estimate).
+    const LocalResult climbed = refine_locally(variant_cost, mount, xi, lower, upper, local);
+    const CalibrationResult polished = calibrate(variant_cost, mount, climbed.xi, local);
+    count(climbed.xi);
+    count(polished.xi);
+    spread.fits.push_back({variants.names[v], climbed.xi, polished.xi, polished.objective,
+                           climbed.evaluations + polished.evaluations});
+    spread.evaluations += climbed.evaluations + polished.evaluations;
   }
   for (int k = 0; k < 6; ++k) spread.sigma[k] = calibration.locked[k] ? 0.0 : largest[k];
   spread.scoring_range_m = scoring_range_m(cost, T_from_xi(xi, mount));

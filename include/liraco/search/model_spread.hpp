@@ -24,7 +24,8 @@ struct ModelVariants {
 
 struct ModelVariantFit {
   std::string name;
-  Xi xi{};
+  Xi climbed_xi{};         // the climb's end from the estimate
+  Xi xi{};                 // polished from there: the variant's optimum
   double objective = 0.0;  // the variant's own objective at its optimum
   int evaluations = 0;
 };
@@ -39,16 +40,17 @@ struct ModelSpread {
   std::vector<ModelVariantFit> fits;
   double scoring_range_m = 0.0;  // the mean range of the contained points, weighted by their cell weight
   double tilt_tz_sigma = 0.0;    // scoring_range_m * tan(tilt sigma), folded into sigma[5]
-  // The largest |variant optimum - estimate| per parameter (0 locked): the variants span the
+  // The largest |variant optimum - estimate| per parameter over every climbed and polished end
+  // (0 locked): the variants span the
   // plausible models, so the answer under any of them lies within this; an RMS would let the
   // others' agreement hide the one model that disagrees.
   std::array<double, 6> sigma{};
   int evaluations = 0;
 };
 
-// Each variant refined from `xi` (free parameters and bounds as in `calibration` around xi; one
-// start, climbs of at most `max_evaluations`, the polish rounds for objectives other than phi,
-// no phi stage: the variant's own optimum next to the estimate).
+// Each variant refined from `xi` (free parameters and bounds as in `calibration` around xi): a
+// climb of at most `max_evaluations`, then calibrate's polish rounds from its end (objectives
+// other than phi), no phi stage: the variant's own optima next to the estimate.
 // `cost` (the estimate's own) gives the scoring range for the tilt term, `tilt_sigma_deg` the
 // tilt's standard deviation (0: the antenna is known to be level).
 ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& variants, const MountRotation& mount,
