@@ -55,6 +55,8 @@ def restrainer(name, z, half):
         return np.ones_like(z)
     if name == "parabolic":
         return 1.0 - (z / half) ** 2
+    if name == "authors":
+        return half * half / (half * half + z * z)
     h = 2 * half
     du = np.maximum(half - z, 0.05 * h)
     dl = np.maximum(z + half, 0.05 * h)
@@ -91,7 +93,7 @@ SDK = ["--azimuth-reading", "centre", "--radar-range-offset", "0", "--motion-com
 truth = json.loads(subprocess.check_output([liraco, "cost", root, "--json", "--no-ground-removal"] + SDK))["xi"]
 failures = 0
 for xi in (truth, [t + d for t, d in zip(truth, [1.0, -1.0, 2.0, 0.3, -0.2, 0.1])]):
-    for name in ("parabolic", "paper", "box"):
+    for name in ("parabolic", "paper", "box", "authors"):
         out = json.loads(subprocess.check_output(
             [liraco, "cost", root, "--json", "--no-ground-removal", "--restrainer", name,
              "--xi", ",".join(repr(v) for v in xi)] + SDK))

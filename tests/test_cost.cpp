@@ -78,13 +78,17 @@ TEST(Restrainer, FormulasAsInTheDesign) {
   EXPECT_NEAR(restrainer_value(Restrainer::kPaper, half, half), h * h / (2 * cap_du * cap_du * cap_dl * cap_dl), 1e-6);
   EXPECT_TRUE(std::isfinite(restrainer_value(Restrainer::kPaper, -half, half)));
   EXPECT_EQ(restrainer_from_name("paper"), Restrainer::kPaper);
+  EXPECT_DOUBLE_EQ(restrainer_value(Restrainer::kAuthors, 0.0, half), 1.0);
+  EXPECT_NEAR(restrainer_value(Restrainer::kAuthors, half, half), 0.5, 1e-15);
+  EXPECT_NEAR(restrainer_value(Restrainer::kAuthors, 0.1, half), half * half / (half * half + 0.01), 1e-15);
+  EXPECT_EQ(restrainer_from_name("authors"), Restrainer::kAuthors);
   EXPECT_THROW(restrainer_from_name("cubic"), std::invalid_argument);
 }
 
 TEST(Cost, MatchesABruteForcePerPointSum) {
   const std::vector<PreparedFrame> frames = synthetic_frames(IndexKind::kAuto);
   const Eigen::Isometry3d T = T_from_xi(kTruth, mount_from_name("rx180"));
-  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
+  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox, Restrainer::kAuthors}) {
     const CostValue value = CostFunction(frames, {restrainer, Objective::kPhi, {}, 0}).evaluate(T);
     double phi = 0.0, band = 0.0;
     std::int64_t contained = 0;
@@ -96,8 +100,9 @@ TEST(Cost, MatchesABruteForcePerPointSum) {
         if (std::abs(p.z()) > half || r < grid.min_range_edge_m() || r >= grid.max_range_edge_m()) continue;
         const double du = half - p.z(), dl = p.z() + half, hh = 2 * half;
         const double H = restrainer == Restrainer::kBox ? 1.0
-                         : restrainer == Restrainer::kParabolic
-                             ? 4 * du * dl / (hh * hh)
+                         : restrainer == Restrainer::kParabolic ? 4 * du * dl / (hh * hh)
+                         : restrainer == Restrainer::kAuthors
+                             ? 1.0 / (1.0 + std::pow((dl - du) / hh, 2))
                              : hh * hh / (2 * std::pow(std::max(du, 0.05 * hh), 2) * std::pow(std::max(dl, 0.05 * hh), 2));
         band += H;
         const Containment c = test::reference_locate(grid, p.x(), p.y(), p.z());

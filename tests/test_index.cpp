@@ -218,7 +218,7 @@ TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
     }
   }
   SeededRandom random(9);
-  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox}) {
+  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox, Restrainer::kAuthors}) {
     const CostFunction polar_cost({polar_frame}, {restrainer, Objective::kPhi, {}, 2});
     const CostFunction embree_cost({embree_frame}, {restrainer, Objective::kPhi, {}, 2});
     for (int trial = 0; trial < 5; ++trial) {

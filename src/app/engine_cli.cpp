@@ -15,7 +15,7 @@ void EngineCli::add_to(CLI::App& command) {
   command.add_option("--horizontal-beamwidth", occ.horizontal_beamwidth_deg, "dB_H [deg]")->capture_default_str();
   command.add_option("--max-range", occ.max_range_m, "radar crop [m]")->capture_default_str();
   min_range_option = command.add_option("--min-range", min_range_m, "radar minimum range [m] (default: the dataset's)");
-  command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper or box")->capture_default_str();
+  command.add_option("--restrainer", restrainer, "height restrainer: parabolic, paper, box or authors ((h/2)^2 / ((h/2)^2 + z^2))")->capture_default_str();
   command.add_option("--objective", objective,
                      "what the searches maximise: phi (the paper's), normalised (phi / in-band weight) or coverage "
                      "(occupied radar cells covered minus empty ones covered)")

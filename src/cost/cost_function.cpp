@@ -78,6 +78,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void process_near_b
       return near_band_loop<Restrainer::kPaper>(b, n, c);
     case Restrainer::kBox:
       return near_band_loop<Restrainer::kBox>(b, n, c);
+    case Restrainer::kAuthors:
+      return near_band_loop<Restrainer::kAuthors>(b, n, c);
   }
 }
 

@@ -8,7 +8,8 @@ Restrainer restrainer_from_name(const std::string& name) {
   if (name == "parabolic") return Restrainer::kParabolic;
   if (name == "paper") return Restrainer::kPaper;
   if (name == "box") return Restrainer::kBox;
-  throw std::invalid_argument("unknown restrainer '" + name + "' (expected parabolic, paper or box)");
+  if (name == "authors") return Restrainer::kAuthors;
+  throw std::invalid_argument("unknown restrainer '" + name + "' (expected parabolic, paper, box or authors)");
 }
 
 const char* restrainer_name(Restrainer restrainer) {
@@ -16,6 +17,7 @@ const char* restrainer_name(Restrainer restrainer) {
     case Restrainer::kParabolic: return "parabolic";
     case Restrainer::kPaper: return "paper";
     case Restrainer::kBox: return "box";
+    case Restrainer::kAuthors: return "authors";
   }
   return "?";
 }

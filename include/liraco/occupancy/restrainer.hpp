@@ -9,6 +9,8 @@ enum class Restrainer {
   kParabolic,  // H = 1 - (2z/h)^2: 1 at the centre, 0 at the faces (default)
   kPaper,      // H = h^2 / (2 d_u^2 d_l^2) as printed, d_u = h/2 - z, d_l = z + h/2
   kBox,        // H = 1 (the indicator alone)
+  kAuthors,    // H = (h/2)^2 / ((h/2)^2 + z^2), the form of the authors' public code: 1 at the centre,
+               // 1/2 at the faces -- a broad-tailed response between the parabola and the box
 };
 Restrainer restrainer_from_name(const std::string& name);  // throws std::invalid_argument
 const char* restrainer_name(Restrainer restrainer);
@@ -34,6 +36,10 @@ __attribute__((always_inline)) inline double restrainer_value(Restrainer restrai
     }
     case Restrainer::kBox:
       return 1.0;
+    case Restrainer::kAuthors: {
+      const double hh = half_height * half_height;
+      return hh / (hh + z * z);
+    }
   }
   return 0.0;
 }
