@@ -27,6 +27,7 @@ struct BenchCli {
   double seconds = 2.0;
   std::string work_dir = "build/bench-data";
   bool json = false;
+  std::vector<std::string> indexes{"polar", "embree", "posed"};
 };
 
 struct Workload {
@@ -132,6 +133,11 @@ nlohmann::json compare_posed_lookups(const Workload& workload) {
           {"checksum", checksum}};
 }
 
+bool wanted(const BenchCli& cli, BenchIndex which) {
+  const char* name = which == BenchIndex::kPolar ? "polar" : which == BenchIndex::kEmbree ? "embree" : "posed";
+  return std::find(cli.indexes.begin(), cli.indexes.end(), name) != cli.indexes.end();
+}
+
 void print_row(const nlohmann::json& row) {
   std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(14)
             << row["index"].get<std::string>() << std::right << std::setw(4) << row["threads"].get<int>() << std::setw(10)
@@ -152,6 +158,10 @@ CommandRunner add_bench_command(CLI::App& app) {
   command->add_option("--seconds", cli->seconds, "time per measurement")->capture_default_str();
   command->add_option("--work-dir", cli->work_dir, "where the simulated workload is cached")->capture_default_str();
   command->add_flag("--json", cli->json, "print JSON");
+  command->add_option("--indexes", cli->indexes, "which indexes to measure (polar, embree, posed)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"polar", "embree", "posed"}))
+      ->capture_default_str();
   return [cli]() {
     std::vector<Workload> workloads;
     for (const std::string& root : cli->datasets) workloads.push_back({root, load_dataset(root, DatasetOptions{})});
@@ -164,6 +174,7 @@ CommandRunner add_bench_command(CLI::App& app) {
     for (const Workload& workload : workloads)
       for (BenchIndex which : {BenchIndex::kPolar, BenchIndex::kEmbree, BenchIndex::kPosed}) {
         if (which == BenchIndex::kPosed && !dataset_moves(workload.dataset)) continue;
+        if (!wanted(*cli, which)) continue;
         for (int threads : {1, 2}) {
           rows.push_back(bench_one(workload, which, threads, cli->seconds));
           if (!cli->json) print_row(rows.back());
@@ -171,7 +182,7 @@ CommandRunner add_bench_command(CLI::App& app) {
       }
     nlohmann::json posed = nlohmann::json::array();
     for (const Workload& workload : workloads) {
-      if (!dataset_moves(workload.dataset)) continue;
+      if (!dataset_moves(workload.dataset) || !wanted(*cli, BenchIndex::kPosed)) continue;
       posed.push_back(compare_posed_lookups(workload));
       if (!cli->json) {
         const nlohmann::json& c = posed.back();
