@@ -11,7 +11,12 @@ trap 'rm -rf "$tmp"' EXIT
 data="$tmp/demo/data"
 args=(landscape "$data" --centre truth --curves all --curve-range-deg 1 --curve-range-m 0.3 --curve-step-m 0.02
       --slices yaw:x,roll:pitch --slice-steps 15 --grid yaw,x,y --grid-steps 15)
-"$liraco" "${args[@]}" --out "$tmp/whole.h5" >/dev/null
+"$liraco" "${args[@]}" --out "$tmp/whole.h5" >/dev/null 2>"$tmp/whole.err"
+# Not on a terminal, progress comes as lines: the first step's, and the last with no time left.
+grep -Eq '^landscape rows 1/[0-9]+ \([0-9]+%\) [0-9.hms]+ elapsed' "$tmp/whole.err" ||
+  { echo "FAIL: no first progress line"; cat "$tmp/whole.err"; exit 1; }
+grep -Eq '^landscape rows ([0-9]+)/\1 \(100%\) [0-9.hms]+ elapsed$' "$tmp/whole.err" ||
+  { echo "FAIL: no last progress line"; cat "$tmp/whole.err"; exit 1; }
 "$python" "$here/check_landscape_schema.py" "$tmp/whole.h5"
 "$liraco" convexity "$tmp/whole.h5" --json >"$tmp/convexity.json"
 "$python" - "$tmp/convexity.json" <<'PY'

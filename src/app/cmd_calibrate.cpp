@@ -23,6 +23,7 @@
 #include "liraco/search/secondary_search.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "progress.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
 

@@ -8,6 +8,7 @@
 #include "liraco/app/commands.hpp"
 #include "liraco/search/landscape.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "progress.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
 #include "xi_source.hpp"

@@ -23,6 +23,7 @@
 #include "liraco/synth/sensor_variants.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"
+#include "progress.hpp"
 #include "trials_output.hpp"
 
 namespace fs = std::filesystem;
@@ -169,6 +170,8 @@ CommandRunner add_study_command(CLI::App& app) {
     file.create_group("/runs");
     const int runs = static_cast<int>(scenes.size()) * cli->variants;
     int run = 0;
+    // Every trial of every run is one step.
+    Progress progress("study trials", static_cast<std::size_t>(runs) * static_cast<std::size_t>(cli->trials.trials));
     for (std::size_t s = 0; s < scenes.size(); ++s)
       for (int v = cli->first_variant; v < cli->first_variant + cli->variants; ++v, ++run) {
         const std::uint64_t world_seed = cli->seed * 100003ULL + s * 1009ULL + static_cast<std::uint64_t>(v);
@@ -190,7 +193,10 @@ CommandRunner add_study_command(CLI::App& app) {
         options.seed = world_seed;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
-        const TrialsResult result = run_trials(cost, dataset.mount, sim.truth_xi, options);
+        const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
+        const TrialsResult result = run_trials(cost, dataset.mount, sim.truth_xi, options, [&](int done, int) {
+          progress.update(trials_before + static_cast<std::size_t>(done));
+        });
         const std::string name = scenes[s] + "_v" + std::to_string(v);
         const std::string group = "/runs/" + name;
         file.create_group(group);
@@ -202,6 +208,7 @@ CommandRunner add_study_command(CLI::App& app) {
         print_run(name, result, summary);
         std::cout << std::flush;
       }
+    progress.finish();
     file.close();
     output.commit();
     std::cout << "wrote " << cli->out << " (" << runs << " worlds x variants, " << cli->trials.trials << " trials each)\n";

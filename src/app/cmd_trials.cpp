@@ -14,6 +14,7 @@
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "progress.hpp"
 #include "report_format.hpp"
 #include "trials_output.hpp"
 #include "work_budget.hpp"
