@@ -13,7 +13,8 @@ def main():
     parser.add_argument("landscapes", nargs="+", help="landscape files, e.g. around the guess and around the result")
     parser.add_argument("--labels", nargs="*", help="one label per file")
     parser.add_argument("--result", help="calibration.json, to mark the truth and the estimate")
-    parser.add_argument("--objective", default="phi", choices=["phi", "normalised"])
+    parser.add_argument("--objective", default="phi", choices=["phi", "normalised", "objective"],
+                        help="objective: whatever each file was sampled with (calibrate's curves: what it maximised)")
     parser.add_argument("--out", default="curves.png")
     args = parser.parse_args()
     truth = estimate = None
@@ -25,7 +26,7 @@ def main():
     for k, name in enumerate(XI_NAMES):
         axis = axes.flat[k]
         for f, path in enumerate(args.landscapes):
-            curves, _ = read_landscape(path)
+            curves, attrs = read_landscape(path)
             if name not in curves["curves"]:
                 continue
             c = curves["curves"][name]
@@ -37,7 +38,11 @@ def main():
         if estimate is not None:
             axis.axvline(estimate[k], color="r", ls=":", lw=1, label="estimate")
         axis.set_xlabel(name)
-        axis.set_ylabel(f"{args.objective} / max")
+        objective = args.objective
+        if objective == "objective" and args.landscapes:
+            name_attr = read_landscape(args.landscapes[0])[1].get("objective", "objective")
+            objective = name_attr.decode() if isinstance(name_attr, bytes) else str(name_attr)
+        axis.set_ylabel(f"{objective} / max")
         axis.grid(alpha=0.3)
     axes.flat[0].legend(fontsize=8)
     figure.tight_layout()

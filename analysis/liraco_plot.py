@@ -52,7 +52,9 @@ def xi_list(extrinsic):
 
 
 def read_landscape(path):
-    """{group: {name: {"axes": [...], "phi": array, "normalised": array}}} and the root attributes."""
+    """{group: {name: {"axes": [...], "phi": ..., "normalised": ..., "objective": array}}} and the root
+    attributes; "objective" is the values of the objective the file was sampled with (phi in files
+    that predate it)."""
     out = {}
     with h5py.File(path, "r") as f:
         attrs = {k: f.attrs[k] for k in f.attrs}
@@ -64,7 +66,8 @@ def read_landscape(path):
                 while f"axis{k}" in sweep:
                     axes.append(sweep[f"axis{k}"][...])
                     k += 1
-                out[group][name] = {"axes": axes, "phi": sweep["phi"][...], "normalised": sweep["normalised"][...]}
+                out[group][name] = {"axes": axes, "phi": sweep["phi"][...], "normalised": sweep["normalised"][...],
+                                    "objective": sweep["objective"][...] if "objective" in sweep else sweep["phi"][...]}
     return out, attrs
 
 

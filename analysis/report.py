@@ -77,28 +77,47 @@ def load_checked_result(path):
     return result
 
 
+MEANING = {
+    "overlay": "The LiDAR points of one frame (cropped, ground removed) over the radar sweep's occupied cells, "
+               "at the initial guess, the estimate and the ground truth when it is known. At a right extrinsic "
+               "the points lie on the occupied cells; a shift or turn between them is the error left.",
+    "curves": "The objective each file was sampled with (for liraco calibrate's landscape.h5: the one it "
+              "maximised) along each parameter, the other five held at the centre (for calibrate: the estimate; "
+              "the paper's convexity figure). One sharp peak at the centre: the data pin that "
+              "parameter down. A flat top, a plateau or several peaks: they hardly do, whatever the optimiser "
+              "returned -- read it beside the sigma and the POORLY CONSTRAINED flags above.",
+    "slices": "The objective over pairs of parameters. A round peak: both observed independently; a long "
+              "diagonal ridge: the data trade one for the other (e.g. pitch against t_z), so their errors go together.",
+    "trials": "Calibrations from seeded random initial guesses: where each start ended against the reference or "
+              "truth. Ends clustered at one point: the search is robust over that range of guesses.",
+    "thresholds": "How the estimate and its error move with the intensity thresholds V_th and W_th.",
+}
+
+
 def figures_for(folder, out_dir, result_path):
+    """(title, png, what it means) for every figure the folder's files give."""
     figures = []
     overlay = os.path.join(folder, "overlay.h5")
     if os.path.exists(overlay):
         run("overlay.py", overlay, overlay, "--out", os.path.join(out_dir, "overlay.png"))
-        figures.append(("LiDAR over the radar sweep", "overlay.png"))
+        figures.append(("LiDAR over the radar sweep", "overlay.png", MEANING["overlay"]))
     landscapes = sorted(glob.glob(os.path.join(folder, "landscape*.h5")))
     extra = ["--result", result_path] if result_path else []
     if landscapes:
         run("curves.py", ", ".join(landscapes), *landscapes, "--labels", *[os.path.basename(p) for p in landscapes],
-            *extra, "--out", os.path.join(out_dir, "curves.png"))
-        figures.append(("1-D cost curves", "curves.png"))
+            *extra, "--objective", "objective", "--out", os.path.join(out_dir, "curves.png"))
+        figures.append(("1-D cost curves", "curves.png", MEANING["curves"]))
         for path in landscapes:
             if open_landscape(path, lambda f: len(f["slices"]) > 0):
                 name = os.path.basename(path).replace(".h5", "-slices.png")
                 run("slices.py", path, path, *extra, "--out", os.path.join(out_dir, name))
-                figures.append((f"2-D slices of {os.path.basename(path)}", name))
+                figures.append((f"2-D slices of {os.path.basename(path)}", name, MEANING["slices"]))
     for path in sorted(glob.glob(os.path.join(folder, "trials*.h5"))):
         thresholds = open_landscape(path, lambda f: "thresholds" in f)
         name = os.path.basename(path).replace(".h5", ".png")
         run("thresholds.py" if thresholds else "trials.py", path, path, "--out", os.path.join(out_dir, name))
-        figures.append((("Intensity thresholds: " if thresholds else "Trials: ") + os.path.basename(path), name))
+        figures.append((("Intensity thresholds: " if thresholds else "Trials: ") + os.path.basename(path), name,
+                        MEANING["thresholds" if thresholds else "trials"]))
     return figures
 
 
@@ -171,10 +190,11 @@ def write_report(folder, out):
             parts.append("<h2>Local optima found</h2>" + optima_table(result))
         except (KeyError, TypeError, ValueError, IndexError) as error:
             raise ReportError(result_path, f"not a liraco calibration result ({one_line(error)})") from None
-    for title, name in figures:
+    for title, name, meaning in figures:
         with open(os.path.join(out_dir, name), "rb") as handle:
             data = base64.b64encode(handle.read()).decode()
-        parts.append(f"<h2>{html.escape(title)}</h2><img alt='{html.escape(title)}' src='data:image/png;base64,{data}'>")
+        parts.append(f"<h2>{html.escape(title)}</h2><p>{html.escape(meaning)}</p>"
+                     f"<img alt='{html.escape(title)}' src='data:image/png;base64,{data}'>")
     parts.append("</body></html>")
     write_atomically(out, lambda handle: handle.write("\n".join(parts)), binary=False)
     print(f"wrote {out} ({len(figures)} figures)")

@@ -142,9 +142,15 @@ for name in calibration.json T_radar_lidar.txt overlay.h5 overlay.png; do
   ln -s "$tmp/victim" "$tmp/linked/$name.partial"
 done
 ln -s "$tmp/victim" "$tmp/linked/calibration.json"
+ln -s "$tmp/victim" "$tmp/linked/landscape.h5"
 "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --starts 0 --max-evals 30 --no-profile --out "$tmp/linked" >/dev/null 2>&1
 check "calibrate: planted links not written through" victim_intact
 check "calibrate: calibration.json is a file, not the link" test -f "$tmp/linked/calibration.json" -a ! -L "$tmp/linked/calibration.json"
+check "calibrate: landscape.h5 is a file, not the link" test -f "$tmp/linked/landscape.h5" -a ! -L "$tmp/linked/landscape.h5"
+mkdir -p "$tmp/linked-curves" && ln -s "$tmp/victim" "$tmp/linked-curves/landscape.h5.partial"
+expect_one_line_error "calibrate: a link at the curves' checkpoint" "symbolic link" "$liraco" calibrate "$data" \
+  --init-xi 0,0,0,0,0,0 --starts 0 --max-evals 30 --no-profile --out "$tmp/linked-curves"
+check "calibrate: refused before writing anything" test ! -e "$tmp/linked-curves/calibration.json"
 ln -s "$tmp/victim" "$tmp/landscape.h5.partial"
 expect_one_line_error "landscape: a link at the checkpoint" "symbolic link" "$liraco" "${largs[@]}" --out "$tmp/landscape.h5"
 rm "$tmp/landscape.h5.partial" && ln -s "$tmp/victim" "$tmp/landscape.h5"

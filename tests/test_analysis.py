@@ -9,6 +9,7 @@ import subprocess
 import sys
 import tempfile
 
+import h5py
 import numpy as np
 from matplotlib import image as mpimg
 
@@ -18,6 +19,7 @@ analysis = os.path.join(root, "analysis")
 python = sys.executable
 tmp = tempfile.mkdtemp(prefix="liraco-analysis-")
 failures = 0
+XI_NAMES = ["roll_deg", "pitch_deg", "yaw_deg", "tx_m", "ty_m", "tz_m"]
 
 
 def run(*args):
@@ -46,6 +48,15 @@ try:
     run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
     data = os.path.join(result, "data")
     check_image(os.path.join(result, "overlay.png"), 540, 2080)  # written by calibrate by default
+    with h5py.File(os.path.join(result, "landscape.h5"), "r") as curves:  # so is landscape.h5
+        estimate = json.load(open(os.path.join(result, "calibration.json")))["estimate"]["xi"]
+        centre = [float(v) for v in curves.attrs["centre_xi"]]
+        source = curves.attrs["centre_source"]
+        source = source.decode() if isinstance(source, bytes) else str(source)
+        ok = (source == "estimate" and len(curves["curves"]) == 6
+              and np.allclose(centre, [estimate[n] for n in XI_NAMES], atol=1e-9))
+        failures += 0 if ok else 1
+        print(f"{'ok' if ok else 'FAIL'}: calibrate's landscape.h5 holds the six curves around the estimate")
     run(liraco, "landscape", data, "--centre", os.path.join(result, "calibration.json"), "--out",
         os.path.join(result, "landscape-result.h5"), "--curve-range-deg", "2", "--curve-range-m", "0.5",
         "--slices", "yaw:x,roll:pitch", "--slice-steps", "9")
@@ -89,7 +100,8 @@ try:
     run(liraco, "report", result)
     report = os.path.join(result, "report.html")
     text = open(report).read()
-    for needle in ["Estimate", "data:image/png;base64", "Local optima", "Intensity thresholds"]:
+    for needle in ["Estimate", "data:image/png;base64", "Local optima", "Intensity thresholds", "1-D cost curves",
+                   "the data pin that parameter down"]:
         if needle not in text:
             print(f"FAIL: report.html lacks '{needle}'")
             failures += 1

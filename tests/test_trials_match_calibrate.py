@@ -30,7 +30,7 @@ def compare(label, dataset, extra):
     for k in range(len(starts)):
         out = os.path.join(tmp, f"{label}-{k}")
         run("calibrate", dataset, "--init-xi", ",".join(repr(float(v)) for v in starts[k]), "--seed", str(int(seeds[k])),
-            *budget, *extra, "--no-figures", "--out", out)
+            *budget, *extra, "--no-figures", "--no-curves", "--out", out)
         with open(os.path.join(out, "calibration.json")) as handle:
             estimate = json.load(handle)["estimate"]["xi"]
         # calibration.json states xi through the 4x4 and back: equal to rounding (1e-9), while a

@@ -22,6 +22,7 @@ struct CalibrateCli {
   std::string out_dir = "liraco-result";
   bool global = false;
   bool no_figures = false;
+  bool no_curves = false;
   bool no_profile = false;
   bool no_model_spread = false;
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;

@@ -13,6 +13,7 @@
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/io/landscape_checkpoint.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/pipeline/overlay_export.hpp"
 #include "liraco/pipeline/calibrate_dataset.hpp"
@@ -23,6 +24,7 @@
 #include "liraco/search/secondary_search.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "landscape_metadata.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
@@ -136,6 +138,28 @@ void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFu
               << "; needs python3-numpy, python3-h5py, python3-matplotlib); the calibration is written\n";
 }
 
+// The six 1-D curves around the estimate at the paper's spans (the convexity figure), beside
+// calibration.json, for `liraco report`.
+void write_curves(const CalibrateCli& cli, const Dataset& dataset, const CostFunction& cost, const MountRotation& mount,
+                  const CalibrationResult& result) {
+  if (cli.no_curves) return;
+  LandscapeSpec spec;
+  spec.centre = result.xi;
+  spec.mount = mount;
+  spec.centre_time_offset_ms = cli.engine.time_offset_ms;
+  add_curves(spec, {0, 1, 2, 3, 4, 5}, 5.0, 0.1, 2.0, 0.05);
+  const std::string path = (std::filesystem::path(cli.out_dir) / "landscape.h5").string();
+  Progress progress("curves around the estimate", 0);
+  const LandscapeRunInfo info =
+      run_landscape(cost, spec, landscape_metadata(dataset, cli.engine, cli.dataset.pairing, cost, "estimate"), path,
+                    [&progress](std::size_t done, std::size_t total) {
+                      progress.set_total(total);
+                      progress.update(done);
+                    });
+  progress.finish();
+  std::cout << "wrote " << path << " (six 1-D curves around the estimate, " << info.evaluations << " evaluations)\n";
+}
+
 }  // namespace
 
 void print_secondary(const char* label, const std::optional<SecondaryCurve>& curve, const char* unit) {
@@ -165,7 +189,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
 // The output folder can be made and takes files; checked first, so a long search does not end
 // in a write that fails. The folders the probe makes are removed again, so a run that fails
 // later leaves nothing behind.
-void probe_output_folder(const std::string& out_dir) {
+void probe_output_folder(const std::string& out_dir, bool curves) {
   if (out_dir.empty()) throw InputError("--out", "an output folder must be named");
   std::error_code error;
   std::filesystem::path first_made;
@@ -178,6 +202,11 @@ void probe_output_folder(const std::string& out_dir) {
   if (error) throw InputError(out_dir, "cannot create the output folder: " + error.message());
   try {
     check_output_writable((std::filesystem::path(out_dir) / "calibration.json").string());
+    if (curves) {
+      const std::string landscape = (std::filesystem::path(out_dir) / "landscape.h5").string();
+      check_output_writable(landscape);
+      check_checkpoint_path(landscape + ".partial");
+    }
   } catch (const InputError&) {
     if (!first_made.empty()) std::filesystem::remove_all(first_made, error);
     throw;
@@ -202,7 +231,7 @@ int run_calibrate(CalibrateCli& cli) {
     const PipelineSettings settings = pipeline_settings(cli, progress);
     settings.validate();
     check_global_budget(cli);
-    probe_output_folder(cli.out_dir);
+    probe_output_folder(cli.out_dir, !cli.no_curves);
     const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
     if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
       throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
@@ -225,6 +254,7 @@ int run_calibrate(CalibrateCli& cli) {
                           format_boreas_transform(T_from_xi(result.xi, mount)));
     print_summary(out);
     std::cout << "wrote " << path << '\n';
+    write_curves(cli, dataset, calibration.cost, mount, result);
     write_figures(cli, dataset, calibration.cost, mount, result);
     return 0;
 }
@@ -260,6 +290,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   command->add_option("--seed", c.seed, "seed of the random starts")->capture_default_str();
   command->add_option("--out", cli->out_dir, "output folder")->capture_default_str();
   command->add_flag("--no-figures", cli->no_figures, "do not draw overlay.png (overlay.h5 is still written)");
+  command->add_flag("--no-curves", cli->no_curves,
+                    "do not write landscape.h5 (the six 1-D curves around the estimate, +-5 deg / +-2 m)");
   command->add_option("--overlay-frame", cli->overlay_frame, "frame shown in the overlay")->capture_default_str();
   command->add_option("--estimate-time-offset", cli->estimate_time_offset,
                       "also estimate the LiDAR time offset: RANGE_MS:STEP_MS around --lidar-time-offset-ms (driving data)");

@@ -7,6 +7,7 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/search/landscape.hpp"
+#include "landscape_metadata.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
@@ -33,28 +34,6 @@ struct LandscapeCli {
   int grid_steps = 9;
   WorkBudget budget;
 };
-
-// Every engine setting (engine_cli's own list), plus provenance: the resume check covers all.
-LandscapeMetadata metadata_of(const LandscapeCli& cli, const Dataset& dataset, const CostFunction& cost) {
-  LandscapeMetadata m;
-  m.text = {{"liraco_version", LIRACO_VERSION},
-            {"dataset", dataset.root},
-            {"layout", dataset_layout_name(dataset.layout)},
-            {"pairing", cli.dataset.pairing},
-            {"index", cost.frames().front().index_name()},
-            {"ground_removal", cli.engine.prepare.lidar.ground.enabled ? "on" : "off"},
-            {"centre_source", cli.centre}};
-  const nlohmann::json engine = cli.engine.to_json();
-  for (const auto& [key, value] : engine.items()) {
-    if (value.is_number()) m.numbers.push_back({key, value.get<double>()});
-    else if (value.is_string()) m.text.push_back({key, value.get<std::string>()});
-    else if (value.is_boolean() && key != "ground_removal") m.text.push_back({key, value.get<bool>() ? "on" : "off"});
-  }
-  m.numbers.push_back({"seed", static_cast<double>(cli.engine.prepare.lidar.ground.seed)});
-  m.numbers.push_back({"frames", static_cast<double>(cost.frames().size())});
-  m.numbers.push_back({"lidar_points", static_cast<double>(cost.point_count())});
-  return m;
-}
 
 }  // namespace
 
@@ -105,7 +84,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
     const Eigen::Isometry3d T_centre = T_from_xi(spec.centre, mount);
     announce_work("landscape", samples, seconds_per_call([&] { cost.evaluate(T_centre); }), cli->budget);
     Progress progress("landscape rows", 0);
-    const LandscapeRunInfo info = run_landscape(cost, spec, metadata_of(*cli, dataset, cost), cli->out,
+    const LandscapeRunInfo info = run_landscape(cost, spec, landscape_metadata(dataset, cli->engine, cli->dataset.pairing, cost, cli->centre), cli->out,
                                                 [&progress](std::size_t done, std::size_t total) {
                                                   progress.set_total(total);
                                                   progress.update(done);

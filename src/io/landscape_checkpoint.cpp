@@ -141,14 +141,19 @@ void write_all(int fd, const std::vector<std::uint8_t>& bytes, const std::string
 
 }  // namespace
 
+bool check_checkpoint_path(const std::string& path) {
+  struct stat link_status {};
+  if (::lstat(path.c_str(), &link_status) != 0) return false;
+  if (S_ISLNK(link_status.st_mode)) throw InputError(path, "is a symbolic link; not writing through it");
+  if (!S_ISREG(link_status.st_mode)) throw InputError(path, "is not a regular file; cannot checkpoint there");
+  return true;
+}
+
 LandscapeCheckpoint::LandscapeCheckpoint(const std::string& path, const CheckpointShape& shape,
                                          CheckpointContents& resumed)
     : path_(path) {
   resumed = {};
-  struct stat link_status {};
-  if (::lstat(path.c_str(), &link_status) == 0) {
-    if (S_ISLNK(link_status.st_mode)) throw InputError(path, "is a symbolic link; not writing through it");
-    if (!S_ISREG(link_status.st_mode)) throw InputError(path, "is not a regular file; cannot checkpoint there");
+  if (check_checkpoint_path(path)) {
     fd_ = ::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
     if (fd_ < 0) throw InputError(path, std::string("cannot open the checkpoint: ") + std::strerror(errno));
     resumed = parse_landscape_checkpoint(read_all(fd_, path), shape);

@@ -33,6 +33,10 @@ CheckpointContents parse_landscape_checkpoint(const std::vector<std::uint8_t>& b
 std::vector<std::uint8_t> encode_checkpoint_header(std::uint64_t digest);
 std::vector<std::uint8_t> encode_checkpoint_row(std::size_t sweep, std::size_t row, const CheckpointRow& values);
 
+// True when a checkpoint file exists at `path`; throws InputError when something there is not
+// one a run may use (a symbolic link, a folder). Callers that write other files first check early.
+bool check_checkpoint_path(const std::string& path);
+
 class LandscapeCheckpoint {
  public:
   // Resumes `path` when it holds rows of this run (cut back to its good rows), or starts it
