@@ -40,6 +40,7 @@ expect_one_line_error "unknown index" "unknown index" "$liraco" cost "$data" --i
 expect_one_line_error "unknown objective" "unknown objective" "$liraco" cost "$data" --objective likelihood
 expect_one_line_error "zero coverage saturation" "must be a positive number" "$liraco" cost "$data" --objective coverage --coverage-saturation 0
 expect_one_line_error "normalised and coverage at once" "contradicts" "$liraco" cost "$data" --normalised --objective coverage
+expect_one_line_error "zero frame stride" "--frame-stride must be 1" "$liraco" cost "$data" --frame-stride 0
 expect_one_line_error "negative polish rounds" "polish" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --polish-rounds -1 --out "$tmp/r"
 expect_one_line_error "unknown algorithm" "unknown algorithm" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --algorithm newton --out "$tmp/r"
 expect_one_line_error "bounds exclude the random starts" "inside the bounds" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-m 0.5 --out "$tmp/r"

@@ -96,6 +96,18 @@ TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
   DatasetOptions stationary;
   stationary.stationary_only = true;
   EXPECT_EQ(load_dataset(dir, stationary).frames.size(), 2u);
+  // Every second frame from frame 1, at most two: frames 1 and 3.
+  DatasetOptions thinned;
+  thinned.first_frame = 1;
+  thinned.frame_stride = 2;
+  thinned.max_frames = 2;
+  const Dataset every_second = load_dataset(dir, thinned);
+  ASSERT_EQ(every_second.frames.size(), 2u);
+  EXPECT_EQ(every_second.frames[0].radar.source_path, dataset.frames[1].radar.source_path);
+  EXPECT_EQ(every_second.frames[1].radar.source_path, dataset.frames[3].radar.source_path);
+  thinned.max_frames = 0;
+  thinned.frame_stride = 4;
+  EXPECT_EQ(load_dataset(dir, thinned).frames.size(), 2u);  // frames 1 and 5
 }
 
 TEST(SimulatedSensors, AlphaPrimeBeamsAreDenseNearTheHorizonOrEvenWhenAsked) {

@@ -14,6 +14,9 @@ void DatasetCli::add_to(CLI::App& command) {
   range_offset_option = command.add_option("--radar-range-offset", range_offset_m, "override the radar range offset [m]");
   command.add_option("--first-frame", first_frame, "skip frames before this index")->capture_default_str();
   command.add_option("--frames", max_frames, "use at most this many frames (0: all)")->capture_default_str();
+  command.add_option("--frame-stride", frame_stride,
+                     "of the frames from --first-frame (stationary ones with --stationary-only), keep every this many")
+      ->capture_default_str();
   command.add_flag("--stationary-only", stationary_only, "keep only stationary frames");
   command.add_flag("--drop-unpaired", drop_unpaired, "skip radar sweeps with no LiDAR scan in time");
   command.add_option("--orr-lidar", orr_lidar, "ORR LiDAR folder")->capture_default_str();
@@ -39,6 +42,8 @@ DatasetOptions DatasetCli::options() const {
   }
   if (first_frame < 0 || max_frames < 0)
     throw std::invalid_argument("--first-frame and --frames must not be negative");
+  if (frame_stride < 1 || frame_stride > 1000000) throw std::invalid_argument("--frame-stride must be 1 to 1000000");
+  options.frame_stride = frame_stride;
   options.first_frame = first_frame;
   options.max_frames = max_frames;
   options.stationary_only = stationary_only;

@@ -17,6 +17,7 @@ struct DatasetCli {
   CLI::Option* range_offset_option = nullptr;
   int first_frame = 0;
   int max_frames = 0;
+  int frame_stride = 1;
   bool stationary_only = false;
   bool drop_unpaired = false;
   std::string orr_lidar = "velodyne_left";

@@ -156,9 +156,12 @@ std::vector<std::size_t> pair_scans(const RadarSweep& sweep, const std::vector<T
 
 void select_frames(Dataset& dataset, const DatasetOptions& options) {
   std::vector<Frame> selected;
+  const int stride = std::max(1, options.frame_stride);
+  int candidates = 0;
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
     if (static_cast<int>(k) < options.first_frame) continue;
     if (options.stationary_only && !dataset.frames[k].stationary) continue;
+    if (candidates++ % stride != 0) continue;
     if (options.max_frames > 0 && static_cast<int>(selected.size()) >= options.max_frames) break;
     selected.push_back(std::move(dataset.frames[k]));
   }

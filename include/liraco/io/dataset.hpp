@@ -36,6 +36,7 @@ struct DatasetOptions {
   SpinStamp lidar_stamp = SpinStamp::kMiddle;  // evidence: docs/accuracy.md
   int first_frame = 0;
   int max_frames = 0;  // 0: all
+  int frame_stride = 1;  // of the frames from first_frame (and stationary, when asked), every this many
   bool stationary_only = false;
   bool drop_unpaired = false;  // otherwise a sweep with no LiDAR scan is a fatal problem
   bool load_points = true;     // false: only headers and sizes (fast inspect is not needed yet)
