@@ -149,8 +149,7 @@ CommandRunner add_study_command(CLI::App& app) {
       throw std::invalid_argument("--variants must be 1 to 1000 and --first-variant at least 0");
     if (cli->frames < 1 || cli->frames > 10000) throw std::invalid_argument("--frames must be 1 to 10000");
     if (cli->trials.trials < 1 || cli->trials.trials > 100000) throw std::invalid_argument("--trials must be 1 to 100000");
-    if (!(cli->trials.antenna_tilt_sigma_deg >= 0.0 && cli->trials.antenna_tilt_sigma_deg <= 5.0))
-      throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
+    check_antenna_tilt_sigma(cli->trials.antenna_tilt_sigma_deg);
     for (const std::string& scene : scenes) load_scene_preset(scene);  // a bad name fails before any work
     check_output_writable(cli->out);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);

@@ -185,8 +185,7 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
-    if (!(cli->trials.antenna_tilt_sigma_deg >= 0.0 && cli->trials.antenna_tilt_sigma_deg <= 5.0))
-      throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
+    check_antenna_tilt_sigma(cli->trials.antenna_tilt_sigma_deg);
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
     cli->trials.success_tolerance = parse_tolerance(cli->tolerance);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);

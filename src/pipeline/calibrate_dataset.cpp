@@ -116,8 +116,7 @@ void PipelineSettings::validate() const {
                  global_options.candidates > 10000))
     throw std::invalid_argument("--grid-steps must be 2 to 1000 and --candidates 1 to 10000");
   if (!range_offset_grid.empty()) secondary_grid(range_offset_grid, 0.0);
-  if (!(antenna_tilt_sigma_deg >= 0.0 && antenna_tilt_sigma_deg <= 5.0))
-    throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
+  check_antenna_tilt_sigma(antenna_tilt_sigma_deg);
   if (!time_offset_grid.empty()) secondary_grid(time_offset_grid, 0.0);
 }
 

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace liraco {
+
+void check_antenna_tilt_sigma(double sigma_deg) {
+  if (!(sigma_deg >= 0.0 && sigma_deg <= 5.0)) throw std::invalid_argument("--antenna-tilt-sigma must be 0 to 5 deg");
+}
 
 double scoring_range_m(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
   double weighted_range = 0.0, weight = 0.0;

@@ -11,7 +11,7 @@
 //                                     point counted: whether the points' vertical distribution
 //                                     inside the band pulls t_z (phi's restrainer centres the band
 //                                     on the point mass; on the simulated family phi's t_z sat
-//                                     0.10-0.14 m low under every beam model, coverage's did not)
+//                                     0.04-0.16 m low under every beam model, coverage's did not)
 #include "liraco/io/dataset.hpp"
 #include "liraco/pipeline/engine_settings.hpp"
 #include "liraco/search/model_spread.hpp"

@@ -35,6 +35,8 @@ struct ModelVariantFit {
 // absorbs it at the range of the points that score. Its sigma: that range times tan of the
 // tilt's standard deviation (0.5 / sqrt(3) deg: uniform over +-0.5).
 constexpr double kAntennaTiltSigmaDeg = 0.2887;
+// Throws std::invalid_argument (naming --antenna-tilt-sigma) outside 0 to 5 deg.
+void check_antenna_tilt_sigma(double sigma_deg);
 
 struct ModelSpread {
   std::vector<ModelVariantFit> fits;
