@@ -22,11 +22,15 @@ def main():
         result = load_result(args.result)
         estimate = xi_list(result["estimate"])
         truth = xi_list(result["ground_truth"]) if "ground_truth" in result else None
+    ylabel = args.objective
+    if ylabel == "objective":  # named by the first file's root attribute
+        name = read_landscape(args.landscapes[0])[1].get("objective", "objective")
+        ylabel = name.decode() if isinstance(name, bytes) else str(name)
     figure, axes = plt.subplots(2, 3, figsize=(15, 8))
     for k, name in enumerate(XI_NAMES):
         axis = axes.flat[k]
         for f, path in enumerate(args.landscapes):
-            curves, attrs = read_landscape(path)
+            curves, _ = read_landscape(path)
             if name not in curves["curves"]:
                 continue
             c = curves["curves"][name]
@@ -38,11 +42,7 @@ def main():
         if estimate is not None:
             axis.axvline(estimate[k], color="r", ls=":", lw=1, label="estimate")
         axis.set_xlabel(name)
-        objective = args.objective
-        if objective == "objective" and args.landscapes:
-            name_attr = read_landscape(args.landscapes[0])[1].get("objective", "objective")
-            objective = name_attr.decode() if isinstance(name_attr, bytes) else str(name_attr)
-        axis.set_ylabel(f"{objective} / max")
+        axis.set_ylabel(f"{ylabel} / max")
         axis.grid(alpha=0.3)
     axes.flat[0].legend(fontsize=8)
     figure.tight_layout()

@@ -147,15 +147,12 @@ void write_curves(const CalibrateCli& cli, const Dataset& dataset, const CostFun
   spec.centre = result.xi;
   spec.mount = mount;
   spec.centre_time_offset_ms = cli.engine.time_offset_ms;
-  add_curves(spec, {0, 1, 2, 3, 4, 5}, 5.0, 0.1, 2.0, 0.05);
+  add_curves(spec, {0, 1, 2, 3, 4, 5}, kPaperCurveRangeDeg, kPaperCurveStepDeg, kPaperCurveRangeM, kPaperCurveStepM);
   const std::string path = (std::filesystem::path(cli.out_dir) / "landscape.h5").string();
   Progress progress("curves around the estimate", 0);
   const LandscapeRunInfo info =
       run_landscape(cost, spec, landscape_metadata(dataset, cli.engine, cli.dataset.pairing, cost, "estimate"), path,
-                    [&progress](std::size_t done, std::size_t total) {
-                      progress.set_total(total);
-                      progress.update(done);
-                    });
+                    progress.callback());
   progress.finish();
   std::cout << "wrote " << path << " (six 1-D curves around the estimate, " << info.evaluations << " evaluations)\n";
 }
@@ -179,10 +176,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   if (!cli.prior.empty()) settings.prior = parse_prior(cli.prior);
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
-  settings.progress = [&progress](std::size_t done, std::size_t total) {
-    progress.set_total(total);
-    progress.update(done);
-  };
+  settings.progress = progress.callback();
   return settings;
 }
 

@@ -24,7 +24,8 @@ struct LandscapeCli {
   std::string mount;
   std::string out = "landscape.h5";
   std::string curves = "all";
-  double curve_range_deg = 5.0, curve_step_deg = 0.1, curve_range_m = 2.0, curve_step_m = 0.05;
+  double curve_range_deg = kPaperCurveRangeDeg, curve_step_deg = kPaperCurveStepDeg;
+  double curve_range_m = kPaperCurveRangeM, curve_step_m = kPaperCurveStepM;
   double curve_range_ms = 50.0, curve_step_ms = 2.5;
   std::string slices = "none";
   double slice_range_deg = 5.0, slice_range_m = 1.0;
@@ -84,11 +85,8 @@ CommandRunner add_landscape_command(CLI::App& app) {
     const Eigen::Isometry3d T_centre = T_from_xi(spec.centre, mount);
     announce_work("landscape", samples, seconds_per_call([&] { cost.evaluate(T_centre); }), cli->budget);
     Progress progress("landscape rows", 0);
-    const LandscapeRunInfo info = run_landscape(cost, spec, landscape_metadata(dataset, cli->engine, cli->dataset.pairing, cost, cli->centre), cli->out,
-                                                [&progress](std::size_t done, std::size_t total) {
-                                                  progress.set_total(total);
-                                                  progress.update(done);
-                                                });
+    const LandscapeRunInfo info = run_landscape(cost, spec, landscape_metadata(dataset, cli->engine, cli->dataset.pairing, cost, cli->centre),
+                                                cli->out, progress.callback());
     progress.finish();
     std::cout << "wrote " << cli->out << ": " << spec.sweeps.size() << " sweeps, " << info.rows_total << " rows ("
               << info.rows_resumed << " resumed), " << info.evaluations << " evaluations in " << info.seconds

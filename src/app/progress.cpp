@@ -72,6 +72,13 @@ void Progress::update(std::size_t done) {
   std::fflush(out_);
 }
 
+std::function<void(std::size_t, std::size_t)> Progress::callback() {
+  return [this](std::size_t done, std::size_t total) {
+    set_total(total);
+    update(done);
+  };
+}
+
 void Progress::finish() {
   if (terminal_ && drawn_) std::fprintf(out_, "\n");
   drawn_ = false;

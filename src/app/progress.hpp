@@ -3,6 +3,7 @@
 // place. Otherwise (piped, logged, under a scheduler): a line per step, at most one a second
 // and always the first and the last, so that a log shows the run is alive and when it ends.
 #include <cstdio>
+#include <functional>
 #include <string>
 
 namespace liraco::app {
@@ -14,6 +15,9 @@ class Progress {
   Progress(std::string label, std::size_t total, bool terminal, std::FILE* out);
   void set_total(std::size_t total) { total_ = total; }
   void update(std::size_t done);
+  // update(done) after set_total(total), as the library's progress callbacks call it; the
+  // callback refers to this object, which must outlive it.
+  std::function<void(std::size_t done, std::size_t total)> callback();
   // Ends the bar's line; the next update starts a new run (its own clock).
   void finish();
 

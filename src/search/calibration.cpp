@@ -222,15 +222,20 @@ LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount,
   return result;
 }
 
+XiBox bounds_around(const Xi& centre, const CalibrationOptions& options) {
+  XiBox box{centre, centre};
+  for (int i = 0; i < 6; ++i) {
+    const double bound = xi_param_is_angle(i) ? options.bound_deg : options.bound_m;
+    box.lower[i] -= bound;
+    box.upper[i] += bound;
+  }
+  return box;
+}
+
 CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
                             const CalibrationOptions& options) {
   options.validate();
-  Xi lower = initial_xi, upper = initial_xi;
-  for (int i = 0; i < 6; ++i) {
-    const double bound = xi_param_is_angle(i) ? options.bound_deg : options.bound_m;
-    lower[i] -= bound;
-    upper[i] += bound;
-  }
+  const auto [lower, upper] = bounds_around(initial_xi, options);
   std::vector<Xi> starts = {initial_xi};
   SeededRandom random(options.seed);
   for (int s = 0; s < options.random_starts; ++s) {

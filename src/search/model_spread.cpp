@@ -35,12 +35,7 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
   local.random_starts = 0;
   local.initial_step_deg = 0.25 * calibration.initial_step_deg;
   local.initial_step_m = 0.25 * calibration.initial_step_m;
-  Xi lower, upper;
-  for (int k = 0; k < 6; ++k) {
-    const double bound = xi_param_is_angle(k) ? calibration.bound_deg : calibration.bound_m;
-    lower[k] = xi[k] - bound;
-    upper[k] = xi[k] + bound;
-  }
+  const auto [lower, upper] = bounds_around(xi, calibration);
   std::array<double, 6> largest{};
   const auto count = [&](const Xi& end) {
     for (int k = 0; k < 6; ++k) largest[k] = std::max(largest[k], std::abs(end[k] - xi[k]));

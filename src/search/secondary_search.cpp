@@ -32,12 +32,7 @@ SecondaryCurve search_secondary(const std::string& name, const std::vector<doubl
   SecondaryCurve curve;
   curve.name = name;
   curve.values = values;
-  Xi lower = start, upper = start;
-  for (int i = 0; i < 6; ++i) {
-    const double bound = xi_param_is_angle(i) ? options.bound_deg : options.bound_m;
-    lower[i] -= bound;
-    upper[i] += bound;
-  }
+  const auto [lower, upper] = bounds_around(start, options);
   for (double value : values) {
     const LocalResult local = refine_locally(cost_at(value), mount, start, lower, upper, options);
     curve.objectives.push_back(local.objective);

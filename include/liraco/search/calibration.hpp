@@ -66,6 +66,12 @@ struct CalibrationResult {
   std::vector<LocalResult> starts;
 };
 
+// The search box around a centre: +- options.bound_deg on angles, +- options.bound_m on translations.
+struct XiBox {
+  Xi lower{}, upper{};
+};
+XiBox bounds_around(const Xi& centre, const CalibrationOptions& options);
+
 // Maximises the cost's objective from `start` within the box [lower, upper] (through phi's
 // optimum first when options.phi_stage and the objective is not phi; evaluations count both).
 LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,

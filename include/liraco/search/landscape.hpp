@@ -43,7 +43,10 @@ constexpr std::size_t kMaxAxisSamples = 1000001;
 std::vector<double> symmetric_offsets(double range, double step);
 // `samples` offsets spaced evenly from -range to +range (both ends included).
 std::vector<double> evenly_spaced_offsets(double range, int samples);
-// The paper's six curves: +-range_deg in step_deg for angles, +-range_m in step_m for translations.
+// The paper's spans for the six curves (its convexity figure).
+constexpr double kPaperCurveRangeDeg = 5.0, kPaperCurveStepDeg = 0.1;
+constexpr double kPaperCurveRangeM = 2.0, kPaperCurveStepM = 0.05;
+// The six curves: +-range_deg in step_deg for angles, +-range_m in step_m for translations.
 // The time offset's axis spans +-range_ms (curves: in step_ms).
 void add_curves(LandscapeSpec& spec, const std::vector<int>& parameters, double range_deg, double step_deg,
                 double range_m, double step_m, double range_ms = 50.0, double step_ms = 2.5);
