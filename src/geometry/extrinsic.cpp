@@ -24,18 +24,26 @@ int xi_param_from_name(const std::string& name) {
 bool xi_param_is_angle(int index) { return index < 3; }
 
 MountRotation mount_from_name(const std::string& name) {
+  // A product of quarter turns about the axes, applied right to left: "rz90*rx180" = Rz(90) Rx(180).
+  const auto refuse = [&]() {
+    return std::invalid_argument("unknown mount rotation '" + name +
+                                 "' (expected identity or quarter turns such as rx180, rz180, ry180, rz90*rx180)");
+  };
   MountRotation mount;
   mount.name = name;
-  if (name == "identity") {
-    mount.R = Eigen::Matrix3d::Identity();
-  } else if (name == "rx180") {
-    mount.R = rot_x(kPi);
-  } else if (name == "rz180") {
-    mount.R = rot_z(kPi);
-  } else {
-    throw std::invalid_argument("unknown mount rotation '" + name +
-                                "' (expected identity, rx180 or rz180)");
+  if (name == "identity") return mount;
+  std::stringstream terms(name);
+  std::string term;
+  while (std::getline(terms, term, '*')) {
+    if (term.size() < 3 || term[0] != 'r' || std::string("xyz").find(term[1]) == std::string::npos) throw refuse();
+    const std::string degrees = term.substr(2);
+    if (degrees != "90" && degrees != "180" && degrees != "270" && degrees != "-90") throw refuse();
+    const double angle = deg_to_rad(std::stod(degrees));
+    const Eigen::Matrix3d R = term[1] == 'x' ? rot_x(angle) : term[1] == 'y' ? rot_y(angle) : rot_z(angle);
+    mount.R = mount.R * R;
   }
+  if (name.empty() || name.back() == '*') throw refuse();
+  mount.R = mount.R.array().round().matrix();  // exact axis flips
   return mount;
 }
 
