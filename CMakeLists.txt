@@ -21,6 +21,8 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 # Debian ships NLopt's C and C++ builds side by side; the C++ one's config lives under nlopt_cxx/.
 find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: bare polar radar images stored as JPEG
+find_package(yaml-cpp REQUIRED)  # layout descriptions and RADIATE's calibration file
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -73,7 +75,7 @@ target_compile_options(liraco_core PRIVATE ${LIRACO_WARNINGS})
 target_compile_definitions(liraco_core PUBLIC LIRACO_VERSION="${PROJECT_VERSION}")
 # Public: what the installed headers include. Private: used inside the library only.
 target_link_libraries(liraco_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX embree nlohmann_json::nlohmann_json hdf5::hdf5
-                                  PRIVATE NLopt::nlopt_cxx PNG::PNG)
+                                  PRIVATE NLopt::nlopt_cxx PNG::PNG JPEG::JPEG yaml-cpp)
 
 file(GLOB LIRACO_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(liraco ${LIRACO_APP_SOURCES})

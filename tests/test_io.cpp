@@ -18,6 +18,7 @@
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/io/lidar_bin.hpp"
+#include "liraco/io/gray_image.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "test_support.hpp"
 
@@ -38,7 +39,7 @@ RadarSweep small_sweep(int rows, int bins) {
   return sweep;
 }
 
-std::vector<std::uint8_t> png_of(png_uint_32 format, int width, int height) {
+std::vector<std::uint8_t> png_of(png_uint_32 format, int width, int height, std::uint8_t first_byte = 7) {
   png_image image;
   std::memset(&image, 0, sizeof(image));
   image.version = PNG_IMAGE_VERSION;
@@ -46,6 +47,7 @@ std::vector<std::uint8_t> png_of(png_uint_32 format, int width, int height) {
   image.height = static_cast<png_uint_32>(height);
   image.format = format;
   std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image), 7);
+  pixels[0] = first_byte;
   png_alloc_size_t size = 0;
   png_image_write_get_memory_size(image, size, 0, pixels.data(), 0, nullptr);
   std::vector<std::uint8_t> out(size);
@@ -98,7 +100,12 @@ TEST(RadarPng, RejectsBadFiles) {
   std::vector<std::uint8_t> truncated(good.begin(), good.begin() + static_cast<long>(good.size() / 2));
   expect_input_error([&] { decode_oxford_radar_png(truncated, "t.png"); }, "t.png");
   expect_input_error([] { decode_oxford_radar_png(png_of(PNG_FORMAT_LINEAR_Y, 40, 400), "d.png"); }, "bit depth 16");
-  expect_input_error([] { decode_oxford_radar_png(png_of(PNG_FORMAT_RGB, 40, 400), "c.png"); }, "colour type 2");
+  expect_input_error([] { decode_oxford_radar_png(png_of(PNG_FORMAT_GA, 40, 400), "c.png"); }, "colour type 4");
+  // Colour is read only when every pixel is grey (a grey image saved as RGB).
+  const GrayImage grey_rgb = decode_gray_image(png_of(PNG_FORMAT_RGB, 40, 4), "g.png");
+  EXPECT_EQ(grey_rgb.width, 40);
+  EXPECT_EQ(grey_rgb.at(3, 39), 7);
+  expect_input_error([] { decode_gray_image(png_of(PNG_FORMAT_RGB, 40, 4, 9), "c.png"); }, "pixel 0 is not grey");
   expect_input_error([] { decode_oxford_radar_png(png_of(PNG_FORMAT_GRAY, 11, 400), "w.png"); }, "at least 12");
   RadarSweep bad = small_sweep(400, 40);
   bad.encoder_count[5] = 6000;

@@ -1,65 +1,27 @@
 #include "liraco/io/radar_png.hpp"
 
-#include <png.h>
-
 #include <cmath>
 #include <cstring>
 #include <memory>
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/io/gray_image.hpp"
 #include "liraco/util/input_error.hpp"
 
 namespace liraco {
 namespace {
 
-constexpr std::uint8_t kPngSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-
-std::uint32_t read_be32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         std::uint32_t{p[3]};
-}
-
-// Checks signature and IHDR by hand: libpng's simplified API would silently convert
-// other bit depths and colour types, which would be a silently wrong sweep.
-void check_png_header(const std::vector<std::uint8_t>& bytes, const std::string& name) {
-  if (bytes.size() < 33 || std::memcmp(bytes.data(), kPngSignature, 8) != 0)
-    throw InputError(name, "not a PNG file");
-  if (read_be32(bytes.data() + 8) != 13 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0)
-    throw InputError(name, "PNG has no IHDR header");
-  const std::uint32_t width = read_be32(bytes.data() + 16);
-  const std::uint32_t height = read_be32(bytes.data() + 20);
-  const int bit_depth = bytes[24];
-  const int colour_type = bytes[25];
-  if (bit_depth != 8 || colour_type != 0)
-    throw InputError(name, "radar PNG must be 8-bit grayscale, found bit depth " +
-                               std::to_string(bit_depth) + ", colour type " +
-                               std::to_string(colour_type));
-  if (width <= static_cast<std::uint32_t>(kOxfordMetaColumns))
-    throw InputError(name, "radar PNG has " + std::to_string(width) +
-                               " columns; the Oxford layout needs at least 12");
-  if (height < 2 || height > 100000 || width > 100000)
-    throw InputError(name, "radar PNG size " + std::to_string(width) + " x " +
-                               std::to_string(height) + " is not a radar sweep");
-}
-
-std::vector<std::uint8_t> decode_gray_pixels(const std::vector<std::uint8_t>& bytes,
-                                             const std::string& name, int& width, int& height) {
-  png_image image;
-  std::memset(&image, 0, sizeof(image));
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
-    throw InputError(name, std::string("cannot decode PNG: ") + image.message);
-  image.format = PNG_FORMAT_GRAY;
-  width = static_cast<int>(image.width);
-  height = static_cast<int>(image.height);
-  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
-    const std::string message = image.message;
-    png_image_free(&image);
-    throw InputError(name, "truncated or corrupt PNG: " + message);
-  }
-  return pixels;
+// The Oxford layout: 11 metadata bytes and at least one bin per row, two rows at least.
+GrayImage decode_oxford_pixels(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+  if (image_file_type(bytes) != ImageFileType::kPng) throw InputError(name, "not a PNG file");
+  GrayImage image = decode_gray_image(bytes, name);
+  if (image.width <= kOxfordMetaColumns)
+    throw InputError(name, "radar PNG has " + std::to_string(image.width) + " columns; the Oxford layout needs at least 12");
+  if (image.height < 2)
+    throw InputError(name, "radar PNG size " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                               " is not a radar sweep");
+  return image;
 }
 
 std::int64_t read_le64(const std::uint8_t* p) {
@@ -82,9 +44,9 @@ void check_encoder_advances(const RadarSweep& sweep, const std::string& name) {
 
 RadarSweep decode_oxford_radar_png(const std::vector<std::uint8_t>& png_bytes,
                                    const std::string& name) {
-  check_png_header(png_bytes, name);
-  int width = 0, height = 0;
-  const std::vector<std::uint8_t> pixels = decode_gray_pixels(png_bytes, name, width, height);
+  const GrayImage image = decode_oxford_pixels(png_bytes, name);
+  const int width = image.width, height = image.height;
+  const std::vector<std::uint8_t>& pixels = image.pixels;
   RadarSweep sweep;
   sweep.source_path = name;
   sweep.num_rows = height;
@@ -151,20 +113,7 @@ std::vector<std::uint8_t> encode_oxford_radar_png(const RadarSweep& sweep) {
                 sweep.power.data() + static_cast<std::size_t>(row) * sweep.num_bins,
                 static_cast<std::size_t>(sweep.num_bins));
   }
-  png_image image;
-  std::memset(&image, 0, sizeof(image));
-  image.version = PNG_IMAGE_VERSION;
-  image.width = static_cast<png_uint_32>(width);
-  image.height = static_cast<png_uint_32>(sweep.num_rows);
-  image.format = PNG_FORMAT_GRAY;
-  png_alloc_size_t size = 0;
-  if (!png_image_write_get_memory_size(image, size, 0, pixels.data(), 0, nullptr))
-    throw InputError(sweep.source_path, std::string("cannot encode PNG: ") + image.message);
-  std::vector<std::uint8_t> out(size);
-  if (!png_image_write_to_memory(&image, out.data(), &size, 0, pixels.data(), 0, nullptr))
-    throw InputError(sweep.source_path, std::string("cannot encode PNG: ") + image.message);
-  out.resize(size);
-  return out;
+  return encode_gray_png({width, sweep.num_rows, std::move(pixels)}, sweep.source_path);
 }
 
 void write_oxford_radar_png(const std::string& path, const RadarSweep& sweep) {
