@@ -36,8 +36,10 @@ bool RadarSweep::has_regular_azimuths() const {
   if (num_rows < 2 || encoder_count.size() != static_cast<std::size_t>(num_rows)) return false;
   if (encoder_size % num_rows != 0) return false;
   const int step = encoder_size / num_rows;
+  // One step of the encoder per row, through its wrap (a sweep that starts past azimuth 0): row i
+  // is at first + i * spacing, modulo a turn, which is all the lookups assume.
   for (int i = 1; i < num_rows; ++i)
-    if (encoder_count[i] - encoder_count[i - 1] != step) return false;
+    if ((encoder_count[i] - encoder_count[i - 1] + encoder_size) % encoder_size != step) return false;
   return true;
 }
 

@@ -1,5 +1,8 @@
 #include "liraco/io/calib_files.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <optional>
@@ -8,6 +11,7 @@
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/io/yaml_guard.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/util/checked_number.hpp"
@@ -99,6 +103,38 @@ std::string format_boreas_transform(const Eigen::Isometry3d& T) {
 
 void write_boreas_transform(const std::string& path, const Eigen::Isometry3d& T) {
   write_file_atomically(path, format_boreas_transform(T));
+}
+
+RadiateLidarCalib parse_radiate_calib_yaml(const std::string& text, const std::string& name) {
+  // OpenCV writes a "%YAML:1.0" first line that is not YAML 1.2; drop it.
+  const std::string body = text.rfind("%YAML:", 0) == 0 ? text.substr(std::min(text.size(), text.find('\n'))) : text;
+  check_yaml_nesting(body, name);
+  RadiateLidarCalib calib;
+  try {
+    const YAML::Node lidar = YAML::Load(body)["lidar_calib"];
+    if (!lidar || !lidar.IsMap()) throw InputError(name, "has no lidar_calib: {T: [x, y, z], R: [a, b, c]}");
+    const auto read3 = [&](const char* key, std::array<double, 3>& out, double limit) {
+      const YAML::Node node = lidar[key];
+      if (!node || !node.IsSequence() || node.size() != 3)
+        throw InputError(name, std::string("lidar_calib.") + key + " must be a list of three numbers");
+      for (std::size_t i = 0; i < 3; ++i) {
+        const std::optional<double> value = parse_finite_number(node[i].as<std::string>());
+        if (!value || std::abs(*value) > limit)
+          throw InputError(name, std::string("lidar_calib.") + key + "[" + std::to_string(i) + "] '" + node[i].as<std::string>() +
+                                     "' is not a number within +-" + std::to_string(static_cast<int>(limit)));
+        out[i] = *value;
+      }
+    };
+    read3("T", calib.t_m, kMaxExtrinsicTranslationM);
+    read3("R", calib.rpy_deg, kMaxExtrinsicAngleDeg);
+  } catch (const YAML::Exception& error) {
+    throw InputError(name, "line " + std::to_string(error.mark.line + 1) + ": " + error.msg);
+  }
+  return calib;
+}
+
+RadiateLidarCalib load_radiate_calib_yaml(const std::string& path) {
+  return parse_radiate_calib_yaml(read_file_text(path), path);
 }
 
 }  // namespace liraco

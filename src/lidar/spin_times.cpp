@@ -74,6 +74,10 @@ SpinStamp spin_stamp_from_name(const std::string& name) {
   throw std::invalid_argument("unknown LiDAR stamp '" + name + "' (expected start, middle or end)");
 }
 
+const char* spin_stamp_name(SpinStamp stamp) {
+  return stamp == SpinStamp::kStart ? "start" : stamp == SpinStamp::kMiddle ? "middle" : "end";
+}
+
 std::vector<float> estimate_spin_times_s(const LidarScan& scan, double spin_rate_hz, SpinStamp stamp) {
   if (scan.empty()) return {};
   std::vector<double> azimuth_rad(scan.size());

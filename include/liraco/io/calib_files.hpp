@@ -1,6 +1,7 @@
 #pragma once
 // Calibration files of the datasets.
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 
 namespace liraco {
@@ -16,5 +17,16 @@ Eigen::Isometry3d parse_boreas_transform(const std::string& text, const std::str
 Eigen::Isometry3d load_boreas_transform(const std::string& path);
 std::string format_boreas_transform(const Eigen::Isometry3d& T);
 void write_boreas_transform(const std::string& path, const Eigen::Isometry3d& T);
+
+// RADIATE's config/default-calib.yaml: `lidar_calib: {T: [x, y, z] (m), R: [a, b, c] (deg)}`, the
+// LiDAR's place with the radar at the origin. Which axes T is written in is not documented; we
+// read it (and R, as roll, pitch, yaw) in our radar axes, after the layout's mount:
+// T_radar_lidar = [R_mount Rz(c) Ry(b) Rx(a) | T] (docs/conventions.md gives the evidence).
+struct RadiateLidarCalib {
+  std::array<double, 3> t_m{};
+  std::array<double, 3> rpy_deg{};
+};
+RadiateLidarCalib parse_radiate_calib_yaml(const std::string& text, const std::string& name);
+RadiateLidarCalib load_radiate_calib_yaml(const std::string& path);
 
 }  // namespace liraco

@@ -18,6 +18,7 @@ namespace liraco {
 // Where the file's time stamp lies within the spin.
 enum class SpinStamp { kStart, kMiddle, kEnd };
 SpinStamp spin_stamp_from_name(const std::string& name);  // throws std::invalid_argument
+const char* spin_stamp_name(SpinStamp stamp);
 
 // Times [s] relative to the scan's stamp, one per point; empty for an empty scan.
 std::vector<float> estimate_spin_times_s(const LidarScan& scan, double spin_rate_hz, SpinStamp stamp);
