@@ -40,6 +40,8 @@ DatasetOptions dataset_options(const py::kwargs& options) {
     else if (name == "stationary_only") out.stationary_only = value.cast<bool>();
     else if (name == "drop_unpaired") out.drop_unpaired = value.cast<bool>();
     else if (name == "lidar_stamp") out.lidar_stamp = spin_stamp_from_name(value.cast<std::string>());
+    else if (name == "layout") out.layout_file = value.cast<std::string>();
+    else if (name == "calib") out.calib_file = value.cast<std::string>();
     else throw std::invalid_argument("load_dataset: unknown option '" + name + "'");
   }
   if (out.first_frame < 0 || out.max_frames < 0) throw std::invalid_argument("load_dataset: frames must not be negative");
@@ -173,7 +175,7 @@ PYBIND11_MODULE(liraco, m) {
   m.attr("__version__") = LIRACO_VERSION;
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
 
-  py::class_<PyDataset, std::shared_ptr<PyDataset>>(m, "Dataset", "A dataset read in its own layout (ORR or Boreas).")
+  py::class_<PyDataset, std::shared_ptr<PyDataset>>(m, "Dataset", "A dataset read in its own layout (ORR, Boreas, RADIATE, MulRan, polar images or described).")
       .def_property_readonly("root", [](const PyDataset& d) { return d.dataset.root; })
       .def_property_readonly("frames", [](const PyDataset& d) { return d.dataset.frames.size(); })
       .def_property_readonly("mount", [](const PyDataset& d) { return d.dataset.mount.name; })
@@ -193,7 +195,7 @@ PYBIND11_MODULE(liraco, m) {
       },
       py::arg("path"),
       "load_dataset(path, pairing='nearest', frames=0, first_frame=0, stationary_only=False, drop_unpaired=False,\n"
-      "             lidar_stamp='middle') -> Dataset. Raises liraco.InputError naming the file on bad input.");
+      "             lidar_stamp='middle', layout='radiate' or 'rig.yaml', calib='default-calib.yaml') -> Dataset. Raises liraco.InputError naming the file on bad input.");
 
   py::class_<PyObjective>(m, "Objective",
                           "The cost of one dataset, prepared once: call it on a 4x4 T_radar_lidar or an xi for the "

@@ -43,7 +43,7 @@ TEST(Dataset, StationaryNeedsFiveSlowSweepsAroundTheFrame) {
 TEST(Dataset, RealOrrSample) {
   LIRACO_REQUIRE_SHARED(dir, "orr-2019-01-10-14-36-48");
   const Dataset dataset = load_dataset(dir, DatasetOptions{});
-  EXPECT_EQ(dataset.layout, DatasetLayout::kOrr);
+  EXPECT_EQ(dataset.layout.name, "orr");
   EXPECT_EQ(dataset.radar_files_found, 5u);
   EXPECT_EQ(dataset.lidar_files_found, 28u);
   ASSERT_EQ(dataset.frames.size(), 5u);
@@ -80,7 +80,7 @@ TEST(Dataset, RealOrrOverlapPairingTakesEveryScanDuringTheSweep) {
 TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
   const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 6, 16, 3, kBoreasTruth);
   const Dataset dataset = load_dataset(dir, DatasetOptions{});
-  EXPECT_EQ(dataset.layout, DatasetLayout::kBoreas);
+  EXPECT_EQ(dataset.layout.name, "boreas");
   EXPECT_EQ(dataset.mount.name, "rx180");
   ASSERT_EQ(dataset.frames.size(), 6u);
   EXPECT_DOUBLE_EQ(dataset.frames[0].radar.range.resolution_m, 0.0596);
@@ -127,7 +127,7 @@ TEST(SimulatedSensors, AlphaPrimeBeamsAreDenseNearTheHorizonOrEvenWhenAsked) {
 TEST(Dataset, SimulatedOrrLayoutReadsBack) {
   const std::string dir = test::small_synthetic_dataset(DatasetLayout::kOrr, 3, 8, 4, kOrrTruth);
   const Dataset dataset = load_dataset(dir, DatasetOptions{});
-  EXPECT_EQ(dataset.layout, DatasetLayout::kOrr);
+  EXPECT_EQ(dataset.layout.name, "orr");
   ASSERT_EQ(dataset.frames.size(), 3u);
   EXPECT_EQ(dataset.frames[0].radar.file_time_us, dataset.frames[0].radar.row_time_us.front());
   const Xi truth = xi_from_T(*dataset.T_radar_lidar_truth, dataset.mount);

@@ -50,8 +50,9 @@ nlohmann::json result_json(const CalibrateCli& cli, const Dataset& dataset, cons
                            const std::string& init_source) {
   nlohmann::json reading = {{"engine", cli.engine.to_json()},
                             {"pairing", cli.dataset.pairing},
-                            {"lidar_stamp", cli.dataset.lidar_stamp},
-                            {"lidar_spin_rate_hz", cli.dataset.lidar_spin_rate_hz}};
+                            {"lidar_stamp", spin_stamp_name(dataset.layout.lidar.stamp_in_spin)},
+                            {"lidar_spin_rate_hz", dataset.layout.lidar.spin_rate_hz},
+                            {"layout_source", dataset.layout_source}};
   return calibration_record(dataset, mount, calibration, settings, init_source, reading);
 }
 

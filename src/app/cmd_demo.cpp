@@ -40,8 +40,8 @@ CommandRunner add_demo_command(CLI::App& app) {
     if (cli->frames < 1 || cli->frames > 10000 || cli->lidar_beams < 4)
       throw std::invalid_argument("--frames must be 1 to 10000 and --lidar-beams at least 4");
     SyntheticDatasetOptions sim;
-    sim.layout = cli->layout == "orr" ? DatasetLayout::kOrr : DatasetLayout::kBoreas;
     if (cli->layout != "orr" && cli->layout != "boreas") throw std::invalid_argument("--layout: boreas or orr");
+    sim.layout = dataset_layout_from_name(cli->layout);
     sim.frames = cli->frames;
     sim.lidar_beams = cli->lidar_beams;
     sim.seed = cli->seed;

@@ -17,7 +17,14 @@ namespace {
 struct InspectCli {
   DatasetCli dataset;
   bool json = false;
+  bool print_layout = false;
 };
+
+nlohmann::json mount_json(const MountRotation& mount) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({mount.R(r, 0) + 0.0, mount.R(r, 1) + 0.0, mount.R(r, 2) + 0.0});  // + 0.0: no -0
+  return {{"name", mount.name}, {"R_mount", rows}};
+}
 
 nlohmann::json radar_summary(const Dataset& dataset) {
   nlohmann::json radar;
@@ -58,8 +65,11 @@ nlohmann::json frame_summary(const Frame& frame) {
 nlohmann::json inspect_report(const Dataset& dataset, const DatasetOptions& options) {
   nlohmann::json report;
   report["dataset"] = dataset.root;
-  report["layout"] = dataset_layout_name(dataset.layout);
+  report["layout"] = dataset.layout.name;
   report["mount"] = dataset.mount.name;
+  report["mount_rotation"] = mount_json(dataset.mount);
+  report["layout_source"] = dataset.layout_source;
+  report["layout_description"] = layout_yaml(dataset.layout);
   report["pairing"] = pairing_name(options.pairing);
   report["radar"] = radar_summary(dataset);
   std::vector<std::size_t> points;
@@ -67,7 +77,7 @@ nlohmann::json inspect_report(const Dataset& dataset, const DatasetOptions& opti
     for (const LidarScan& scan : frame.lidar_scans) points.push_back(scan.size());
   nlohmann::json lidar;
   lidar["files_found"] = dataset.lidar_files_found;
-  lidar["layout"] = lidar_layout_name(dataset.lidar_layout);
+  lidar["layout"] = lidar_file_format_name(dataset.layout.lidar.format);
   lidar["scans_paired"] = points.size();
   lidar["scans_unpaired"] = dataset.lidar_scans_unpaired;
   if (!points.empty()) {
@@ -123,7 +133,13 @@ void print_frames(const nlohmann::json& report) {
 void print_text(const nlohmann::json& report) {
   std::cout << "dataset: " << report["dataset"].get<std::string>() << "\nlayout: "
             << report["layout"].get<std::string>() << " (mount " << report["mount"].get<std::string>()
-            << ", pairing " << report["pairing"].get<std::string>() << ")\n";
+            << ", pairing " << report["pairing"].get<std::string>() << "; from "
+            << report["layout_source"].get<std::string>() << ")\n";
+  const auto& R = report["mount_rotation"]["R_mount"];
+  std::cout << "mount: LiDAR axes in radar axes (x = azimuth 0, y = azimuth 90 deg), R_mount = [";
+  for (int r = 0; r < 3; ++r)
+    std::cout << (r ? "; " : "") << R[r][0].get<double>() << ' ' << R[r][1].get<double>() << ' ' << R[r][2].get<double>();
+  std::cout << "]\n";
   const auto& radar = report["radar"];
   std::cout << "radar: " << radar["files_found"] << " files";
   if (radar.contains("rows"))
@@ -153,6 +169,8 @@ void print_text(const nlohmann::json& report) {
   for (const auto& problem : report["problems"])
     std::cout << "  " << (problem["fatal"].get<bool>() ? "error: " : "warning: ")
               << problem["where"].get<std::string>() << ": " << problem["what"].get<std::string>() << '\n';
+  std::cout << "layout description (inspect --print-layout > liraco.yaml to keep and edit it):\n"
+            << report["layout_description"].get<std::string>();
 }
 
 }  // namespace
@@ -162,8 +180,15 @@ CommandRunner add_inspect_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("inspect", "report what a dataset holds and every problem found");
   cli->dataset.add_to(*command);
   command->add_flag("--json", cli->json, "print the report as JSON");
+  command->add_flag("--print-layout", cli->print_layout,
+                    "print only the effective layout description (YAML, for --layout FILE or liraco.yaml)");
   return [cli]() {
     const DatasetOptions options = cli->dataset.options();
+    if (cli->print_layout) {
+      std::string source;
+      std::cout << layout_yaml(resolve_layout(cli->dataset.root, options, source));
+      return 0;
+    }
     const Dataset dataset = read_dataset(cli->dataset.root, options);
     const nlohmann::json report = inspect_report(dataset, options);
     if (cli->json)

@@ -1,4 +1,4 @@
-// liraco simulate: a simulated rig and scene written in the real ORR or Boreas layout.
+// liraco simulate: a simulated rig and scene written in a real layout (ORR, Boreas, RADIATE, MulRan, polar images).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -45,7 +45,9 @@ std::pair<double, double> parse_drive(const std::string& text) {
 CommandRunner add_simulate_command(CLI::App& app) {
   auto cli = std::make_shared<SimulateCli>();
   CLI::App* command = app.add_subcommand("simulate", "simulate a rig in a procedural scene, written in a real layout");
-  command->add_option("--rig", cli->rig, "boreas (Alpha-Prime + CIR304-H) or orr (HDL-32E + CTS350-X)")->capture_default_str();
+  command->add_option("--rig", cli->rig, "boreas (Alpha-Prime + CIR304-H), orr (HDL-32E + CTS350-X), radiate (HDL-32E + CTS350-X at 576 bins), "
+                      "mulran (Alpha-Prime + CIR304-H, bare PNG, ns names) or polar-images (Boreas as bare JPEGs); each "
+                      "written in that dataset's layout")->capture_default_str();
   command->add_option("--scene", cli->scene, "urban, suburban, parking-lot, open-road (data/scenes) or a scene .json file")
       ->capture_default_str();
   command->add_option("--lidar", cli->lidar_model,
@@ -56,7 +58,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--frames", cli->frames, "radar sweeps")->capture_default_str();
   command->add_option("--frame-spacing", cli->frame_spacing_m, "distance between stationary frames along the route [m]")
       ->capture_default_str();
-  command->add_option("--truth-xi", cli->truth_xi, "ground truth roll,pitch,yaw [deg],x,y,z [m] around the rig's mount (default: Boreas' published values / ORR's SDK values)");
+  command->add_option("--truth-xi", cli->truth_xi, "ground truth roll,pitch,yaw [deg],x,y,z [m] around the rig's mount (default: the dataset's published values)");
   command->add_option("--drive", cli->drive, "SPEED,YAWRATE (m/s, deg/s): continuous driving instead of stationary frames, weaving along the street (the yaw rate switches sign every 2 s)");
   command->add_option("--sweep-spacing", cli->drive_sweep_spacing_m,
                       "driving: keep one sweep (and its LiDAR scans) per this many metres of the drive, a thinned log "
@@ -73,8 +75,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
   command->add_option("--out", cli->out, "dataset folder to write")->required();
   return [cli]() {
     SyntheticDatasetOptions options;
-    if (cli->rig != "boreas" && cli->rig != "orr") throw std::invalid_argument("--rig: boreas or orr");
-    options.layout = cli->rig == "orr" ? DatasetLayout::kOrr : DatasetLayout::kBoreas;
+    options.layout = dataset_layout_from_name(cli->rig);
     options.scene = cli->scene;
     options.lidar_model = cli->lidar_model;
     options.radar_model = cli->radar_model;
@@ -85,9 +86,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
     if (!(cli->frame_spacing_m > 0.0 && cli->frame_spacing_m <= 1000.0))
       throw std::invalid_argument("--frame-spacing must be in (0, 1000] m");
     options.frame_spacing_m = cli->frame_spacing_m;
-    options.truth_xi = cli->truth_xi.empty()
-                           ? (cli->rig == "orr" ? Xi{-0.2865, 0.4584, 0.4518, 0.1034, -0.4608, 0.2819} : Xi{0, 0, -2.25, 0, 0, 0.21})
-                           : parse_xi(cli->truth_xi);
+    options.truth_xi = cli->truth_xi.empty() ? default_truth_xi(options.layout) : parse_xi(cli->truth_xi);
     if (!cli->drive.empty()) {
       const auto [speed, yaw_rate] = parse_drive(cli->drive);
       options.driving = true;
@@ -109,7 +108,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
     write_synthetic_dataset(cli->out, options);
     std::cout << "wrote " << cli->out << ": " << cli->rig << " layout, " << cli->scene << " scene, " << cli->frames
               << (options.driving ? " driving sweeps" : " stationary frames") << ", truth xi " << format_xi(options.truth_xi)
-              << " (mount " << (cli->rig == "orr" ? "rz180" : "rx180") << "), seed " << cli->seed << '\n';
+              << " (mount " << builtin_layout(cli->rig).mount << "), seed " << cli->seed << '\n';
     return 0;
   };
 }

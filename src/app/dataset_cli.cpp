@@ -5,7 +5,12 @@
 namespace liraco::app {
 
 void DatasetCli::add_to(CLI::App& command) {
-  command.add_option("dataset", root, "dataset folder (ORR or Boreas layout)")->required();
+  command.add_option("dataset", root, "dataset folder (ORR, Boreas, RADIATE, MulRan, polar images, or described)")->required();
+  command.add_option("--layout", layout,
+                     "how the folder is laid out: orr, boreas, radiate, mulran, mulran-oxford, polar-images, or a YAML "
+                     "file (default: the folder's liraco.yaml, else detected; inspect --print-layout shows it)");
+  command.add_option("--calib", calib_file,
+                     "ground truth from this file: a 4x4 T_radar_lidar in text, or RADIATE's default-calib.yaml");
   command.add_option("--pairing", pairing, "nearest (one scan per sweep) or overlap (all during it)")
       ->capture_default_str();
   command.add_option("--azimuth-reading", azimuth_reading,
@@ -21,10 +26,10 @@ void DatasetCli::add_to(CLI::App& command) {
   command.add_flag("--drop-unpaired", drop_unpaired, "skip radar sweeps with no LiDAR scan in time");
   command.add_option("--orr-lidar", orr_lidar, "ORR LiDAR folder")->capture_default_str();
   command.add_option("--lidar-stamp", lidar_stamp,
-                     "where a LiDAR file's stamp lies in its spin, for files without per-point times: start, middle or end")
-      ->capture_default_str();
-  command.add_option("--lidar-spin-rate", lidar_spin_rate_hz, "spin rate for files without per-point times [Hz]")
-      ->capture_default_str();
+                     "where a LiDAR file's stamp lies in its spin, for files without per-point times: start, middle or "
+                     "end (default: the layout's; ORR middle)");
+  spin_rate_option = command.add_option("--lidar-spin-rate", lidar_spin_rate_hz,
+                                        "spin rate for files without per-point times [Hz] (default: the layout's; ORR 20)");
 }
 
 DatasetOptions DatasetCli::options() const {
@@ -49,10 +54,14 @@ DatasetOptions DatasetCli::options() const {
   options.stationary_only = stationary_only;
   options.drop_unpaired = drop_unpaired;
   options.orr_lidar = orr_lidar;
-  options.lidar_stamp = spin_stamp_from_name(lidar_stamp);
-  if (!(lidar_spin_rate_hz > 0.0 && lidar_spin_rate_hz < 1000.0))
-    throw std::invalid_argument("--lidar-spin-rate must be in (0, 1000) Hz");
-  options.lidar_spin_rate_hz = lidar_spin_rate_hz;
+  if (!lidar_stamp.empty()) options.lidar_stamp = spin_stamp_from_name(lidar_stamp);
+  if (spin_rate_option != nullptr && spin_rate_option->count() > 0) {
+    if (!(lidar_spin_rate_hz > 0.0 && lidar_spin_rate_hz < 1000.0))
+      throw std::invalid_argument("--lidar-spin-rate must be in (0, 1000) Hz");
+    options.lidar_spin_rate_hz = lidar_spin_rate_hz;
+  }
+  options.layout_file = layout;
+  options.calib_file = calib_file;
   return options;
 }
 

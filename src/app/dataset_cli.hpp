@@ -21,8 +21,11 @@ struct DatasetCli {
   bool stationary_only = false;
   bool drop_unpaired = false;
   std::string orr_lidar = "velodyne_left";
-  std::string lidar_stamp = "middle";
-  double lidar_spin_rate_hz = 20.0;
+  std::string lidar_stamp;  // empty: the layout's
+  double lidar_spin_rate_hz = 0.0;  // read only when given (spin_rate_option)
+  CLI::Option* spin_rate_option = nullptr;
+  std::string layout;  // a built-in layout's name or a YAML file
+  std::string calib_file;
 
   void add_to(CLI::App& command);
   DatasetOptions options() const;  // throws std::invalid_argument on bad names

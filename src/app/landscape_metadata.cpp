@@ -9,7 +9,7 @@ LandscapeMetadata landscape_metadata(const Dataset& dataset, const EngineCli& en
   LandscapeMetadata m;
   m.text = {{"liraco_version", LIRACO_VERSION},
             {"dataset", dataset.root},
-            {"layout", dataset_layout_name(dataset.layout)},
+            {"layout", dataset.layout.name},
             {"pairing", pairing},
             {"index", cost.frames().front().index_name()},
             {"ground_removal", engine.prepare.lidar.ground.enabled ? "on" : "off"},

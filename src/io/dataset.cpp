@@ -3,82 +3,231 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <stdexcept>
 
+#include "liraco/io/bare_polar_image.hpp"
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/ego_motion_files.hpp"
 #include "liraco/io/file_bytes.hpp"
-#include "liraco/util/input_error.hpp"
+#include "liraco/io/gray_image.hpp"
+#include "liraco/io/lidar_file.hpp"
 #include "liraco/io/radar_png.hpp"
+#include "liraco/io/stamp_files.hpp"
 #include "liraco/lidar/spin_times.hpp"
+#include "liraco/util/input_error.hpp"
 
 namespace fs = std::filesystem;
 
 namespace liraco {
 namespace {
 
+constexpr const char* kLayoutFileName = "liraco.yaml";
+
 struct TimedFile {
   std::int64_t time_us = 0;
   std::string path;
 };
-
-std::vector<TimedFile> list_timed_files(const std::string& folder, const std::string& extension,
-                                        std::vector<DatasetProblem>& problems) {
-  std::vector<TimedFile> files;
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    if (!entry.is_regular_file() || entry.path().extension() != extension) continue;
-    try {
-      files.push_back({timestamp_from_file_name(entry.path().string()), entry.path().string()});
-    } catch (const InputError& error) {
-      problems.push_back({entry.path().string(), "file name is not a timestamp in microseconds", false});
-    }
-  }
-  std::sort(files.begin(), files.end(), [](const TimedFile& a, const TimedFile& b) {
-    return a.time_us < b.time_us || (a.time_us == b.time_us && a.path < b.path);
-  });
-  for (std::size_t i = 1; i < files.size(); ++i)
-    if (files[i].time_us == files[i - 1].time_us)
-      problems.push_back({files[i].path, "names the same time as " + fs::path(files[i - 1].path).filename().string() +
-                                             " (one scan counted twice?)", true});
-  return files;
-}
 
 bool is_dir(const fs::path& path) {
   std::error_code error;
   return fs::is_directory(path, error);
 }
 
-struct LayoutPaths {
-  std::string radar_dir, lidar_dir;
-  LidarBinLayout lidar_layout = LidarBinLayout::kOrrPlanar;
-};
-
-LayoutPaths layout_paths(const std::string& root, DatasetLayout layout, const DatasetOptions& options) {
-  const fs::path base(root);
-  if (layout == DatasetLayout::kOrr)
-    return {(base / "radar").string(), (base / options.orr_lidar).string(), LidarBinLayout::kOrrPlanar};
-  return {(base / "radar").string(), (base / "lidar").string(), LidarBinLayout::kBoreas6};
+bool has_extension(const fs::path& path, const std::string& extension) {
+  std::string found = path.extension().string();
+  std::transform(found.begin(), found.end(), found.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return found == extension;
 }
 
-void set_radar_reading(RadarSweep& sweep, DatasetLayout layout, const DatasetOptions& options) {
-  if (layout == DatasetLayout::kOrr) {
-    // The SDK applies no range offset and centres rows on their encoder angles; the LiDAR agrees
-    // best with Navtech's -0.31 m and rows that start at their angles (docs/accuracy.md).
-    sweep.range = {0.0432, -0.31, 0.5};
-    apply_flag_meaning(sweep, RadarFlagMeaning::kValidFlag);
-  } else {
-    sweep.range = {boreas_range_resolution_m(sweep.row_time_us.front()), -0.31, 0.0};
-    apply_flag_meaning(sweep, flag_byte_alternates(sweep) ? RadarFlagMeaning::kChirpDirection
-                                                          : RadarFlagMeaning::kUnused);
+// The time a file's name (or the stamp file's line for its frame number) gives it.
+std::optional<std::int64_t> file_time_us(const fs::path& path, FileTime time,
+                                         const std::map<std::int64_t, std::int64_t>& frame_stamps,
+                                         std::string& problem) {
+  try {
+    const std::int64_t number = timestamp_from_file_name(path.string());
+    if (time == FileTime::kNameMicroseconds) return number;
+    if (time == FileTime::kNameNanoseconds) return (number + 500) / 1000;
+    const auto it = frame_stamps.find(number);
+    if (it != frame_stamps.end()) return it->second;
+    problem = "frame " + std::to_string(number) + " has no line in the stamp file";
+  } catch (const InputError&) {
+    problem = time == FileTime::kStampFile         ? "file name is not a frame number"
+              : time == FileTime::kNameNanoseconds ? "file name is not a timestamp in nanoseconds"
+                                                   : "file name is not a timestamp in microseconds";
   }
-  if (options.radar_resolution_m) sweep.range.resolution_m = *options.radar_resolution_m;
-  if (options.radar_range_offset_m) sweep.range.offset_m = *options.radar_range_offset_m;
-  sweep.azimuth_reading = options.azimuth_reading.value_or(layout == DatasetLayout::kOrr ? AzimuthReading::kStart
-                                                                                          : AzimuthReading::kCentre);
+  return std::nullopt;
 }
 
-std::optional<Eigen::Isometry3d> try_load(Dataset& dataset, const fs::path& path,
-                                          Eigen::Isometry3d (*loader)(const std::string&)) {
+std::vector<TimedFile> list_timed_files(const std::string& root, const std::string& folder,
+                                        const std::string& extension, FileTime time,
+                                        const std::string& stamp_file,
+                                        std::vector<DatasetProblem>& problems) {
+  std::map<std::int64_t, std::int64_t> frame_stamps;
+  if (time == FileTime::kStampFile) {
+    try {
+      frame_stamps = load_frame_stamps((fs::path(root) / stamp_file).string());
+    } catch (const InputError& error) {
+      problems.push_back({error.path(), error.problem(), true});
+      return {};
+    }
+  }
+  std::vector<TimedFile> files;
+  const bool jpeg = extension == ".jpg" || extension == ".jpeg";
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const bool wanted =
+        has_extension(entry.path(), extension) ||
+        (jpeg && (has_extension(entry.path(), ".jpg") || has_extension(entry.path(), ".jpeg")));
+    if (!entry.is_regular_file() || !wanted) continue;
+    std::string problem;
+    if (const std::optional<std::int64_t> t = file_time_us(entry.path(), time, frame_stamps, problem))
+      files.push_back({*t, entry.path().string()});
+    else
+      problems.push_back({entry.path().string(), problem, false});
+  }
+  std::sort(files.begin(), files.end(), [](const TimedFile& a, const TimedFile& b) {
+    return a.time_us < b.time_us || (a.time_us == b.time_us && a.path < b.path);
+  });
+  for (std::size_t i = 1; i < files.size(); ++i)
+    if (files[i].time_us == files[i - 1].time_us)
+      problems.push_back({files[i].path,
+                          "names the same time as " + fs::path(files[i - 1].path).filename().string() +
+                              " (one scan counted twice?)",
+                          true});
+  return files;
+}
+
+// A readable radar/ PNG is in the Oxford layout when its first row carries a time near its file
+// name's, else bare; an unreadable one says nothing (its fault is reported when it is read).
+enum class PngForm { kOxford, kBare, kUnreadable };
+PngForm png_form(const fs::path& path) {
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = read_file_bytes(path.string());
+    decode_gray_image(bytes, path.string());
+  } catch (const InputError&) {
+    return PngForm::kUnreadable;
+  }
+  try {
+    const RadarSweep sweep = decode_oxford_radar_png(bytes, path.string());
+    const std::int64_t name_us = timestamp_from_file_name(path.string());
+    return std::llabs(sweep.row_time_us.front() - name_us) < 10'000'000 ? PngForm::kOxford : PngForm::kBare;
+  } catch (const InputError&) {
+    return PngForm::kBare;
+  }
+}
+
+std::vector<fs::path> files_with(const fs::path& folder, std::initializer_list<const char*> extensions) {
+  std::vector<fs::path> found;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(folder, error))
+    for (const char* extension : extensions)
+      if (entry.is_regular_file() && has_extension(entry.path(), extension)) found.push_back(entry.path());
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+LayoutDescription detect_radar_and_lidar_folders(const fs::path& base) {
+  if (!files_with(base / "radar", {".jpg", ".jpeg"}).empty()) return builtin_layout("polar-images");
+  for (const fs::path& png : files_with(base / "radar", {".png"})) {
+    const PngForm form = png_form(png);
+    if (form == PngForm::kUnreadable) continue;
+    if (form == PngForm::kOxford) break;
+    LayoutDescription layout = builtin_layout("polar-images");
+    layout.radar.extension = ".png";
+    return layout;
+  }
+  return builtin_layout("boreas");
+}
+
+void apply_overrides(LayoutDescription& layout, const DatasetOptions& options) {
+  if (options.radar_resolution_m) {
+    layout.radar.resolution_m = *options.radar_resolution_m;
+    layout.radar.boreas_date_rule = false;
+  }
+  if (options.radar_range_offset_m) layout.radar.range_offset_m = *options.radar_range_offset_m;
+  if (options.azimuth_reading) layout.radar.azimuth_reading = *options.azimuth_reading;
+  if (options.lidar_spin_rate_hz) layout.lidar.spin_rate_hz = *options.lidar_spin_rate_hz;
+  if (options.lidar_stamp) layout.lidar.stamp_in_spin = *options.lidar_stamp;
+}
+
+LayoutDescription chosen_layout(const std::string& root, const DatasetOptions& options, std::string& source) {
+  if (options.layout) {
+    source = "given";
+    return *options.layout;
+  }
+  if (!options.layout_file.empty()) {
+    source = options.layout_file;
+    const std::vector<std::string> names = builtin_layout_names();
+    if (std::find(names.begin(), names.end(), options.layout_file) != names.end())
+      return builtin_layout(options.layout_file, options.orr_lidar);
+    std::error_code error;
+    if (!fs::is_regular_file(options.layout_file, error))
+      throw InputError(options.layout_file,
+                       "--layout: neither a built-in layout (orr, boreas, radiate, mulran, "
+                       "mulran-oxford, polar-images) nor a YAML file");
+    return load_layout_yaml(options.layout_file);
+  }
+  const fs::path own = fs::path(root) / kLayoutFileName;
+  if (fs::exists(own)) {
+    source = own.string();
+    return load_layout_yaml(own.string());
+  }
+  source = "detected";
+  return detect_layout(root, options.orr_lidar);
+}
+
+// The range reading of a sweep: the layout's, Boreas's date rule, or a known Navtech's.
+void set_range_reading(RadarSweep& sweep, const RadarLayoutDescription& radar) {
+  std::optional<double> resolution = radar.resolution_m;
+  if (!resolution && radar.boreas_date_rule)
+    resolution = boreas_range_resolution_m(sweep.row_time_us.front());
+  if (!resolution) resolution = radar_resolution_by_bins(sweep.num_bins);
+  if (!resolution)
+    throw InputError(sweep.source_path,
+                     std::to_string(sweep.num_bins) +
+                         " range bins is no Navtech liraco knows: give --radar-resolution or "
+                         "radar.resolution_m in a layout file");
+  sweep.range = {*resolution, radar.range_offset_m, radar.bin_centre_fraction};
+  sweep.azimuth_reading = radar.azimuth_reading;
+}
+
+RadarSweep read_sweep(const TimedFile& file, const RadarLayoutDescription& radar) {
+  const std::vector<std::uint8_t> bytes = read_file_bytes(file.path);
+  RadarSweep sweep;
+  if (radar.form == RadarImageForm::kOxford) {
+    sweep = decode_oxford_radar_png(bytes, file.path);
+    sweep.file_time_us = file.time_us;
+    apply_flag_meaning(sweep, radar.flag_byte_is_validity   ? RadarFlagMeaning::kValidFlag
+                              : flag_byte_alternates(sweep) ? RadarFlagMeaning::kChirpDirection
+                                                            : RadarFlagMeaning::kUnused);
+  } else {
+    sweep = sweep_from_bare_image(decode_gray_image(bytes, file.path), bare_polar_reading(radar),
+                                  file.time_us, file.path);
+  }
+  set_range_reading(sweep, radar);
+  return sweep;
+}
+
+Eigen::Isometry3d radiate_truth(const std::string& path, const MountRotation& mount) {
+  const RadiateLidarCalib calib = load_radiate_calib_yaml(path);
+  return T_from_xi(
+      {calib.rpy_deg[0], calib.rpy_deg[1], calib.rpy_deg[2], calib.t_m[0], calib.t_m[1], calib.t_m[2]},
+      mount);
+}
+
+// A --calib file: RADIATE's YAML, else a 4x4 T_radar_lidar in text.
+Eigen::Isometry3d truth_from_file(const std::string& path, const MountRotation& mount) {
+  const fs::path file(path);
+  if (has_extension(file, ".yaml") || has_extension(file, ".yml")) return radiate_truth(path, mount);
+  return load_boreas_transform(path);
+}
+
+std::optional<Eigen::Isometry3d> try_load(
+    Dataset& dataset, const fs::path& path,
+    const std::function<Eigen::Isometry3d(const std::string&)>& loader) {
   if (!fs::exists(path)) {
     dataset.problems.push_back({path.string(), "missing calibration file (no ground truth)", false});
     return std::nullopt;
@@ -93,42 +242,66 @@ std::optional<Eigen::Isometry3d> try_load(Dataset& dataset, const fs::path& path
 
 void read_ground_truth(Dataset& dataset, const DatasetOptions& options) {
   const fs::path base(dataset.root);
-  if (dataset.layout == DatasetLayout::kOrr) {
-    const auto T_vehicle_radar = try_load(dataset, base / "extrinsics" / "radar.txt", load_orr_extrinsic);
-    const auto T_vehicle_lidar =
-        try_load(dataset, base / "extrinsics" / (options.orr_lidar + ".txt"), load_orr_extrinsic);
+  const LayoutDescription& layout = dataset.layout;
+  const MountRotation mount = dataset.mount;
+  if (!options.calib_file.empty()) {
+    if (!fs::exists(options.calib_file)) {
+      dataset.problems.push_back({options.calib_file, "--calib: no such file", true});
+      return;
+    }
+    dataset.T_radar_lidar_truth = try_load(dataset, options.calib_file,
+                                           [&](const std::string& p) { return truth_from_file(p, mount); });
+    if (dataset.T_radar_lidar_truth) dataset.truth_source = options.calib_file;
+    return;
+  }
+  if (layout.truth == TruthFormat::kOrrExtrinsics) {
+    const auto T_vehicle_radar = try_load(dataset, base / layout.truth_files[0], load_orr_extrinsic);
+    const auto T_vehicle_lidar = try_load(dataset, base / layout.truth_files[1], load_orr_extrinsic);
     if (T_vehicle_radar && T_vehicle_lidar) {
       dataset.T_radar_lidar_truth = T_vehicle_radar->inverse() * *T_vehicle_lidar;
-      dataset.truth_source = "inv(extrinsics/radar.txt) * extrinsics/" + options.orr_lidar + ".txt";
+      dataset.truth_source = "inv(" + layout.truth_files[0] + ") * " + layout.truth_files[1];
     }
-  } else {
-    const auto T = try_load(dataset, base / "calib" / "T_radar_lidar.txt", load_boreas_transform);
-    if (T) {
-      dataset.T_radar_lidar_truth = *T;
-      dataset.truth_source = "calib/T_radar_lidar.txt";
+  } else if (layout.truth == TruthFormat::kBoreas4x4) {
+    dataset.T_radar_lidar_truth = try_load(dataset, base / layout.truth_files[0], load_boreas_transform);
+    if (dataset.T_radar_lidar_truth) dataset.truth_source = layout.truth_files[0];
+  } else if (layout.truth == TruthFormat::kRadiateYaml) {
+    for (const std::string& file : layout.truth_files) {
+      if (!fs::exists(base / file)) continue;
+      dataset.T_radar_lidar_truth =
+          try_load(dataset, base / file, [&](const std::string& p) { return radiate_truth(p, mount); });
+      if (dataset.T_radar_lidar_truth) dataset.truth_source = file;
+      return;
     }
+    dataset.problems.push_back({(base / layout.truth_files.front()).string(),
+                                "missing calibration file (no ground truth; give --calib default-calib.yaml)",
+                                false});
   }
 }
 
 EgoMotionByRadarTime read_ego_motion(Dataset& dataset) {
-  const fs::path base(dataset.root);
-  const fs::path path = dataset.layout == DatasetLayout::kOrr ? base / "gt" / "radar_odometry.csv"
-                                                              : base / "applanix" / "radar_poses.csv";
+  const LayoutDescription& layout = dataset.layout;
+  if (layout.ego_motion == EgoMotionFormat::kNone) {
+    dataset.problems.push_back(
+        {dataset.root, "the " + layout.name + " layout has no ego-motion: no speed per sweep", false});
+    return {};
+  }
+  const fs::path path = fs::path(dataset.root) / layout.ego_motion_file;
   if (!fs::exists(path)) {
     dataset.problems.push_back({path.string(), "missing: no ego-motion, so no speed per sweep", false});
     return {};
   }
   try {
-    EgoMotionByRadarTime motions = dataset.layout == DatasetLayout::kOrr ? load_orr_radar_odometry(path.string())
-                                                                         : load_boreas_radar_poses(path.string());
-    if (motions.empty()) dataset.problems.push_back({path.string(), "has no rows: no ego-motion, so no speed per sweep", false});
+    EgoMotionByRadarTime motions = layout.ego_motion == EgoMotionFormat::kOrrRadarOdometry
+                                       ? load_orr_radar_odometry(path.string())
+                                       : load_boreas_radar_poses(path.string());
+    if (motions.empty())
+      dataset.problems.push_back({path.string(), "has no rows: no ego-motion, so no speed per sweep", false});
     return motions;
   } catch (const InputError& error) {
     dataset.problems.push_back({error.path(), error.problem(), true});
     return {};
   }
 }
-
 // Indices of the scans paired with a sweep.
 std::vector<std::size_t> pair_scans(const RadarSweep& sweep, const std::vector<TimedFile>& scans,
                                     const DatasetOptions& options) {
@@ -173,19 +346,18 @@ void check_sweep(const RadarSweep& sweep, const RadarSweep* first) {
   if (std::none_of(sweep.row_valid.begin(), sweep.row_valid.end(), [](bool valid) { return valid; }))
     throw InputError(sweep.source_path, "every row is flagged invalid: the sweep holds no data");
   if (first != nullptr && (sweep.num_rows != first->num_rows || sweep.num_bins != first->num_bins))
-    throw InputError(sweep.source_path, "is " + std::to_string(sweep.num_rows) + " x " + std::to_string(sweep.num_bins) +
-                                            " (rows x bins); the dataset's first sweep, " +
-                                            fs::path(first->source_path).filename().string() + ", is " +
-                                            std::to_string(first->num_rows) + " x " + std::to_string(first->num_bins));
+    throw InputError(sweep.source_path,
+                     "is " + std::to_string(sweep.num_rows) + " x " + std::to_string(sweep.num_bins) +
+                         " (rows x bins); the dataset's first sweep, " +
+                         fs::path(first->source_path).filename().string() + ", is " +
+                         std::to_string(first->num_rows) + " x " + std::to_string(first->num_bins));
 }
 
-std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFile>& files,
-                                    const DatasetOptions& options) {
+std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFile>& files) {
   std::vector<RadarSweep> sweeps;
   for (const TimedFile& file : files) {
     try {
-      RadarSweep sweep = load_oxford_radar_png(file.path);
-      set_radar_reading(sweep, dataset.layout, options);
+      RadarSweep sweep = read_sweep(file, dataset.layout.radar);
       check_sweep(sweep, sweeps.empty() ? nullptr : &sweeps.front());
       sweeps.push_back(std::move(sweep));
     } catch (const InputError& error) {
@@ -195,25 +367,26 @@ std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFil
   return sweeps;
 }
 
-void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps,
-                  const std::vector<TimedFile>& scans, const DatasetOptions& options) {
+void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps, const std::vector<TimedFile>& scans,
+                  const DatasetOptions& options) {
+  const LidarLayoutDescription& lidar = dataset.layout.lidar;
   std::vector<bool> used(scans.size(), false);
   for (RadarSweep& sweep : sweeps) {
     Frame frame;
     const std::vector<std::size_t> paired = pair_scans(sweep, scans, options);
     if (paired.empty()) {
-      dataset.problems.push_back({sweep.source_path, "radar sweep has no LiDAR scan in time (" +
-                                                         std::string(pairing_name(options.pairing)) +
-                                                         " pairing)",
+      dataset.problems.push_back({sweep.source_path,
+                                  "radar sweep has no LiDAR scan in time (" +
+                                      std::string(pairing_name(options.pairing)) + " pairing)",
                                   !options.drop_unpaired});
       continue;
     }
     for (std::size_t index : paired) {
       used[index] = true;
       try {
-        LidarScan scan = load_lidar_bin(scans[index].path, dataset.lidar_layout);
+        LidarScan scan = load_lidar_file(scans[index].path, lidar.format, scans[index].time_us);
         if (scan.point_time_s.empty())
-          scan.point_time_s = estimate_spin_times_s(scan, options.lidar_spin_rate_hz, options.lidar_stamp);
+          scan.point_time_s = estimate_spin_times_s(scan, lidar.spin_rate_hz, lidar.stamp_in_spin);
         frame.lidar_scans.push_back(std::move(scan));
       } catch (const InputError& error) {
         dataset.problems.push_back({error.path(), error.problem(), true});
@@ -223,8 +396,7 @@ void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps,
     frame.radar = std::move(sweep);
     dataset.frames.push_back(std::move(frame));
   }
-  dataset.lidar_scans_unpaired =
-      static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  dataset.lidar_scans_unpaired = static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
 }
 
 void attach_ego_motion(Dataset& dataset, const EgoMotionByRadarTime& motions) {
@@ -232,8 +404,7 @@ void attach_ego_motion(Dataset& dataset, const EgoMotionByRadarTime& motions) {
   for (Frame& frame : dataset.frames) {
     const auto it = motions.find(frame.radar.file_time_us);
     if (it != motions.end()) frame.ego_motion = it->second;
-    speeds.push_back(frame.ego_motion ? std::optional<double>(frame.ego_motion->speed_mps)
-                                      : std::nullopt);
+    speeds.push_back(frame.ego_motion ? std::optional<double>(frame.ego_motion->speed_mps) : std::nullopt);
   }
   const std::vector<bool> stationary = stationary_frames(speeds);
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) dataset.frames[k].stationary = stationary[k];
@@ -242,7 +413,27 @@ void attach_ego_motion(Dataset& dataset, const EgoMotionByRadarTime& motions) {
 }  // namespace
 
 const char* dataset_layout_name(DatasetLayout layout) {
-  return layout == DatasetLayout::kOrr ? "orr" : "boreas";
+  switch (layout) {
+    case DatasetLayout::kOrr:
+      return "orr";
+    case DatasetLayout::kBoreas:
+      return "boreas";
+    case DatasetLayout::kRadiate:
+      return "radiate";
+    case DatasetLayout::kMulran:
+      return "mulran";
+    case DatasetLayout::kPolarImages:
+      return "polar-images";
+  }
+  return "?";
+}
+
+DatasetLayout dataset_layout_from_name(const std::string& name) {
+  for (DatasetLayout layout : {DatasetLayout::kOrr, DatasetLayout::kBoreas, DatasetLayout::kRadiate,
+                               DatasetLayout::kMulran, DatasetLayout::kPolarImages})
+    if (name == dataset_layout_name(layout)) return layout;
+  throw std::invalid_argument("unknown layout '" + name +
+                              "' (expected orr, boreas, radiate, mulran or polar-images)");
 }
 
 Pairing pairing_from_name(const std::string& name) {
@@ -257,14 +448,26 @@ bool Dataset::has_fatal_problem() const {
   return std::any_of(problems.begin(), problems.end(), [](const DatasetProblem& p) { return p.fatal; });
 }
 
-DatasetLayout detect_dataset_layout(const std::string& root) {
+LayoutDescription detect_layout(const std::string& root, const std::string& orr_lidar) {
   const fs::path base(root);
   if (!is_dir(base)) throw InputError(root, "not a folder");
-  if (is_dir(base / "radar") && is_dir(base / "lidar")) return DatasetLayout::kBoreas;
-  if (is_dir(base / "radar") && (is_dir(base / "velodyne_left") || is_dir(base / "velodyne_right")))
-    return DatasetLayout::kOrr;
-  throw InputError(root, "unknown dataset layout (expected ORR: radar/ and velodyne_left/, or "
-                         "Boreas: radar/ and lidar/)");
+  if (is_dir(base / "radar") && is_dir(base / "lidar")) return detect_radar_and_lidar_folders(base);
+  if (is_dir(base / "radar") && (is_dir(base / "velodyne_left") || is_dir(base / "velodyne_right"))) {
+    const std::string lidar = is_dir(base / orr_lidar)         ? orr_lidar
+                              : is_dir(base / "velodyne_left") ? "velodyne_left"
+                                                               : "velodyne_right";
+    return builtin_layout("orr", lidar);
+  }
+  if (is_dir(base / "Navtech_Polar") && is_dir(base / "velo_lidar")) return builtin_layout("radiate");
+  if (is_dir(base / "sensor_data" / "Ouster")) {
+    if (is_dir(base / "sensor_data" / "radar" / "polar_oxford_form")) return builtin_layout("mulran-oxford");
+    if (is_dir(base / "sensor_data" / "radar" / "polar")) return builtin_layout("mulran");
+  }
+  throw InputError(
+      root,
+      "unknown dataset layout (expected ORR: radar/ and velodyne_left/; Boreas or polar images: "
+      "radar/ and lidar/; RADIATE: Navtech_Polar/ and velo_lidar/; MulRan: sensor_data/radar/polar/ "
+      "and sensor_data/Ouster/; or describe it in liraco.yaml or --layout FILE)");
 }
 
 double boreas_range_resolution_m(std::int64_t radar_time_us) {
@@ -272,8 +475,8 @@ double boreas_range_resolution_m(std::int64_t radar_time_us) {
   return radar_time_us < kSwitchUs ? 0.0596 : 0.04381;
 }
 
-std::vector<bool> stationary_frames(const std::vector<std::optional<double>>& speed_mps,
-                                    double threshold_mps, int window) {
+std::vector<bool> stationary_frames(const std::vector<std::optional<double>>& speed_mps, double threshold_mps,
+                                    int window) {
   const int n = static_cast<int>(speed_mps.size());
   const int half = window / 2;
   std::vector<bool> stationary(speed_mps.size(), false);
@@ -286,22 +489,46 @@ std::vector<bool> stationary_frames(const std::vector<std::optional<double>>& sp
   return stationary;
 }
 
+LayoutDescription resolve_layout(const std::string& root, const DatasetOptions& options,
+                                 std::string& source) {
+  if (!is_dir(root)) throw InputError(root, "not a folder");
+  LayoutDescription layout = chosen_layout(root, options, source);
+  apply_overrides(layout, options);
+  return layout;
+}
+
 Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
   Dataset dataset;
   dataset.root = root;
-  dataset.layout = detect_dataset_layout(root);
-  dataset.mount = mount_from_name(dataset.layout == DatasetLayout::kOrr ? "rz180" : "rx180");
-  dataset.radar_min_range_m = dataset.layout == DatasetLayout::kBoreas ? 2.5 : 0.0;
-  const LayoutPaths paths = layout_paths(root, dataset.layout, options);
-  dataset.lidar_layout = paths.lidar_layout;
-  if (!is_dir(paths.lidar_dir)) throw InputError(paths.lidar_dir, "missing LiDAR folder");
-  const std::vector<TimedFile> radar_files = list_timed_files(paths.radar_dir, ".png", dataset.problems);
-  const std::vector<TimedFile> lidar_files = list_timed_files(paths.lidar_dir, ".bin", dataset.problems);
+  if (!is_dir(root)) throw InputError(root, "not a folder");
+  dataset.layout = resolve_layout(root, options, dataset.layout_source);
+  const LayoutDescription& layout = dataset.layout;
+  try {
+    dataset.mount = mount_from_name(layout.mount);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(dataset.layout_source, error.what());
+  }
+  dataset.radar_min_range_m = layout.radar.min_range_m;
+  const std::string radar_dir = (fs::path(root) / layout.radar.folder).string();
+  const std::string lidar_dir = (fs::path(root) / layout.lidar.folder).string();
+  if (!is_dir(radar_dir)) throw InputError(radar_dir, "missing radar folder (" + layout.name + " layout)");
+  if (!is_dir(lidar_dir)) throw InputError(lidar_dir, "missing LiDAR folder (" + layout.name + " layout)");
+  // An empty listing is a fault of its own unless its stamp file already was one.
+  const auto list = [&](const std::string& dir, const std::string& extension, FileTime time,
+                        const std::string& stamps, const char* sensor) {
+    const bool faulty_before = dataset.has_fatal_problem();
+    std::vector<TimedFile> files = list_timed_files(root, dir, extension, time, stamps, dataset.problems);
+    if (files.empty() && (faulty_before || !dataset.has_fatal_problem()))
+      dataset.problems.push_back({dir, std::string("no ") + sensor + " " + extension + " files", true});
+    return files;
+  };
+  const std::vector<TimedFile> radar_files =
+      list(radar_dir, layout.radar.extension, layout.radar.time, layout.radar.stamp_file, "radar");
+  const std::vector<TimedFile> lidar_files =
+      list(lidar_dir, layout.lidar.extension, layout.lidar.time, layout.lidar.stamp_file, "LiDAR");
   dataset.radar_files_found = radar_files.size();
   dataset.lidar_files_found = lidar_files.size();
-  if (radar_files.empty()) dataset.problems.push_back({paths.radar_dir, "no radar .png files", true});
-  if (lidar_files.empty()) dataset.problems.push_back({paths.lidar_dir, "no LiDAR .bin files", true});
-  std::vector<RadarSweep> sweeps = read_sweeps(dataset, radar_files, options);
+  std::vector<RadarSweep> sweeps = read_sweeps(dataset, radar_files);
   attach_scans(dataset, sweeps, lidar_files, options);
   attach_ego_motion(dataset, read_ego_motion(dataset));
   read_ground_truth(dataset, options);

@@ -147,7 +147,7 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
   nlohmann::json out;
   out["liraco_version"] = LIRACO_VERSION;
   out["dataset"] = dataset.root;
-  out["layout"] = dataset_layout_name(dataset.layout);
+  out["layout"] = dataset.layout.name;
   out["frames"] = cost.frames().size();
   out["lidar_points"] = cost.point_count();
   out["index"] = cost.frames().front().index_name();

@@ -11,7 +11,9 @@
 #include "liraco/io/calib_files.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/pending_output.hpp"
-#include "liraco/io/lidar_bin.hpp"
+#include "liraco/io/bare_polar_image.hpp"
+#include "liraco/io/lidar_file.hpp"
+#include "liraco/io/stamp_files.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "liraco/motion/planar_motion.hpp"
 #include "liraco/synth/procedural_scene.hpp"
@@ -109,36 +111,117 @@ std::int64_t kept_sweep_interval_us(const SyntheticDatasetOptions& o) {
 
 namespace {
 
+// Writes sweeps and scans as the layout's loader reads them.
 struct Writer {
-  bool orr;
+  DatasetLayout kind;
+  LayoutDescription layout;
+  double lidar_spin_s;
   fs::path root, radar_dir, lidar_dir;
-  std::ostringstream radar_stamps, lidar_stamps, motion;
+  std::ostringstream radar_stamps, lidar_stamps, motion;  // ORR .timestamps; RADIATE's frame stamp files
+  int radar_frames = 0, lidar_frames = 0;
 
-  void radar(const RadarSweep& sweep, std::int64_t name_us) {
-    write_oxford_radar_png((radar_dir / (std::to_string(name_us) + ".png")).string(), sweep);
-    radar_stamps << name_us << " 1\n";
+  Writer(DatasetLayout kind_, const fs::path& root_, double lidar_rate_hz)
+      : kind(kind_), layout(builtin_layout(dataset_layout_name(kind_))), lidar_spin_s(1.0 / lidar_rate_hz), root(root_),
+        radar_dir(root_ / layout.radar.folder), lidar_dir(root_ / layout.lidar.folder) {}
+
+  bool orr() const { return kind == DatasetLayout::kOrr; }
+  bool has_ego_motion() const { return layout.ego_motion != EgoMotionFormat::kNone; }
+
+  std::string file_name(std::int64_t time_us, FileTime time, int& frame, std::ostringstream& stamps,
+                        const std::string& extension) const {
+    if (time == FileTime::kStampFile) {
+      ++frame;
+      stamps << format_frame_stamp(frame, time_us);
+      std::string number = std::to_string(frame);
+      return std::string(number.size() < 6 ? 6 - number.size() : 0, '0') + number + extension;
+    }
+    if (orr()) stamps << time_us << " 1\n";
+    return std::to_string(time == FileTime::kNameNanoseconds ? time_us * 1000 : time_us) + extension;
   }
+
+  // The time a file's name states: ORR the first row, Boreas the middle, bare images where the
+  // layout says the stamp lies.
+  std::int64_t radar_name_us(const RadarSweep& sweep) const {
+    const std::int64_t first = sweep.row_time_us.front(), last = sweep.row_time_us.back();
+    if (orr()) return first;
+    if (layout.radar.form == RadarImageForm::kOxford) return (first + last) / 2;
+    return layout.radar.stamp_in_sweep == StampInSweep::kStart ? first
+           : layout.radar.stamp_in_sweep == StampInSweep::kEnd ? last
+                                                               : (first + last) / 2;
+  }
+
+  std::int64_t radar(const RadarSweep& sweep) {
+    const std::int64_t name_us = radar_name_us(sweep);
+    const fs::path path = radar_dir / file_name(name_us, layout.radar.time, radar_frames, radar_stamps, layout.radar.extension);
+    if (layout.radar.form == RadarImageForm::kOxford) {
+      write_oxford_radar_png(path.string(), sweep);
+    } else {
+      const GrayImage image = bare_image_from_sweep(sweep, layout.radar.azimuths_in_columns);
+      const std::vector<std::uint8_t> bytes =
+          layout.radar.extension == ".png" ? encode_gray_png(image, path.string()) : encode_gray_jpeg(image, 95, path.string());
+      write_file_atomically(path.string(), std::string(bytes.begin(), bytes.end()));
+    }
+    return name_us;
+  }
+
+  // A simulated scan is stamped at the middle of its spin; a format without per-point times is
+  // stamped where the layout says its stamps lie.
   void lidar(const LidarScan& scan) {
-    write_lidar_bin((lidar_dir / (std::to_string(scan.time_us) + ".bin")).string(), scan,
-                    orr ? LidarBinLayout::kOrrPlanar : LidarBinLayout::kBoreas6);
-    lidar_stamps << scan.time_us << " 1\n";
+    const bool timed = layout.lidar.format == LidarFileFormat::kBoreas6;
+    const double shift_s = timed || layout.lidar.stamp_in_spin == SpinStamp::kMiddle ? 0.0
+                           : layout.lidar.stamp_in_spin == SpinStamp::kEnd           ? 0.5 * lidar_spin_s
+                                                                                     : -0.5 * lidar_spin_s;
+    const std::int64_t stamp_us = scan.time_us + static_cast<std::int64_t>(std::llround(shift_s * 1e6));
+    const fs::path path = lidar_dir / file_name(stamp_us, layout.lidar.time, lidar_frames, lidar_stamps, layout.lidar.extension);
+    write_lidar_file(path.string(), scan, layout.lidar.format);
   }
+
   // The sweep's motion: ORR, its pose in the previous sweep's radar frame; Boreas, the ENU
   // pose and velocity of the vehicle at the sweep's file time, with angvel_z the body rate about
-  // the radar's own z axis, which points down (a left turn is negative).
+  // the radar's own z axis, which points down (a left turn is negative). Other layouts have none.
   void ego_motion(std::int64_t name_us, std::int64_t middle_us, const Eigen::Isometry3d& T_world_vehicle,
                   const Eigen::Isometry3d& T_previous_now_radar, double speed_mps, double yaw_rate_radps) {
-    if (orr) {
+    if (orr()) {
       const RollPitchYaw rpy = rpy_from_rotation(T_previous_now_radar.linear());
       const Eigen::Vector3d t = T_previous_now_radar.translation();
       motion << middle_us << ',' << middle_us - 250000 << ',' << t.x() << ',' << t.y() << ',' << t.z() << ','
              << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ',' << name_us << ',' << name_us - 250000 << '\n';
-    } else {
+    } else if (kind == DatasetLayout::kBoreas) {
       const RollPitchYaw rpy = rpy_from_rotation(T_world_vehicle.linear());
       const Eigen::Vector3d p = T_world_vehicle.translation();
       motion << name_us << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << speed_mps * std::cos(rpy.yaw_rad) << ','
              << speed_mps * std::sin(rpy.yaw_rad) << ",0," << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ','
              << -yaw_rate_radps << ",0,0\n";
+    }
+  }
+
+  void finish(const Eigen::Isometry3d& T_radar_lidar, const Xi& truth_xi) {
+    if (orr()) {
+      create_output_folder((root / "extrinsics").string());
+      create_output_folder((root / "gt").string());
+      write_text(root / "radar.timestamps", radar_stamps.str());
+      write_text(root / "velodyne_left.timestamps", lidar_stamps.str());
+      write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
+      write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
+      write_text(root / "gt" / "radar_odometry.csv", motion.str());
+      return;
+    }
+    if (layout.radar.time == FileTime::kStampFile) write_text(root / layout.radar.stamp_file, radar_stamps.str());
+    if (layout.lidar.time == FileTime::kStampFile) write_text(root / layout.lidar.stamp_file, lidar_stamps.str());
+    if (kind == DatasetLayout::kBoreas) {
+      create_output_folder((root / "applanix").string());
+      write_text(root / "applanix" / "radar_poses.csv", motion.str());
+    }
+    if (layout.truth == TruthFormat::kRadiateYaml) {
+      create_output_folder((root / "config").string());
+      std::ostringstream yaml;
+      yaml.precision(10);
+      yaml << "# simulated: the truth in the reading of io/calib_files.hpp\nlidar_calib:\n  T: [" << truth_xi[3] << ", "
+           << truth_xi[4] << ", " << truth_xi[5] << "]\n  R: [" << truth_xi[0] << ", " << truth_xi[1] << ", " << truth_xi[2] << "]\n";
+      write_text(root / "config" / "default-calib.yaml", yaml.str());
+    } else {
+      create_output_folder((root / "calib").string());
+      write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
     }
   }
 };
@@ -170,25 +253,54 @@ std::string simulation_record(const SyntheticDatasetOptions& options, const Lida
   return j.dump(2) + "\n";
 }
 
+// The radar model a layout's loader reads back: bare images carry no range or angle reading, so
+// the model is made to follow the layout's.
+RadarModel radar_model_for(const SyntheticDatasetOptions& options, const LayoutDescription& layout) {
+  const bool orr = options.layout == DatasetLayout::kOrr;
+  const char* own = orr ? "navtech-cts350x" : options.layout == DatasetLayout::kRadiate ? "navtech-cts350x-radiate" : "navtech-cir304h";
+  RadarModel radar = load_radar_model(!options.radar_model.empty() ? options.radar_model : own);
+  if (layout.radar.form == RadarImageForm::kBare) {
+    if (layout.radar.resolution_m) radar.range.resolution_m = *layout.radar.resolution_m;
+    radar.range.offset_m = layout.radar.range_offset_m;
+    radar.range.bin_centre_fraction = layout.radar.bin_centre_fraction;
+    radar.azimuth_reading = layout.radar.azimuth_reading;
+    radar.first_encoder_count = static_cast<int>(std::llround(layout.radar.first_azimuth_deg / 360.0 * 5600.0)) % 5600;
+  }
+  return radar;
+}
+
 }  // namespace
+
+Xi default_truth_xi(DatasetLayout layout) {
+  switch (layout) {
+    case DatasetLayout::kOrr: return {-0.2865, 0.4584, 0.4518, 0.1034, -0.4608, 0.2819};  // the ORR SDK's
+    case DatasetLayout::kRadiate: return {0.0001655, 0.000213, 0.000934, 0.6003, -0.120102, 0.250012};  // default-calib.yaml
+    case DatasetLayout::kMulran: return {0.0001, 0.0003, -1.2346, 0.20447, -0.01579, 0.1653};  // its published poses
+    default: return {0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // Boreas' published values
+  }
+}
 
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options) {
   const bool orr = options.layout == DatasetLayout::kOrr;
-  const MountRotation mount = mount_from_name(orr ? "rz180" : "rx180");
+  LidarModel lidar = load_lidar_model(
+      !options.lidar_model.empty() ? options.lidar_model
+      : orr || options.layout == DatasetLayout::kRadiate ? "velodyne-hdl32e" : "velodyne-alpha-prime",
+      options.lidar_beams, options.lidar_uniform_beams);
+  if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
+  Writer out(options.layout, fs::path(out_dir), lidar.rate_hz);
+  if (options.driving && !out.has_ego_motion())
+    throw std::invalid_argument(std::string("a driving simulation needs a layout with ego-motion (orr or boreas); ") +
+                                dataset_layout_name(options.layout) + " has none");
+  const MountRotation mount = mount_from_name(out.layout.mount);
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
   const std::int64_t sweep_interval_us = kept_sweep_interval_us(options);
   const double route_m = options.driving ? options.speed_mps * options.frames * 1e-6 * static_cast<double>(sweep_interval_us) + 20.0
                                          : options.frames * options.frame_spacing_m;
-  LidarModel lidar = load_lidar_model(
-      !options.lidar_model.empty() ? options.lidar_model : orr ? "velodyne-hdl32e" : "velodyne-alpha-prime",
-      options.lidar_beams, options.lidar_uniform_beams);
-  if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
-  RadarModel radar = load_radar_model(!options.radar_model.empty() ? options.radar_model : orr ? "navtech-cts350x" : "navtech-cir304h");
+  RadarModel radar = radar_model_for(options, out.layout);
   if (options.radar_variant_seed != 0) radar = radar_variant(radar, options.radar_variant_seed);
   if (options.radar_multipath) radar.power.multipath = true;
   const SimulatedWorld world = make_world(load_scene_preset(options.scene), route_m, options.seed);
   const SceneRayCaster scene(world.mesh);
-  Writer out{orr, fs::path(out_dir), fs::path(out_dir) / "radar", fs::path(out_dir) / (orr ? "velodyne_left" : "lidar"), {}, {}, {}};
   create_output_folder(out.radar_dir.string());
   create_output_folder(out.lidar_dir.string());
   out.motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
@@ -203,8 +315,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       const PoseAtTime lidar_at = [&](std::int64_t) { return T_world_radar * T_radar_lidar; };
       const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, stops[k].first_row_time_us, options.seed + 17 * k);
       const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
-      const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
-      out.radar(sweep, name_us);
+      const std::int64_t name_us = out.radar(sweep);
       out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, middle_us, options.seed + 31 * k));
       out.ego_motion(name_us, middle_us, stops[k].T_world_vehicle, Eigen::Isometry3d::Identity(), 0.0, 0.0);
     }
@@ -216,8 +327,7 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       const RadarSweep sweep = simulate_radar_sweep(scene, radar_at, radar, epoch_us + k * sweep_interval_us,
                                                     options.seed + 17 * static_cast<std::uint64_t>(k));
       const std::int64_t middle_us = (sweep.row_time_us.front() + sweep.row_time_us.back()) / 2;
-      const std::int64_t name_us = orr ? sweep.row_time_us.front() : middle_us;
-      out.radar(sweep, name_us);
+      const std::int64_t name_us = out.radar(sweep);
       out.ego_motion(name_us, middle_us, vehicle_at(middle_us),
                      radar_at(middle_us - kSweepPeriodUs).inverse() * radar_at(middle_us), options.speed_mps,
                      driving_yaw_rate_radps(options, static_cast<double>(middle_us - epoch_us) * 1e-6));
@@ -231,22 +341,8 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
         out.lidar(simulate_lidar_scan(scene, lidar_at, lidar, t, options.seed + 31 * static_cast<std::uint64_t>(t / scan_period_us)));
     }
   }
-  const fs::path& root = out.root;
-  write_text(root / "simulation.json", simulation_record(options, lidar, radar));
-  if (orr) {
-    create_output_folder((root / "extrinsics").string());
-    create_output_folder((root / "gt").string());
-    write_text(root / "radar.timestamps", out.radar_stamps.str());
-    write_text(root / "velodyne_left.timestamps", out.lidar_stamps.str());
-    write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
-    write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
-    write_text(root / "gt" / "radar_odometry.csv", out.motion.str());
-  } else {
-    create_output_folder((root / "calib").string());
-    create_output_folder((root / "applanix").string());
-    write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
-    write_text(root / "applanix" / "radar_poses.csv", out.motion.str());
-  }
+  write_text(out.root / "simulation.json", simulation_record(options, lidar, radar));
+  out.finish(T_radar_lidar, options.truth_xi);
   return T_radar_lidar;
 }
 

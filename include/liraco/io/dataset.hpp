@@ -1,6 +1,6 @@
 #pragma once
-// Reads an ORR or a Boreas folder into frames: layout detection, radar/LiDAR pairing,
-// ego-motion, ground truth and stationary selection.
+// Reads a dataset folder into frames by its layout description (io/layout_description.hpp):
+// layout detection, radar/LiDAR pairing, ego-motion, ground truth and stationary selection.
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
@@ -8,13 +8,15 @@
 
 #include "liraco/data/frame.hpp"
 #include "liraco/geometry/extrinsic.hpp"
-#include "liraco/io/lidar_bin.hpp"
+#include "liraco/io/layout_description.hpp"
 #include "liraco/lidar/spin_times.hpp"
 
 namespace liraco {
 
-enum class DatasetLayout { kOrr, kBoreas };
-const char* dataset_layout_name(DatasetLayout layout);
+// The built-in layouts (the simulator writes each).
+enum class DatasetLayout { kOrr, kBoreas, kRadiate, kMulran, kPolarImages };
+const char* dataset_layout_name(DatasetLayout layout);  // its builtin_layout() name
+DatasetLayout dataset_layout_from_name(const std::string& name);  // throws std::invalid_argument
 
 enum class Pairing {
   kNearest,  // the one scan closest to the sweep's middle time (the paper's choice)
@@ -24,16 +26,19 @@ Pairing pairing_from_name(const std::string& name);  // throws std::invalid_argu
 const char* pairing_name(Pairing pairing);
 
 struct DatasetOptions {
+  std::optional<LayoutDescription> layout;  // else layout_file, else liraco.yaml in the folder, else detected
+  std::string layout_file;  // a built-in layout's name or a YAML description
+  std::string calib_file;  // ground truth from this file instead of the layout's (4x4 text or RADIATE yaml)
   Pairing pairing = Pairing::kNearest;
   double max_pair_gap_s = 0.1;  // nearest: farthest a scan may be from the sweep middle
   std::optional<double> radar_resolution_m;   // override the dataset's value
   std::optional<double> radar_range_offset_m;
   std::optional<AzimuthReading> azimuth_reading;
   std::string orr_lidar = "velodyne_left";
-  // Scans without per-point times (ORR's velodyne .bin) get them from their azimuths
-  // (lidar/spin_times.hpp): the spin rate, and where in the spin the file's stamp lies.
-  double lidar_spin_rate_hz = 20.0;
-  SpinStamp lidar_stamp = SpinStamp::kMiddle;  // evidence: docs/accuracy.md
+  // Scans without per-point times get them from their azimuths (lidar/spin_times.hpp): override
+  // the layout's spin rate, and where in the spin the file's stamp lies.
+  std::optional<double> lidar_spin_rate_hz;
+  std::optional<SpinStamp> lidar_stamp;
   int first_frame = 0;
   int max_frames = 0;  // 0: all
   int frame_stride = 1;  // of the frames from first_frame (and stationary, when asked), every this many
@@ -51,7 +56,8 @@ struct DatasetProblem {
 
 struct Dataset {
   std::string root;
-  DatasetLayout layout = DatasetLayout::kOrr;
+  LayoutDescription layout;  // as read, with the options' overrides
+  std::string layout_source;  // "detected", "liraco.yaml", or the --layout file
   MountRotation mount;  // the rig's nominal axis flip
   std::vector<Frame> frames;
   std::size_t radar_files_found = 0;
@@ -60,13 +66,18 @@ struct Dataset {
   std::optional<Eigen::Isometry3d> T_radar_lidar_truth;
   std::string truth_source;
   double radar_min_range_m = 0.0;  // bins below it are not data (Boreas: 2.5 m)
-  LidarBinLayout lidar_layout = LidarBinLayout::kOrrPlanar;
   std::vector<DatasetProblem> problems;
   bool has_fatal_problem() const;
 };
 
-// Detects the layout of a folder; throws InputError naming it when unknown.
-DatasetLayout detect_dataset_layout(const std::string& root);
+// The layout of a folder: its liraco.yaml, else the built-in one its folders match. Throws
+// InputError naming the folder when none does.
+LayoutDescription detect_layout(const std::string& root, const std::string& orr_lidar = "velodyne_left");
+
+// The layout read_dataset would use: options.layout, options.layout_file (a built-in name or a
+// YAML file), the folder's liraco.yaml, or detect_layout; with the options' overrides applied.
+// `source` says which. Throws InputError.
+LayoutDescription resolve_layout(const std::string& root, const DatasetOptions& options, std::string& source);
 
 // Reads everything, collecting per-file faults as problems (never throws for them).
 Dataset read_dataset(const std::string& root, const DatasetOptions& options);

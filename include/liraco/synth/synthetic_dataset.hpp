@@ -1,7 +1,7 @@
 #pragma once
 // A simulated rig (radar and LiDAR placed by a ground-truth extrinsic) in a procedural scene,
-// stationary or driving, written in the real ORR or Boreas on-disk layouts so that the very
-// same loaders read it.
+// stationary or driving, written in a real on-disk layout (ORR, Boreas, RADIATE, MulRan, bare
+// polar images) so that the very same loaders read it.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
@@ -20,7 +20,7 @@ struct SyntheticDatasetOptions {
   bool radar_multipath = false;  // ghosts behind smooth surfaces, whatever the model says
   std::uint64_t radar_variant_seed = 0;  // not 0: the radar model's beam and power drawn by radar_variant()
   int frames = 8;
-  Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount
+  Xi truth_xi{0.0, 0.0, -2.25, 0.0, 0.0, 0.21};  // around the layout's mount (default_truth_xi)
   double frame_spacing_m = 12.0;  // stationary frames along the route
   int lidar_beams = 0;  // 0: the model's own
   bool lidar_uniform_beams = false;  // the model's beams evenly spaced over its span
@@ -37,7 +37,10 @@ struct SyntheticDatasetOptions {
   double drive_sweep_spacing_m = 0.0;
 };
 
-// Writes the dataset with ego-motion in the layout's own files, and simulation.json: the truth,
+// The published extrinsic of each layout's rig, as xi around its mount (the simulator's default).
+Xi default_truth_xi(DatasetLayout layout);
+
+// Driving needs a layout with ego-motion (ORR, Boreas). Writes the dataset with ego-motion in the layout's own files, and simulation.json: the truth,
 // the seed and the sensor models as simulated (a study reads what each variant was). Returns the ground-truth
 // T_radar_lidar. Throws std::invalid_argument naming a preset file that cannot be used.
 Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const SyntheticDatasetOptions& options);
