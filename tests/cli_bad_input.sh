@@ -33,6 +33,20 @@ expect_one_line_error "sweep spacing without a drive" "--sweep-spacing needs --d
 expect_one_line_error "a drive at zero speed" "the speed must be positive" "$liraco" simulate --drive 0,5 --frames 1 --out "$tmp/s6"
 expect_one_line_error "missing folder" "not a folder" "$liraco" inspect "$tmp/nope"
 expect_one_line_error "unknown layout" "unknown dataset layout" "$liraco" inspect "$tmp/unknown"
+# Described layouts (--layout, liraco.yaml) and the new dataset layouts.
+printf 'radar:\n  folder: radar\n  colour: red\n' >"$tmp/bad-layout.yaml"
+expect_one_line_error "unknown key in a layout file" "bad-layout.yaml: line 3: radar.colour: unknown key" "$liraco" inspect "$data" --layout "$tmp/bad-layout.yaml"
+expect_one_line_error "no such layout" "neither a built-in layout" "$liraco" inspect "$data" --layout kitti
+mkdir -p "$tmp/planted"; cp -r "$data/radar" "$data/lidar" "$tmp/planted/"
+printf 'lidar:\n  format: [1, 2\n' >"$tmp/planted/liraco.yaml"
+expect_one_line_error "broken liraco.yaml in the folder" "liraco.yaml: line" "$liraco" inspect "$tmp/planted"
+expect_one_line_error "missing --calib file" "--calib: no such file" "$liraco" inspect "$data" --calib "$tmp/none.yaml"
+printf 'lidar_calib:\n  T: [0.6, -0.1]\n  R: [0, 0, 0]\n' >"$tmp/short-calib.yaml"
+expect_one_line_error "RADIATE calib with two numbers" "lidar_calib.T must be a list of three numbers" "$liraco" inspect "$data" --calib "$tmp/short-calib.yaml"
+cp -r "$PWD/tests/fixtures/radiate" "$tmp/radiate"; rm "$tmp/radiate/Navtech_Polar.txt"
+expect_one_line_error "RADIATE without its stamp file" "Navtech_Polar.txt" "$liraco" inspect "$tmp/radiate"
+expect_one_line_error "unknown rig" "unknown layout 'kitti'" "$liraco" simulate --rig kitti --frames 1 --out "$tmp/s0"
+expect_one_line_error "a drive in a layout without ego-motion" "needs a layout with ego-motion" "$liraco" simulate --rig radiate --drive 10,0 --frames 1 --out "$tmp/s0b"
 expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data" --v-th 90 --w-th 80
 expect_one_line_error "bad xi" "must have 6" "$liraco" cost "$data" --xi 1,2,3
 expect_one_line_error "unknown restrainer" "unknown restrainer" "$liraco" cost "$data" --restrainer cubic
