@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# simulate -> inspect -> calibrate -> cost, for both layouts, through the CLI.
+# simulate -> inspect -> calibrate -> cost, for the layouts, through the CLI.
 set -eu
 liraco="$1"
 python="${2:-python3}"  # needs h5py (Debian: /usr/bin/python3)
@@ -27,6 +27,29 @@ PY
   "$liraco" calibrate "$tmp/$layout/data" --init "$tmp/$layout/calibration.json" --starts 0 --max-evals 50 --out "$tmp/again" >/dev/null
   "$liraco" cost "$tmp/$layout/data" --json >/dev/null
   echo "ok: $layout round trip"
+done
+# The layouts without metadata: simulate in each, inspect, print the description and read the
+# folder with it, calibrate yaw / x / y from the nominal mount alone.
+for rig in radiate polar-images; do
+  "$liraco" simulate --rig "$rig" --frames 2 --lidar-beams 16 --seed 4 --out "$tmp/$rig" >/dev/null
+  "$liraco" inspect "$tmp/$rig" --json >"$tmp/$rig.json"
+  "$liraco" inspect "$tmp/$rig" --print-layout >"$tmp/$rig.yaml"
+  "$liraco" inspect "$tmp/$rig" --layout "$tmp/$rig.yaml" --json >"$tmp/$rig-described.json"
+  python3 - "$tmp/$rig.json" "$tmp/$rig-described.json" "$rig" <<'PY'
+import json, sys
+detected, described = (json.load(open(p)) for p in sys.argv[1:3])
+assert detected["layout"] == sys.argv[3] and described["layout"] == "described", (detected["layout"], described["layout"])
+assert detected["frame_count"] == described["frame_count"] == 2
+assert detected["ground_truth"]["T_radar_lidar"] == described["ground_truth"]["T_radar_lidar"]
+assert all(not p["fatal"] for p in detected["problems"]), detected["problems"]
+PY
+  "$liraco" calibrate "$tmp/$rig" --init-xi 0,0,0,0,0,0 --lock roll,pitch,z --starts 0 --no-curves --out "$tmp/$rig-result" >/dev/null
+  python3 - "$tmp/$rig-result/calibration.json" <<'PY'
+import json, sys
+err = json.load(open(sys.argv[1]))["error_vs_truth"]["estimate"]
+assert abs(err["yaw_deg"]) < 0.5 and abs(err["tx_m"]) < 0.2 and abs(err["ty_m"]) < 0.2, err
+PY
+  echo "ok: $rig simulate -> inspect -> describe -> calibrate"
 done
 # Driving data through liraco simulate: the loaders read the motion back.
 "$liraco" simulate --rig boreas --frames 3 --drive 10,5 --lidar-beams 8 --seed 3 --out "$tmp/drive-boreas" >/dev/null

@@ -10,6 +10,7 @@
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/bare_polar_image.hpp"
+#include "liraco/io/calib_files.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/layout_description.hpp"
@@ -291,6 +292,56 @@ TEST(Layouts, SimulatedLayoutsLoadBackWithTheirTruthAtTheCostPeak) {
       EXPECT_LT(cost.evaluate(T_from_xi(off, dataset.mount)).phi, at_truth) << kXiNames[param];
     }
   }
+}
+
+TEST(Layouts, MulranOxfordFormIsSimulatedAndDetected) {
+  const std::string dir = test::scratch_dir("layout-mulran-oxford");
+  fs::remove_all(dir);
+  SyntheticDatasetOptions sim;
+  sim.described = builtin_layout("mulran-oxford");
+  sim.frames = 1;
+  sim.lidar_beams = 8;
+  sim.truth_xi = default_truth_xi(DatasetLayout::kMulran);
+  const Eigen::Isometry3d truth = write_synthetic_dataset(dir, sim);
+  fs::create_directories(dir + "/calib");
+  write_file_atomically(dir + "/calib/T_radar_lidar.txt", format_boreas_transform(truth));
+  const Dataset dataset = load_dataset(dir, {});
+  EXPECT_EQ(dataset.layout.name, "mulran-oxford");
+  ASSERT_EQ(dataset.frames.size(), 1u);
+  EXPECT_EQ(dataset.frames[0].radar.encoder_count.front(), 7);  // the Oxford rows' own counts
+  const std::string stem = fs::path(dataset.frames[0].radar.source_path).stem().string();
+  EXPECT_EQ(stem, std::to_string(dataset.frames[0].radar.file_time_us * 1000));  // named in ns, read in us
+  ASSERT_TRUE(dataset.T_radar_lidar_truth.has_value());
+  EXPECT_TRUE(dataset.T_radar_lidar_truth->isApprox(truth, 1e-9));
+}
+
+TEST(Layouts, ADescribedLayoutIsSimulatedWithItsDescriptionAndLoadsBack) {
+  const std::string dir = test::scratch_dir("layout-described");
+  fs::remove_all(dir);
+  SyntheticDatasetOptions sim;
+  sim.described =
+      load_layout_yaml(kFixtures + "described/liraco.yaml");  // ns names, PCD, 0.5 s sweeps from 90 deg
+  sim.frames = 2;
+  sim.lidar_beams = 12;
+  sim.seed = 3;
+  sim.truth_xi = {0.0, 0.0, 3.0, 0.4, -0.2, 0.1};
+  const Eigen::Isometry3d truth = write_synthetic_dataset(dir, sim);
+  EXPECT_TRUE(fs::exists(dir + "/liraco.yaml"));
+  EXPECT_TRUE(fs::exists(dir + "/truth.txt"));
+  const Dataset dataset = load_dataset(dir, {});
+  EXPECT_EQ(dataset.layout.name, "described");
+  ASSERT_EQ(dataset.frames.size(), 2u);
+  const RadarSweep& sweep = dataset.frames[0].radar;
+  EXPECT_NEAR(sweep.row_centre_azimuth_rad(0), deg_to_rad(90.0), 1e-12);
+  EXPECT_NEAR(sweep.last_row_time_s() - sweep.first_row_time_s(), 0.5 * 399.0 / 400.0, 1e-5);
+  EXPECT_DOUBLE_EQ(sweep.range.resolution_m, 0.05);
+  EXPECT_NE(dataset.frames[0].lidar_scans.at(0).source_path.find(".pcd"), std::string::npos);
+  ASSERT_TRUE(dataset.T_radar_lidar_truth.has_value());
+  EXPECT_TRUE(dataset.T_radar_lidar_truth->isApprox(truth, 1e-9));
+  const CostFunction cost(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m), {});
+  Xi off = sim.truth_xi;
+  off[2] += 1.0;
+  EXPECT_LT(cost.evaluate(T_from_xi(off, dataset.mount)).phi, cost.evaluate(truth).phi);
 }
 
 TEST(Layouts, BareJpegsLoadAsTheSameSweepsAsTheBoreasPngsTheyStandFor) {

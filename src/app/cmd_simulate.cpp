@@ -1,4 +1,5 @@
 // liraco simulate: a simulated rig and scene written in a real layout (ORR, Boreas, RADIATE, MulRan, polar images).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +17,7 @@ struct SimulateCli {
   int frames = 8;
   double frame_spacing_m = 12.0;
   std::string truth_xi;
+  std::string layout_file;
   std::uint64_t radar_variant_seed = 0;
   std::string drive;
   double drive_sweep_spacing_m = 0.0;
@@ -72,10 +74,22 @@ CommandRunner add_simulate_command(CLI::App& app) {
                       "not 0: draw the radar's beam (elevation lobe shape and width, side lobes, tilt), range spread, "
                       "speckle and noise floor from the sensor family by this seed (docs/simulation.md)")
       ->capture_default_str();
+  command->add_option("--layout", cli->layout_file,
+                      "write the rig in this layout instead of its own: a built-in one (e.g. mulran-oxford) or a YAML "
+                      "description (as inspect --print-layout prints), saved as the folder's liraco.yaml");
   command->add_option("--out", cli->out, "dataset folder to write")->required();
   return [cli]() {
     SyntheticDatasetOptions options;
     options.layout = dataset_layout_from_name(cli->rig);
+    if (!cli->layout_file.empty()) {
+      const std::vector<std::string> names = builtin_layout_names();
+      if (std::find(names.begin(), names.end(), cli->layout_file) != names.end()) {
+        options.described = builtin_layout(cli->layout_file);
+      } else {
+        options.described = load_layout_yaml(cli->layout_file);
+        options.described->name = "described";
+      }
+    }
     options.scene = cli->scene;
     options.lidar_model = cli->lidar_model;
     options.radar_model = cli->radar_model;
@@ -106,9 +120,9 @@ CommandRunner add_simulate_command(CLI::App& app) {
     if (std::filesystem::exists(cli->out) && !std::filesystem::is_empty(cli->out))
       throw std::invalid_argument(cli->out + ": exists and is not empty (simulate writes a new dataset)");
     write_synthetic_dataset(cli->out, options);
-    std::cout << "wrote " << cli->out << ": " << cli->rig << " layout, " << cli->scene << " scene, " << cli->frames
+    std::cout << "wrote " << cli->out << ": " << cli->rig << " rig in the " << (options.described ? cli->layout_file : cli->rig) << " layout, " << cli->scene << " scene, " << cli->frames
               << (options.driving ? " driving sweeps" : " stationary frames") << ", truth xi " << format_xi(options.truth_xi)
-              << " (mount " << builtin_layout(cli->rig).mount << "), seed " << cli->seed << '\n';
+              << " (mount " << (options.described ? options.described->mount : builtin_layout(cli->rig).mount) << "), seed " << cli->seed << '\n';
     return 0;
   };
 }

@@ -111,20 +111,20 @@ std::int64_t kept_sweep_interval_us(const SyntheticDatasetOptions& o) {
 
 namespace {
 
-// Writes sweeps and scans as the layout's loader reads them.
+// Writes sweeps and scans as the layout's loader reads them, every file where the description
+// says it lies.
 struct Writer {
-  DatasetLayout kind;
   LayoutDescription layout;
   double lidar_spin_s;
   fs::path root, radar_dir, lidar_dir;
-  std::ostringstream radar_stamps, lidar_stamps, motion;  // ORR .timestamps; RADIATE's frame stamp files
+  std::ostringstream radar_stamps, lidar_stamps, motion;  // ORR .timestamps; frame stamp files
   int radar_frames = 0, lidar_frames = 0;
 
-  Writer(DatasetLayout kind_, const fs::path& root_, double lidar_rate_hz)
-      : kind(kind_), layout(builtin_layout(dataset_layout_name(kind_))), lidar_spin_s(1.0 / lidar_rate_hz), root(root_),
-        radar_dir(root_ / layout.radar.folder), lidar_dir(root_ / layout.lidar.folder) {}
+  Writer(LayoutDescription layout_, const fs::path& root_, double lidar_rate_hz)
+      : layout(std::move(layout_)), lidar_spin_s(1.0 / lidar_rate_hz), root(root_), radar_dir(root_ / layout.radar.folder),
+        lidar_dir(root_ / layout.lidar.folder) {}
 
-  bool orr() const { return kind == DatasetLayout::kOrr; }
+  bool orr() const { return layout.name == "orr"; }
   bool has_ego_motion() const { return layout.ego_motion != EgoMotionFormat::kNone; }
 
   std::string file_name(std::int64_t time_us, FileTime time, int& frame, std::ostringstream& stamps,
@@ -139,8 +139,8 @@ struct Writer {
     return std::to_string(time == FileTime::kNameNanoseconds ? time_us * 1000 : time_us) + extension;
   }
 
-  // The time a file's name states: ORR the first row, Boreas the middle, bare images where the
-  // layout says the stamp lies.
+  // The time a file's name states: ORR the first row, other Oxford images the middle, bare
+  // images where the layout says the stamp lies.
   std::int64_t radar_name_us(const RadarSweep& sweep) const {
     const std::int64_t first = sweep.row_time_us.front(), last = sweep.row_time_us.back();
     if (orr()) return first;
@@ -176,17 +176,24 @@ struct Writer {
     write_lidar_file(path.string(), scan, layout.lidar.format);
   }
 
+  void motion_header() {
+    if (layout.ego_motion == EgoMotionFormat::kOrrRadarOdometry)
+      motion << "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n";
+    else if (layout.ego_motion == EgoMotionFormat::kBoreasRadarPoses)
+      motion << "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n";
+  }
+
   // The sweep's motion: ORR, its pose in the previous sweep's radar frame; Boreas, the ENU
   // pose and velocity of the vehicle at the sweep's file time, with angvel_z the body rate about
-  // the radar's own z axis, which points down (a left turn is negative). Other layouts have none.
+  // the radar's own z axis, which points down (a left turn is negative).
   void ego_motion(std::int64_t name_us, std::int64_t middle_us, const Eigen::Isometry3d& T_world_vehicle,
                   const Eigen::Isometry3d& T_previous_now_radar, double speed_mps, double yaw_rate_radps) {
-    if (orr()) {
+    if (layout.ego_motion == EgoMotionFormat::kOrrRadarOdometry) {
       const RollPitchYaw rpy = rpy_from_rotation(T_previous_now_radar.linear());
       const Eigen::Vector3d t = T_previous_now_radar.translation();
       motion << middle_us << ',' << middle_us - 250000 << ',' << t.x() << ',' << t.y() << ',' << t.z() << ','
              << rpy.roll_rad << ',' << rpy.pitch_rad << ',' << rpy.yaw_rad << ',' << name_us << ',' << name_us - 250000 << '\n';
-    } else if (kind == DatasetLayout::kBoreas) {
+    } else if (layout.ego_motion == EgoMotionFormat::kBoreasRadarPoses) {
       const RollPitchYaw rpy = rpy_from_rotation(T_world_vehicle.linear());
       const Eigen::Vector3d p = T_world_vehicle.translation();
       motion << name_us << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << speed_mps * std::cos(rpy.yaw_rad) << ','
@@ -195,34 +202,37 @@ struct Writer {
     }
   }
 
-  void finish(const Eigen::Isometry3d& T_radar_lidar, const Xi& truth_xi) {
-    if (orr()) {
-      create_output_folder((root / "extrinsics").string());
-      create_output_folder((root / "gt").string());
-      write_text(root / "radar.timestamps", radar_stamps.str());
-      write_text(root / "velodyne_left.timestamps", lidar_stamps.str());
-      write_text(root / "extrinsics" / "radar.txt", "0 0 0 0 0 0\n");
-      write_text(root / "extrinsics" / "velodyne_left.txt", format_orr_extrinsic(T_radar_lidar));
-      write_text(root / "gt" / "radar_odometry.csv", motion.str());
-      return;
-    }
-    if (layout.radar.time == FileTime::kStampFile) write_text(root / layout.radar.stamp_file, radar_stamps.str());
-    if (layout.lidar.time == FileTime::kStampFile) write_text(root / layout.lidar.stamp_file, lidar_stamps.str());
-    if (kind == DatasetLayout::kBoreas) {
-      create_output_folder((root / "applanix").string());
-      write_text(root / "applanix" / "radar_poses.csv", motion.str());
-    }
-    if (layout.truth == TruthFormat::kRadiateYaml) {
-      create_output_folder((root / "config").string());
+  void text_file(const std::string& relative, const std::string& text) const {
+    const fs::path path = root / relative;
+    if (path.has_parent_path()) create_output_folder(path.parent_path().string());
+    write_text(path, text);
+  }
+
+  void truth_files(const Eigen::Isometry3d& T_radar_lidar, const Xi& truth_xi) const {
+    if (layout.truth == TruthFormat::kOrrExtrinsics) {
+      text_file(layout.truth_files[0], "0 0 0 0 0 0\n");
+      text_file(layout.truth_files[1], format_orr_extrinsic(T_radar_lidar));
+    } else if (layout.truth == TruthFormat::kBoreas4x4) {
+      text_file(layout.truth_files[0], format_boreas_transform(T_radar_lidar));
+    } else if (layout.truth == TruthFormat::kRadiateYaml) {
       std::ostringstream yaml;
       yaml.precision(10);
       yaml << "# simulated: the truth in the reading of io/calib_files.hpp\nlidar_calib:\n  T: [" << truth_xi[3] << ", "
            << truth_xi[4] << ", " << truth_xi[5] << "]\n  R: [" << truth_xi[0] << ", " << truth_xi[1] << ", " << truth_xi[2] << "]\n";
-      write_text(root / "config" / "default-calib.yaml", yaml.str());
-    } else {
-      create_output_folder((root / "calib").string());
-      write_boreas_transform((root / "calib" / "T_radar_lidar.txt").string(), T_radar_lidar);
+      text_file(layout.truth_files[0], yaml.str());
     }
+  }
+
+  void finish(const Eigen::Isometry3d& T_radar_lidar, const Xi& truth_xi) {
+    if (orr()) {
+      write_text(root / "radar.timestamps", radar_stamps.str());
+      write_text(root / (layout.lidar.folder + ".timestamps"), lidar_stamps.str());
+    }
+    if (layout.radar.time == FileTime::kStampFile) text_file(layout.radar.stamp_file, radar_stamps.str());
+    if (layout.lidar.time == FileTime::kStampFile) text_file(layout.lidar.stamp_file, lidar_stamps.str());
+    if (has_ego_motion()) text_file(layout.ego_motion_file, motion.str());
+    truth_files(T_radar_lidar, truth_xi);
+    if (layout.name == "described") write_text(root / "liraco.yaml", layout_yaml(layout));
   }
 };
 
@@ -265,6 +275,7 @@ RadarModel radar_model_for(const SyntheticDatasetOptions& options, const LayoutD
     radar.range.bin_centre_fraction = layout.radar.bin_centre_fraction;
     radar.azimuth_reading = layout.radar.azimuth_reading;
     radar.first_encoder_count = static_cast<int>(std::llround(layout.radar.first_azimuth_deg / 360.0 * 5600.0)) % 5600;
+    radar.rate_hz = 1.0 / layout.radar.sweep_period_s;
   }
   return radar;
 }
@@ -287,24 +298,26 @@ Eigen::Isometry3d write_synthetic_dataset(const std::string& out_dir, const Synt
       : orr || options.layout == DatasetLayout::kRadiate ? "velodyne-hdl32e" : "velodyne-alpha-prime",
       options.lidar_beams, options.lidar_uniform_beams);
   if (options.lidar_azimuth_step_deg > 0.0) lidar.azimuth_step_deg = options.lidar_azimuth_step_deg;
-  Writer out(options.layout, fs::path(out_dir), lidar.rate_hz);
+  Writer out(options.described ? *options.described : builtin_layout(dataset_layout_name(options.layout)),
+             fs::path(out_dir), lidar.rate_hz);
   if (options.driving && !out.has_ego_motion())
-    throw std::invalid_argument(std::string("a driving simulation needs a layout with ego-motion (orr or boreas); ") +
-                                dataset_layout_name(options.layout) + " has none");
+    throw std::invalid_argument("a driving simulation needs a layout with ego-motion (orr, boreas, or a described one "
+                                "with ego_motion); " + out.layout.name + " has none");
   const MountRotation mount = mount_from_name(out.layout.mount);
   const Eigen::Isometry3d T_radar_lidar = T_from_xi(options.truth_xi, mount);
   const std::int64_t sweep_interval_us = kept_sweep_interval_us(options);
   const double route_m = options.driving ? options.speed_mps * options.frames * 1e-6 * static_cast<double>(sweep_interval_us) + 20.0
                                          : options.frames * options.frame_spacing_m;
   RadarModel radar = radar_model_for(options, out.layout);
+  if (options.driving && std::abs(radar.rate_hz * 1e-6 * kSweepPeriodUs - 1.0) > 1e-9)
+    throw std::invalid_argument("a driving simulation sweeps at 4 Hz; the layout's sweep_period_s is not 0.25");
   if (options.radar_variant_seed != 0) radar = radar_variant(radar, options.radar_variant_seed);
   if (options.radar_multipath) radar.power.multipath = true;
   const SimulatedWorld world = make_world(load_scene_preset(options.scene), route_m, options.seed);
   const SceneRayCaster scene(world.mesh);
   create_output_folder(out.radar_dir.string());
   create_output_folder(out.lidar_dir.string());
-  out.motion << (orr ? "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,destination_radar_timestamp\n"
-                     : "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,angvel_z,angvel_y,angvel_x\n");
+  out.motion_header();
   const std::int64_t epoch_us = orr ? kOrrEpochUs : kBoreasEpochUs;
   const Eigen::Isometry3d T_vehicle_radar = vehicle_to_radar();
   if (!options.driving) {

@@ -4,6 +4,7 @@
 // polar images) so that the very same loaders read it.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,8 @@
 namespace liraco {
 
 struct SyntheticDatasetOptions {
-  DatasetLayout layout = DatasetLayout::kBoreas;
+  DatasetLayout layout = DatasetLayout::kBoreas;  // the rig: its sensors, and its layout unless described
+  std::optional<LayoutDescription> described;  // written in this layout instead (with its liraco.yaml)
   std::string scene = "urban";  // a preset of data/scenes or a .json file
   std::string lidar_model;  // a preset of data/sensors or a .json file; empty: the rig's own
   std::string radar_model;  // (ORR: velodyne-hdl32e, navtech-cts350x; Boreas: velodyne-alpha-prime, navtech-cir304h)
