@@ -97,5 +97,5 @@ TEST(Extrinsic, ParseXiRejectsBadText) {
   EXPECT_THROW(parse_xi("1,2,3,4,5,6,7"), std::invalid_argument);
   EXPECT_THROW(parse_xi("1,2,x,4,5,6"), std::invalid_argument);
   EXPECT_THROW(parse_xi("1,2,nan,4,5,6"), std::invalid_argument);
-  EXPECT_THROW(mount_from_name("rx90"), std::invalid_argument);
+  EXPECT_THROW(mount_from_name("rx45"), std::invalid_argument);  // quarter turns only
 }

@@ -223,7 +223,8 @@ TEST(Layouts, StampFilesAndTextScansRefuseWhatTheyCannotRead) {
                      "stamped twice");
   expect_input_error([] { parse_lidar_text("1,2,3\n4,5\n", "p.csv"); },
                      "p.csv: line 2: 2 field(s), expected 3");
-  expect_input_error([] { parse_lidar_text("1,2,nan\n", "p.csv"); }, "is not a finite number");
+  expect_input_error([] { parse_lidar_text("1,2,nan\n", "p.csv"); }, "is not a finite 32-bit number");
+  expect_input_error([] { parse_lidar_text("1.5,-2.3e108,0\n", "p.csv"); }, "is not a finite 32-bit number");  // fuzz finding
   expect_input_error([] { parse_lidar_text("\n\n", "p.csv"); }, "empty LiDAR scan");
   const LidarScan headed = parse_lidar_text("intensity x y z\n9 1 2 3\n", "h.txt");
   ASSERT_EQ(headed.size(), 1u);

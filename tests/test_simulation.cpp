@@ -119,13 +119,13 @@ TEST(Presets, EveryCompiledInPresetLoadsAndBuildsItsWorld) {
       EXPECT_GE(load_lidar_model(stem).elevations_deg.size(), 16u) << stem;
       ++lidars;
     } else {
-      EXPECT_GE(load_radar_model(stem).bins, 1000) << stem;
+      EXPECT_GE(load_radar_model(stem).bins, 500) << stem;  // RADIATE's CTS350-X: 576
       ++radars;
     }
   }
   EXPECT_EQ(scenes, 4);
   EXPECT_EQ(lidars, 2);
-  EXPECT_EQ(radars, 2);
+  EXPECT_EQ(radars, 3);
   EXPECT_EQ(load_lidar_model("velodyne-hdl32e", 8).elevations_deg.size(), 8u);
 }
 

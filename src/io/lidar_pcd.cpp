@@ -139,8 +139,12 @@ int find_field(const PcdHeader& header, std::initializer_list<const char*> names
   return -1;
 }
 
-void add_point(LidarScan& scan, const double value[6], bool has_ring, bool has_time) {
-  if (!std::isfinite(value[0]) || !std::isfinite(value[1]) || !std::isfinite(value[2])) return;
+// Drops a point with a NaN coordinate (a missing return); refuses one beyond float's range.
+void add_point(LidarScan& scan, const double value[6], bool has_ring, bool has_time, const std::string& name) {
+  if (std::isnan(value[0]) || std::isnan(value[1]) || std::isnan(value[2])) return;
+  for (int f = 0; f < 6; ++f)
+    if (!std::isfinite(static_cast<float>(value[f])) && (f < 3 || !std::isnan(value[f])))
+      throw InputError(name, "PCD point " + std::to_string(scan.size()) + " has a value beyond a 32-bit float (corrupt?)");
   scan.x_m.push_back(static_cast<float>(value[0]));
   scan.y_m.push_back(static_cast<float>(value[1]));
   scan.z_m.push_back(static_cast<float>(value[2]));
@@ -174,7 +178,7 @@ LidarScan decode_lidar_pcd(const std::vector<std::uint8_t>& bytes, const std::st
         value[f] = wanted[f] < 0
                        ? 0.0
                        : binary_value(record + header.fields[wanted[f]].offset, header.fields[wanted[f]]);
-      add_point(scan, value, has_ring, has_time);
+      add_point(scan, value, has_ring, has_time, name);
     }
   } else if (header.data == "ascii") {
     std::istringstream lines(
@@ -200,7 +204,7 @@ LidarScan decode_lidar_pcd(const std::vector<std::uint8_t>& bytes, const std::st
         if (end != text.c_str() + text.size())
           throw InputError(name, "PCD point " + std::to_string(read) + ": '" + text + "' is not a number");
       }
-      add_point(scan, value, has_ring, has_time);
+      add_point(scan, value, has_ring, has_time, name);
       ++read;
     }
     if (read < header.points)

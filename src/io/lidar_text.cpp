@@ -91,8 +91,8 @@ LidarScan parse_lidar_text(const std::string& text, const std::string& name) {
     double value[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
     for (int f = 0; f < 5; ++f) {
       if (columns.index[f] < 0) continue;
-      if (!parse_double(fields[columns.index[f]], value[f]) || !std::isfinite(value[f]))
-        throw InputError(name, where + ": '" + fields[columns.index[f]] + "' is not a finite number");
+      if (!parse_double(fields[columns.index[f]], value[f]) || !std::isfinite(static_cast<float>(value[f])))
+        throw InputError(name, where + ": '" + printable_excerpt(fields[columns.index[f]], 40) + "' is not a finite 32-bit number");
     }
     scan.x_m.push_back(static_cast<float>(value[0]));
     scan.y_m.push_back(static_cast<float>(value[1]));
