@@ -23,6 +23,12 @@ find_package(NLopt REQUIRED CONFIG NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)  # libjpeg-turbo: bare polar radar images stored as JPEG
 find_package(yaml-cpp REQUIRED)  # layout descriptions and RADIATE's calibration file
+find_package(nanoflann REQUIRED)  # the ICP baseline's kd-tree (Debian's libnanoflann-dev, header-only)
+# The image baselines use OpenCV's core and imgproc (Debian's libopencv-imgproc-dev, which ships
+# no CMake package without the whole of libopencv-dev): found by hand.
+find_path(LIRACO_OPENCV_INCLUDE opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(LIRACO_OPENCV_CORE opencv_core REQUIRED)
+find_library(LIRACO_OPENCV_IMGPROC opencv_imgproc REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
@@ -75,7 +81,9 @@ target_compile_options(liraco_core PRIVATE ${LIRACO_WARNINGS})
 target_compile_definitions(liraco_core PUBLIC LIRACO_VERSION="${PROJECT_VERSION}")
 # Public: what the installed headers include. Private: used inside the library only.
 target_link_libraries(liraco_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX embree nlohmann_json::nlohmann_json hdf5::hdf5
-                                  PRIVATE NLopt::nlopt_cxx PNG::PNG JPEG::JPEG yaml-cpp)
+                                  PRIVATE NLopt::nlopt_cxx PNG::PNG JPEG::JPEG yaml-cpp nanoflann::nanoflann
+                                          ${LIRACO_OPENCV_IMGPROC} ${LIRACO_OPENCV_CORE})
+target_include_directories(liraco_core SYSTEM PRIVATE ${LIRACO_OPENCV_INCLUDE})
 
 file(GLOB LIRACO_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(liraco ${LIRACO_APP_SOURCES})

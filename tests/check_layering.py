@@ -5,7 +5,7 @@ import os
 import re
 import sys
 
-ORDER = ["util", "geometry", "data", "motion", "lidar", "io", "occupancy", "index", "cost", "search", "pipeline",
+ORDER = ["util", "geometry", "data", "motion", "lidar", "io", "occupancy", "index", "cost", "search", "baseline", "pipeline",
          "synth", "app"]
 INCLUDE = re.compile(r'#include\s+"liraco/([a-z_]+)/')
 root = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
