@@ -45,6 +45,9 @@ printf 'lidar_calib:\n  T: [0.6, -0.1]\n  R: [0, 0, 0]\n' >"$tmp/short-calib.yam
 expect_one_line_error "RADIATE calib with two numbers" "lidar_calib.T must be a list of three numbers" "$liraco" inspect "$data" --calib "$tmp/short-calib.yaml"
 cp -r "$PWD/tests/fixtures/radiate" "$tmp/radiate"; rm "$tmp/radiate/Navtech_Polar.txt"
 expect_one_line_error "RADIATE without its stamp file" "Navtech_Polar.txt" "$liraco" inspect "$tmp/radiate"
+expect_one_line_error "unknown baseline" "unknown baseline 'ndt'" "$liraco" baseline "$data" --method ndt --init truth --out "$tmp/b1"
+expect_one_line_error "a baseline image of a million pixels a side" "--bev-extent / --bev-resolution" "$liraco" baseline "$data" --method tm --init truth --bev-resolution 0.05 --bev-extent 300 --out "$tmp/b2"
+expect_one_line_error "unknown method to compare" "unknown baseline 'ndt'" "$liraco" compare "$data" --methods liraco,ndt --trials 1 --out "$tmp/c1"
 expect_one_line_error "unknown rig" "unknown layout 'kitti'" "$liraco" simulate --rig kitti --frames 1 --out "$tmp/s0"
 expect_one_line_error "a drive in a layout without ego-motion" "needs a layout with ego-motion" "$liraco" simulate --rig radiate --drive 10,0 --frames 1 --out "$tmp/s0b"
 expect_one_line_error "V_th > W_th" "must not exceed W_th" "$liraco" cost "$data" --v-th 90 --w-th 80

@@ -42,7 +42,7 @@ def check_image(path, height, width):
 
 try:
     for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py", "realism.py",
-                   "study.py"]:
+                   "study.py", "compare.py"]:
         run(python, os.path.join(analysis, script), "--help")
     result = os.path.join(tmp, "result")
     run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
@@ -91,6 +91,22 @@ try:
     ok = len(rows) == 5 and rows[2].startswith("| urban_v1 |") and "within 2 sigma" in rows[-1]
     failures += 0 if ok else 1
     print(f"{'ok' if ok else 'FAIL'}: study.md has a row per world x variant and the family's total")
+    run(liraco, "compare", data, "--trials", "2", "--starts", "0", "--max-evals", "60", "--lock", "roll,pitch,z",
+        "--out", os.path.join(result, "compare"))
+    run(python, os.path.join(analysis, "compare.py"), os.path.join(result, "compare", "compare.h5"), "--out",
+        os.path.join(figures, "compare.png"))
+    check_image(os.path.join(figures, "compare.png"), 800, 1500)
+    with open(os.path.join(result, "compare", "compare.md")) as handle:
+        table = [row for row in handle.read().splitlines() if row.startswith("| ")]
+    # The header, the reference, then liraco (roll, pitch and z locked: '-'), icp (all six), tm ('-' but
+    # x and y), fmt ('-' but yaw, x, y); every estimated column has one bold mean.
+    cells = [row.split("|")[2:8] for row in table[1:]]
+    ok = (len(table) == 6 and [c.strip() == "-" for c in cells[1]] == [True, True, False, False, False, True]
+          and [c.strip() == "-" for c in cells[3]] == [True, True, True, False, False, True]
+          and [c.strip() == "-" for c in cells[4]] == [True, True, False, False, False, True]
+          and all(sum("**" in row[k] for row in cells[1:]) == 1 for k in range(6)))
+    failures += 0 if ok else 1
+    print(f"{'ok' if ok else 'FAIL'}: compare.md has the paper's table, '-' where a method cannot estimate")
     for seed in ("1", "2"):
         run(liraco, "simulate", "--rig", "orr", "--frames", "2", "--lidar-beams", "8", "--seed", seed,
             "--out", os.path.join(tmp, "orr-" + seed))

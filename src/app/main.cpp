@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   runners["convexity"] = liraco::app::add_convexity_command(app);
   runners["trials"] = liraco::app::add_trials_command(app);
   runners["study"] = liraco::app::add_study_command(app);
+  runners["baseline"] = liraco::app::add_baseline_command(app);
+  runners["compare"] = liraco::app::add_compare_command(app);
   runners["report"] = liraco::app::add_report_command(app);
   runners["simulate"] = liraco::app::add_simulate_command(app);
   try {

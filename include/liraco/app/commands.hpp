@@ -18,5 +18,7 @@ CommandRunner add_trials_command(CLI::App& app);
 CommandRunner add_study_command(CLI::App& app);
 CommandRunner add_report_command(CLI::App& app);
 CommandRunner add_simulate_command(CLI::App& app);
+CommandRunner add_baseline_command(CLI::App& app);
+CommandRunner add_compare_command(CLI::App& app);
 
 }  // namespace liraco::app
