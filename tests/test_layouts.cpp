@@ -252,6 +252,12 @@ TEST(Layouts, BareImagesRefuseTheWrongShape) {
                      "the layout says 400 (transposed image?)");
   const std::vector<std::uint8_t> not_an_image = {'G', 'I', 'F', '8', '9', 'a'};
   expect_input_error([&] { decode_gray_image(not_an_image, "x.gif"); }, "not a PNG or JPEG");
+  // A header claiming 20000 x 20000 (400 Mi pixels) is refused before anything is allocated.
+  std::vector<std::uint8_t> bomb = encode_gray_png({16, 16, std::vector<std::uint8_t>(256, 7)}, "b.png");
+  for (int at : {16, 20}) {
+    bomb[at] = 0, bomb[at + 1] = 0, bomb[at + 2] = 0x4e, bomb[at + 3] = 0x20;  // 20000, big-endian
+  }
+  expect_input_error([&] { decode_gray_image(bomb, "bomb.png"); }, "20000 x 20000 is not a radar image");
   std::vector<std::uint8_t> jpeg = encode_gray_jpeg({16, 16, std::vector<std::uint8_t>(256, 7)}, 90, "j.jpg");
   jpeg.resize(jpeg.size() / 2);
   expect_input_error([&] { decode_gray_image(jpeg, "half.jpg"); }, "half.jpg: cannot decode JPEG");

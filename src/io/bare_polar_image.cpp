@@ -33,6 +33,9 @@ RadarSweep sweep_from_bare_image(const GrayImage& image, const BarePolarReading&
   if (azimuths < 2 || bins < 2)
     throw InputError(name, "image " + std::to_string(image.width) + " x " + std::to_string(image.height) +
                                " (columns x rows) has too few azimuths or range bins for a radar sweep");
+  if (azimuths > 16384)
+    throw InputError(name, "has " + std::to_string(azimuths) + " azimuth " + azimuth_axis +
+                               ": beyond 16384 is no radar sweep (transposed image?)");
   if (reading.azimuth_count > 0 && azimuths != reading.azimuth_count)
     throw InputError(name, "has " + std::to_string(azimuths) + " azimuth " + azimuth_axis +
                                "; the layout says " + std::to_string(reading.azimuth_count) +

@@ -16,6 +16,13 @@ namespace {
 
 constexpr std::uint8_t kPngSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
 constexpr std::uint32_t kMaxSide = 100000;
+// A radar image is at most a few thousand azimuths by some ten thousand bins (Boreas-RT: 400 x
+// 6859); a header that claims more would have the decoder allocate gigabytes from a few bytes.
+constexpr std::uint64_t kMaxPixels = 64ULL * 1024 * 1024;
+
+bool plausible_size(std::uint64_t width, std::uint64_t height) {
+  return width >= 1 && height >= 1 && width <= kMaxSide && height <= kMaxSide && width * height <= kMaxPixels;
+}
 
 std::uint32_t read_be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
@@ -23,7 +30,7 @@ std::uint32_t read_be32(const std::uint8_t* p) {
 }
 
 void check_size(std::uint32_t width, std::uint32_t height, const std::string& name) {
-  if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide)
+  if (!plausible_size(width, height))
     throw InputError(name, "image size " + std::to_string(width) + " x " + std::to_string(height) +
                                " is not a radar image");
 }
@@ -106,8 +113,7 @@ bool decode_jpeg_into(const std::vector<std::uint8_t>& bytes, GrayImage& out, Jp
   jpeg_create_decompress(&info);
   jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&info, TRUE);
-  if (info.image_width < 1 || info.image_height < 1 || info.image_width > kMaxSide ||
-      info.image_height > kMaxSide) {
+  if (!plausible_size(info.image_width, info.image_height)) {
     std::snprintf(error.message, sizeof(error.message), "image size %u x %u is not a radar image",
                   info.image_width, info.image_height);
     jpeg_destroy_decompress(&info);

@@ -22,7 +22,7 @@ ImageFileType image_file_type(const std::vector<std::uint8_t>& bytes);  // by th
 // else would be converted, i.e. silently changed), or 8-bit colour whose every pixel is grey; a
 // JPEG may be colour, decoded to its luma.
 // Throws InputError naming `name` for anything else, a corrupt or truncated file, or a size beyond
-// 100000 pixels a side.
+// 100000 pixels a side or 64 Mi pixels in all.
 GrayImage decode_gray_image(const std::vector<std::uint8_t>& bytes, const std::string& name);
 
 std::vector<std::uint8_t> encode_gray_png(const GrayImage& image, const std::string& name);
