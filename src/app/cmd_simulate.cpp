@@ -1,5 +1,4 @@
 // liraco simulate: a simulated rig and scene written in a real layout (ORR, Boreas, RADIATE, MulRan, polar images).
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -81,15 +80,7 @@ CommandRunner add_simulate_command(CLI::App& app) {
   return [cli]() {
     SyntheticDatasetOptions options;
     options.layout = dataset_layout_from_name(cli->rig);
-    if (!cli->layout_file.empty()) {
-      const std::vector<std::string> names = builtin_layout_names();
-      if (std::find(names.begin(), names.end(), cli->layout_file) != names.end()) {
-        options.described = builtin_layout(cli->layout_file);
-      } else {
-        options.described = load_layout_yaml(cli->layout_file);
-        options.described->name = "described";
-      }
-    }
+    if (!cli->layout_file.empty()) options.described = layout_by_name_or_file(cli->layout_file);
     options.scene = cli->scene;
     options.lidar_model = cli->lidar_model;
     options.radar_model = cli->radar_model;

@@ -160,15 +160,7 @@ LayoutDescription chosen_layout(const std::string& root, const DatasetOptions& o
   }
   if (!options.layout_file.empty()) {
     source = options.layout_file;
-    const std::vector<std::string> names = builtin_layout_names();
-    if (std::find(names.begin(), names.end(), options.layout_file) != names.end())
-      return builtin_layout(options.layout_file, options.orr_lidar);
-    std::error_code error;
-    if (!fs::is_regular_file(options.layout_file, error))
-      throw InputError(options.layout_file,
-                       "--layout: neither a built-in layout (orr, boreas, radiate, mulran, "
-                       "mulran-oxford, polar-images) nor a YAML file");
-    return load_layout_yaml(options.layout_file);
+    return layout_by_name_or_file(options.layout_file, options.orr_lidar);
   }
   const fs::path own = fs::path(root) / kLayoutFileName;
   if (fs::exists(own)) {

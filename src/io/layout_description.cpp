@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
@@ -356,8 +358,22 @@ LayoutDescription builtin_layout(const std::string& name, const std::string& orr
   if (name == "mulran") return mulran_layout(false);
   if (name == "mulran-oxford") return mulran_layout(true);
   if (name == "polar-images") return polar_images_layout();
-  throw std::invalid_argument("unknown layout '" + name +
-                              "' (expected orr, boreas, radiate, mulran, mulran-oxford or polar-images)");
+  throw std::invalid_argument("unknown layout '" + name + "' (expected " + builtin_layout_list() + ")");
+}
+
+std::string builtin_layout_list() {
+  std::string list;
+  for (const std::string& name : builtin_layout_names()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+LayoutDescription layout_by_name_or_file(const std::string& name_or_file, const std::string& orr_lidar) {
+  const std::vector<std::string> names = builtin_layout_names();
+  if (std::find(names.begin(), names.end(), name_or_file) != names.end()) return builtin_layout(name_or_file, orr_lidar);
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(name_or_file, error))
+    throw InputError(name_or_file, "--layout: neither a built-in layout (" + builtin_layout_list() + ") nor a YAML file");
+  return load_layout_yaml(name_or_file);
 }
 
 LayoutDescription parse_layout_yaml(const std::string& text, const std::string& name) {

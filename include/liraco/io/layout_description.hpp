@@ -92,6 +92,10 @@ struct LayoutDescription {
 // images; mulran-oxford for the 11-column form) and polar-images (radar/*.jpg|png + Boreas lidar).
 std::vector<std::string> builtin_layout_names();
 LayoutDescription builtin_layout(const std::string& name, const std::string& orr_lidar = "velodyne_left");
+std::string builtin_layout_list();  // "orr, boreas, ..." for messages
+// A built-in layout by its name, else the YAML description in that file; InputError naming it
+// when it is neither.
+LayoutDescription layout_by_name_or_file(const std::string& name_or_file, const std::string& orr_lidar = "velodyne_left");
 
 // Reads a YAML description: every key optional (defaults: `base`, else polar-images), unknown keys
 // and bad values refused with InputError naming the file, the line and the key.
