@@ -244,7 +244,7 @@ TEST(Layouts, StampFilesAndTextScansRefuseWhatTheyCannotRead) {
 
 TEST(Layouts, BareImagesRefuseTheWrongShape) {
   GrayImage image{3, 400, std::vector<std::uint8_t>(1200, 0)};
-  BarePolarReading reading;
+  RadarLayoutDescription reading;
   reading.azimuth_count = 400;
   EXPECT_NO_THROW(sweep_from_bare_image(image, reading, 0, "ok.png"));
   reading.azimuths_in_columns = true;

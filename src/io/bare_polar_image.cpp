@@ -20,12 +20,7 @@ std::int64_t first_row_time_us(std::int64_t stamp_us, StampInSweep stamp, double
 
 }  // namespace
 
-BarePolarReading bare_polar_reading(const RadarLayoutDescription& radar) {
-  return {radar.azimuths_in_columns, radar.azimuth_count, radar.first_azimuth_deg, radar.stamp_in_sweep,
-          radar.sweep_period_s};
-}
-
-RadarSweep sweep_from_bare_image(const GrayImage& image, const BarePolarReading& reading,
+RadarSweep sweep_from_bare_image(const GrayImage& image, const RadarLayoutDescription& reading,
                                  std::int64_t stamp_us, const std::string& name) {
   const int azimuths = reading.azimuths_in_columns ? image.width : image.height;
   const int bins = reading.azimuths_in_columns ? image.height : image.width;

@@ -196,7 +196,7 @@ RadarSweep read_sweep(const TimedFile& file, const RadarLayoutDescription& radar
                               : flag_byte_alternates(sweep) ? RadarFlagMeaning::kChirpDirection
                                                             : RadarFlagMeaning::kUnused);
   } else {
-    sweep = sweep_from_bare_image(decode_gray_image(bytes, file.path), bare_polar_reading(radar),
+    sweep = sweep_from_bare_image(decode_gray_image(bytes, file.path), radar,
                                   file.time_us, file.path);
   }
   set_range_reading(sweep, radar);

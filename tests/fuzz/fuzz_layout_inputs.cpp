@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (image.pixels.size() !=
             static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
           __builtin_trap();
-        liraco::BarePolarReading reading;
+        liraco::RadarLayoutDescription reading;
         reading.azimuths_in_columns = (size % 2) == 0;
         const liraco::RadarSweep sweep = liraco::sweep_from_bare_image(image, reading, 1000000, "fuzz.img");
         if (sweep.power.size() !=

@@ -11,18 +11,10 @@
 
 namespace liraco {
 
-struct BarePolarReading {
-  bool azimuths_in_columns = false;
-  int azimuth_count = 0;           // 0: the image's; otherwise the image must have this many
-  double first_azimuth_deg = 0.0;  // of row (column) 0; the azimuths advance 360 deg / count
-  StampInSweep stamp_in_sweep = StampInSweep::kMiddle;
-  double sweep_period_s = 0.25;  // the rows' times are spread evenly over it
-};
-BarePolarReading bare_polar_reading(const RadarLayoutDescription& radar);
-
-// Throws InputError naming `name` when the image has fewer than 2 azimuths or bins, or not the
+// The rows' times and angles from the layout's azimuths_in_columns, azimuth_count (0: the image's),
+// first_azimuth_deg, stamp_in_sweep and sweep_period_s (spread evenly). Throws InputError naming `name` when the image has fewer than 2 azimuths or bins, or not the
 // azimuth count asked for.
-RadarSweep sweep_from_bare_image(const GrayImage& image, const BarePolarReading& reading,
+RadarSweep sweep_from_bare_image(const GrayImage& image, const RadarLayoutDescription& reading,
                                  std::int64_t stamp_us, const std::string& name);
 // The power bytes of a sweep as a bare image (the simulator's writer).
 GrayImage bare_image_from_sweep(const RadarSweep& sweep, bool azimuths_in_columns);
