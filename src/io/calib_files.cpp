@@ -137,4 +137,12 @@ RadiateLidarCalib load_radiate_calib_yaml(const std::string& path) {
   return parse_radiate_calib_yaml(read_file_text(path), path);
 }
 
+std::string format_radiate_calib_yaml(const RadiateLidarCalib& calib) {
+  std::ostringstream yaml;
+  yaml.precision(10);
+  yaml << "lidar_calib:\n  T: [" << calib.t_m[0] << ", " << calib.t_m[1] << ", " << calib.t_m[2] << "]\n  R: ["
+       << calib.rpy_deg[0] << ", " << calib.rpy_deg[1] << ", " << calib.rpy_deg[2] << "]\n";
+  return yaml.str();
+}
+
 }  // namespace liraco

@@ -215,11 +215,8 @@ struct Writer {
     } else if (layout.truth == TruthFormat::kBoreas4x4) {
       text_file(layout.truth_files[0], format_boreas_transform(T_radar_lidar));
     } else if (layout.truth == TruthFormat::kRadiateYaml) {
-      std::ostringstream yaml;
-      yaml.precision(10);
-      yaml << "# simulated: the truth in the reading of io/calib_files.hpp\nlidar_calib:\n  T: [" << truth_xi[3] << ", "
-           << truth_xi[4] << ", " << truth_xi[5] << "]\n  R: [" << truth_xi[0] << ", " << truth_xi[1] << ", " << truth_xi[2] << "]\n";
-      text_file(layout.truth_files[0], yaml.str());
+      text_file(layout.truth_files[0], format_radiate_calib_yaml({{truth_xi[3], truth_xi[4], truth_xi[5]},
+                                                                  {truth_xi[0], truth_xi[1], truth_xi[2]}}));
     }
   }
 

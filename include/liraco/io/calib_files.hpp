@@ -28,5 +28,6 @@ struct RadiateLidarCalib {
 };
 RadiateLidarCalib parse_radiate_calib_yaml(const std::string& text, const std::string& name);
 RadiateLidarCalib load_radiate_calib_yaml(const std::string& path);
+std::string format_radiate_calib_yaml(const RadiateLidarCalib& calib);  // what the parser reads back
 
 }  // namespace liraco
