@@ -61,17 +61,18 @@ std::optional<std::int64_t> file_time_us(const fs::path& path, FileTime time,
   return std::nullopt;
 }
 
-std::vector<TimedFile> list_timed_files(const std::string& root, const std::string& folder,
-                                        const std::string& extension, FileTime time,
-                                        const std::string& stamp_file,
-                                        std::vector<DatasetProblem>& problems) {
+// Nothing when the stamp file is a fault (already reported): no listing to speak of.
+std::optional<std::vector<TimedFile>> list_timed_files(const std::string& root, const std::string& folder,
+                                                       const std::string& extension, FileTime time,
+                                                       const std::string& stamp_file,
+                                                       std::vector<DatasetProblem>& problems) {
   std::map<std::int64_t, std::int64_t> frame_stamps;
   if (time == FileTime::kStampFile) {
     try {
       frame_stamps = load_frame_stamps((fs::path(root) / stamp_file).string());
     } catch (const InputError& error) {
       problems.push_back({error.path(), error.problem(), true});
-      return {};
+      return std::nullopt;
     }
   }
   std::vector<TimedFile> files;
@@ -196,8 +197,7 @@ RadarSweep read_sweep(const TimedFile& file, const RadarLayoutDescription& radar
                               : flag_byte_alternates(sweep) ? RadarFlagMeaning::kChirpDirection
                                                             : RadarFlagMeaning::kUnused);
   } else {
-    sweep = sweep_from_bare_image(decode_gray_image(bytes, file.path), radar,
-                                  file.time_us, file.path);
+    sweep = sweep_from_bare_image(decode_gray_image(bytes, file.path), radar, file.time_us, file.path);
   }
   set_range_reading(sweep, radar);
   return sweep;
@@ -505,14 +505,13 @@ Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
   const std::string lidar_dir = (fs::path(root) / layout.lidar.folder).string();
   if (!is_dir(radar_dir)) throw InputError(radar_dir, "missing radar folder (" + layout.name + " layout)");
   if (!is_dir(lidar_dir)) throw InputError(lidar_dir, "missing LiDAR folder (" + layout.name + " layout)");
-  // An empty listing is a fault of its own unless its stamp file already was one.
   const auto list = [&](const std::string& dir, const std::string& extension, FileTime time,
                         const std::string& stamps, const char* sensor) {
-    const bool faulty_before = dataset.has_fatal_problem();
-    std::vector<TimedFile> files = list_timed_files(root, dir, extension, time, stamps, dataset.problems);
-    if (files.empty() && (faulty_before || !dataset.has_fatal_problem()))
+    std::optional<std::vector<TimedFile>> files =
+        list_timed_files(root, dir, extension, time, stamps, dataset.problems);
+    if (files && files->empty())
       dataset.problems.push_back({dir, std::string("no ") + sensor + " " + extension + " files", true});
-    return files;
+    return files.value_or(std::vector<TimedFile>{});
   };
   const std::vector<TimedFile> radar_files =
       list(radar_dir, layout.radar.extension, layout.radar.time, layout.radar.stamp_file, "radar");
