@@ -109,10 +109,7 @@ CommandRunner add_compare_command(CLI::App& app) {
   command->add_option("--out", cli->out, "output folder (compare.h5, compare.md)")->required();
   return [cli]() {
     cli->compare.methods = split_methods(cli->methods);
-    if (cli->compare.methods.empty())
-      throw std::invalid_argument("--methods: name at least one of liraco, icp, icp-plane, tm, fmt");
-    for (const std::string& method : cli->compare.methods)
-      if (method != "liraco") baseline_method_from_name(method);  // refused before anything is written
+    check_compare_methods(cli->compare.methods);  // before anything is written
     if (cli->compare.trials < 1 || cli->compare.trials > 10000)
       throw std::invalid_argument("--trials must be 1 to 10000");
     if (!(cli->compare.spread_deg >= 0.0 && cli->compare.spread_deg <= 30.0 && cli->compare.spread_m >= 0.0 &&

@@ -27,19 +27,28 @@ void summarise(MethodTrials& m) {
   m.mean_seconds = seconds / n;
 }
 
-void check_methods(const std::vector<std::string>& methods) {
-  if (methods.empty()) throw std::invalid_argument("compare: give at least one method");
-  for (const std::string& method : methods)
-    if (method != "liraco") baseline_method_from_name(method);  // throws naming it
+// liraco estimates what it does not lock; a baseline what it can.
+std::array<bool, 6> estimated_by(const std::string& method, const std::array<bool, 6>& locked) {
+  if (method != "liraco") return baseline_estimates(baseline_method_from_name(method));
+  std::array<bool, 6> free{};
+  for (int k = 0; k < 6; ++k) free[k] = !locked[k];
+  return free;
 }
 
 }  // namespace
+
+void check_compare_methods(const std::vector<std::string>& methods) {
+  if (methods.empty())
+    throw std::invalid_argument("compare: name at least one of liraco, icp, icp-plane, tm, fmt");
+  for (const std::string& method : methods)
+    if (method != "liraco") baseline_method_from_name(method);  // throws naming it
+}
 
 CompareResult run_compare(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
                           const Xi& reference, const CompareOptions& options,
                           const std::function<void(int, int)>& progress) {
   if (options.trials < 1) throw std::invalid_argument("compare: --trials must be at least 1");
-  check_methods(options.methods);
+  check_compare_methods(options.methods);
   CompareResult result;
   result.reference = reference;
   SeededRandom random(options.seed);
@@ -60,10 +69,7 @@ CompareResult run_compare(const Dataset& dataset, const EngineSettings& engine, 
   for (const std::string& method : options.methods) {
     MethodTrials trials;
     trials.method = method;
-    trials.estimated =
-        method == "liraco" ? std::array<bool, 6>{} : baseline_estimates(baseline_method_from_name(method));
-    if (method == "liraco")
-      for (int k = 0; k < 6; ++k) trials.estimated[k] = !options.liraco.calibration.locked[k];
+    trials.estimated = estimated_by(method, options.liraco.calibration.locked);
     for (int trial = 0; trial < options.trials; ++trial) {
       const Xi& start = result.starts[static_cast<std::size_t>(trial)];
       const auto started = std::chrono::steady_clock::now();

@@ -40,6 +40,9 @@ struct CompareResult {
   std::vector<MethodTrials> methods;
 };
 
+// Throws std::invalid_argument naming an unknown method, or for none.
+void check_compare_methods(const std::vector<std::string>& methods);
+
 // Throws std::invalid_argument for an unknown method or no trials.
 CompareResult run_compare(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
                           const Xi& reference, const CompareOptions& options,
