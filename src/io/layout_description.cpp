@@ -449,8 +449,6 @@ std::optional<double> radar_resolution_by_bins(int bins) {
   }
 }
 
-const char* file_time_name(FileTime time) { return name_of(kFileTimes, time); }
-const char* stamp_in_sweep_name(StampInSweep stamp) { return name_of(kStampsInSweep, stamp); }
 const char* lidar_file_format_name(LidarFileFormat format) { return name_of(kLidarFormats, format); }
 
 }  // namespace liraco

@@ -109,8 +109,6 @@ std::string layout_yaml(const LayoutDescription& layout);
 // CTS350-X at 100 m, 0.173611 m); nothing for any other count.
 std::optional<double> radar_resolution_by_bins(int bins);
 
-const char* file_time_name(FileTime time);
-const char* stamp_in_sweep_name(StampInSweep stamp);
 const char* lidar_file_format_name(LidarFileFormat format);
 
 }  // namespace liraco
