@@ -1,0 +1,305 @@
+// The certified optimum: the weight pyramid against a brute force, phi's upper bound never below
+// the objective anywhere in its box (dense sampling on simulated frames and on a tiny hand-made
+// sweep), the branch-and-bound on an analytic function with two peaks, and on a simulated set
+// against an exhaustive grid plus refinement.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "liraco/cost/phi_bound.hpp"
+#include "liraco/occupancy/weight_pyramid.hpp"
+#include "liraco/search/branch_and_bound.hpp"
+#include "liraco/util/seeded_random.hpp"
+#include "test_support.hpp"
+
+using namespace liraco;
+
+namespace {
+
+const Xi kTruth{0.3, -0.2, -2.0, 0.05, -0.04, 0.2};
+
+CostFunction small_cost(Restrainer restrainer = Restrainer::kParabolic) {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 32, 12, kTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  PrepareOptions prepare;
+  prepare.restrainer = restrainer;
+  CostOptions options;
+  options.restrainer = restrainer;
+  return CostFunction(prepare_frames(dataset.frames, prepare, dataset.radar_min_range_m), options);
+}
+
+OccupancyGrid random_grid(int rows, int bins, std::array<float, 3> weights, std::uint64_t seed) {
+  OccupancyGrid grid;
+  grid.num_rows = rows;
+  grid.num_bins = bins;
+  grid.max_bin = bins - 1;
+  grid.weight_of_code = weights;
+  grid.weight_code.assign_empty(static_cast<std::size_t>(rows) * bins);
+  SeededRandom random(seed);
+  for (int r = 0; r < rows; ++r)
+    for (int b = 0; b < bins; ++b) {
+      const double u = random.uniform01();
+      const std::uint8_t code = u < 0.9 ? 0 : u < 0.96 ? 1 : 2;
+      if (!code) continue;
+      grid.weight_code.set(grid.cell_of(r, b), code);
+      grid.cells.push_back({r, b, weights[code]});
+    }
+  return grid;
+}
+
+// phi at `samples` seeded points of the box (its centre and corners of the free parameters among them).
+double sampled_max(const CostFunction& cost, const MountRotation& mount, const Xi& centre, const Xi& half, int samples,
+                   std::uint64_t seed) {
+  SeededRandom random(seed);
+  double best = -1.0;
+  for (int s = 0; s < samples; ++s) {
+    Xi xi = centre;
+    for (int k = 0; k < 6; ++k) {
+      const double u = s == 0 ? 0.0 : s < 9 ? (random.uniform01() < 0.5 ? -1.0 : 1.0) : random.uniform(-1.0, 1.0);
+      xi[k] += u * half[k];
+    }
+    best = std::max(best, cost.objective(T_from_xi(xi, mount)));
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(WeightPyramid, BoundsEveryRectangleAndIsExactOnCells) {
+  for (const std::array<float, 3>& weights : {std::array<float, 3>{0.0f, 1.0f, 1.5f}, std::array<float, 3>{0.0f, 2.0f, 0.5f}}) {
+    const OccupancyGrid grid = random_grid(37, 53, weights, 4);
+    const WeightPyramid pyramid(grid);
+    SeededRandom random(9);
+    for (int trial = 0; trial < 3000; ++trial) {
+      int r0 = static_cast<int>(random.uniform(0, 37)), r1 = static_cast<int>(random.uniform(0, 37));
+      int b0 = static_cast<int>(random.uniform(0, 53)), b1 = static_cast<int>(random.uniform(0, 53));
+      if (trial % 3 == 0) r1 = r0, b1 = b0;
+      if (r0 > r1) std::swap(r0, r1);
+      if (b0 > b1) std::swap(b0, b1);
+      float brute = 0.0f;
+      for (int r = r0; r <= r1; ++r)
+        for (int b = b0; b <= b1; ++b) brute = std::max(brute, grid.weight_at(r, b));
+      const float bound = pyramid.max_weight(r0, r1, b0, b1);
+      ASSERT_GE(bound, brute) << r0 << ".." << r1 << " x " << b0 << ".." << b1;
+      if (r0 == r1 && b0 == b1) {
+        ASSERT_EQ(bound, brute);
+      }
+    }
+    EXPECT_EQ(pyramid.max_weight(0, 36, 0, 52), std::max(weights[1], weights[2]));
+  }
+}
+
+TEST(PhiUpperBound, NeverBelowPhiInsideRandomBoxes) {
+  for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kAuthors, Restrainer::kBox, Restrainer::kPaper}) {
+    const CostFunction cost = small_cost(restrainer);
+    const MountRotation mount = mount_from_name("rx180");
+    const PhiUpperBound bound(cost);
+    SeededRandom random(17 + static_cast<int>(restrainer));
+    for (int trial = 0; trial < 8; ++trial) {
+      Xi centre = kTruth, half{};
+      for (int k = 0; k < 6; ++k) {
+        const bool angle = xi_param_is_angle(k);
+        centre[k] += random.uniform(-1.0, 1.0) * (angle ? 1.0 : 0.15);
+        const bool held = random.uniform01() < 0.3;
+        half[k] = held ? 0.0 : random.uniform(0.0, 1.0) * (angle ? 0.6 : 0.1) * (trial < 2 ? 0.02 : 1.0);
+      }
+      const double upper = bound.over_box(centre, half, mount);
+      const double sampled = sampled_max(cost, mount, centre, half, 40, 100 + trial);
+      EXPECT_GE(upper, sampled * (1.0 - 1e-12)) << restrainer_name(restrainer) << " trial " << trial;
+    }
+  }
+}
+
+TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
+  const std::string dir = test::scratch_dir("certify-driving");
+  SyntheticDatasetOptions sim;
+  sim.layout = DatasetLayout::kBoreas;
+  sim.frames = 2;
+  sim.lidar_beams = 32;
+  sim.lidar_azimuth_step_deg = 0.4;
+  sim.driving = true;
+  sim.speed_mps = 10.0;
+  sim.yaw_rate_degps = 8.0;
+  sim.truth_xi = {0.3, -0.2, 1.5, 0.1, -0.05, 0.25};
+  write_synthetic_dataset(dir, sim);
+  DatasetOptions reading;
+  reading.pairing = Pairing::kOverlap;
+  const Dataset dataset = load_dataset(dir, reading);
+  PrepareOptions compensated;
+  compensated.motion.compensate = true;
+  CostFunction cost(prepare_frames(dataset.frames, compensated, dataset.radar_min_range_m), {});
+  ASSERT_TRUE(cost.frames().front().posed);
+  const MountRotation mount = mount_from_name("rx180");
+  PhiUpperBound bound(cost);
+  SeededRandom random(41);
+  for (int trial = 0; trial < 8; ++trial) {
+    if (trial == 4) cost.set_lidar_time_offset_s(0.02);  // the frames move rigidly by the offset's motion
+    Xi centre = sim.truth_xi, half{};
+    for (int k = 0; k < 6; ++k) {
+      const bool angle = xi_param_is_angle(k);
+      centre[k] += random.uniform(-1.0, 1.0) * (angle ? 0.5 : 0.1);
+      half[k] = random.uniform01() < 0.3 ? 0.0 : random.uniform(0.0, 1.0) * (angle ? 0.3 : 0.05) * (trial % 2 ? 0.05 : 1.0);
+    }
+    const double upper = bound.over_box(centre, half, mount);
+    EXPECT_GE(upper, sampled_max(cost, mount, centre, half, 30, 200 + trial) * (1.0 - 1e-12)) << "trial " << trial;
+  }
+  // At a point the bound is phi, row by row as the posed index scores it.
+  cost.set_lidar_time_offset_s(0.0);
+  const double phi = cost.objective(T_from_xi(sim.truth_xi, mount));
+  const double at_point = bound.over_box(sim.truth_xi, Xi{}, mount);
+  EXPECT_GE(at_point, phi * (1.0 - 1e-12));
+  EXPECT_LE(at_point, phi * 1.001);
+}
+
+TEST(PhiUpperBound, TightAtZeroWidthAndRestrictionKeepsItValid) {
+  const CostFunction cost = small_cost();
+  const MountRotation mount = mount_from_name("rx180");
+  PhiUpperBound bound(cost);
+  const Xi zero{};
+  const double phi = cost.objective(T_from_xi(kTruth, mount));
+  const double at_point = bound.over_box(kTruth, zero, mount);
+  EXPECT_GE(at_point, phi * (1.0 - 1e-12));
+  EXPECT_LE(at_point, phi * 1.001);
+  // Restricted to a box, the bounds of boxes inside it still hold and do not grow.
+  const Xi root_half{0.5, 0.5, 2.0, 0.2, 0.2, 0.1};
+  const Xi inner_centre{kTruth[0] + 0.2, kTruth[1] - 0.1, kTruth[2] + 1.0, kTruth[3], kTruth[4] + 0.05, kTruth[5]};
+  const Xi inner_half{0.1, 0.1, 0.3, 0.05, 0.05, 0.02};
+  const double before = bound.over_box(inner_centre, inner_half, mount);
+  const std::size_t kept = bound.restrict_to(kTruth, root_half, mount);
+  EXPECT_LT(kept, cost.point_count());
+  const double after = bound.over_box(inner_centre, inner_half, mount);
+  EXPECT_LE(after, before * (1.0 + 1e-12));
+  EXPECT_GE(after, sampled_max(cost, mount, inner_centre, inner_half, 60, 5) * (1.0 - 1e-12));
+}
+
+TEST(PhiUpperBound, AboveTheBruteForceMaximumOnATinySweep) {
+  // Two walls (x = 12 m, y = 9 m) and 600 LiDAR points on them: yaw x t_x on a 201 x 201 grid.
+  PreparedFrame frame = test::polar_frame_of_walls([](double azimuth_rad) {
+    std::vector<double> hits;
+    const double c = std::cos(azimuth_rad), s = std::sin(azimuth_rad);
+    if (c > 1e-9 && std::abs(12.0 * s / c) <= 6.0) hits.push_back(12.0 / c);
+    if (s > 1e-9 && 9.0 * c / s >= 0.5 && 9.0 * c / s <= 12.0) hits.push_back(9.0 / s);
+    return hits;
+  });
+  SeededRandom random(3);
+  for (int i = 0; i < 600; ++i) {
+    const bool first = random.uniform01() < 0.5;
+    frame.x_m.push_back(static_cast<float>(first ? 12.0 : random.uniform(0.5, 12.0)));
+    frame.y_m.push_back(static_cast<float>(first ? random.uniform(-6.0, 6.0) : 9.0));
+    frame.z_m.push_back(static_cast<float>(random.uniform(-0.3, 0.3)));
+  }
+  std::vector<PreparedFrame> frames{frame};
+  const CostFunction cost(std::move(frames), CostOptions{});
+  const MountRotation mount;
+  const PhiUpperBound bound(cost);
+  for (const Xi& centre : {Xi{0, 0, 0.0, 0.0, 0, 0}, Xi{0, 0, 1.5, 0.2, 0, 0}, Xi{0, 0, -3.0, -0.4, 0, 0}}) {
+    for (double scale : {1.0, 0.1, 0.01}) {
+      const Xi half{0, 0, 2.0 * scale, 0.3 * scale, 0, 0};
+      double brute = 0.0;
+      for (int a = -100; a <= 100; ++a)
+        for (int b = -100; b <= 100; ++b) {
+          Xi xi = centre;
+          xi[2] += half[2] * a / 100.0;
+          xi[3] += half[3] * b / 100.0;
+          brute = std::max(brute, cost.objective(T_from_xi(xi, mount)));
+        }
+      EXPECT_GE(bound.over_box(centre, half, mount), brute * (1.0 - 1e-12)) << "scale " << scale;
+    }
+  }
+}
+
+TEST(PhiUpperBound, RefusesWhatItCannotBound) {
+  const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 32, 12, kTruth);
+  const Dataset dataset = load_dataset(dir, DatasetOptions{});
+  CostOptions coverage;
+  coverage.objective = Objective::kCoverage;
+  const CostFunction cost(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m), coverage);
+  EXPECT_THROW(PhiUpperBound{cost}, std::invalid_argument);
+  EXPECT_STRNE(PhiUpperBound::refusal(Objective::kNormalised), "");
+  EXPECT_STREQ(PhiUpperBound::refusal(Objective::kPhi), "");
+}
+
+TEST(BranchAndBound, FindsTheHigherOfTwoPeaksFromTheLowerAndNamesBoth) {
+  // f = max of two bumps in (yaw, t_x); Lipschitz with L = 1 per scaled metre, so
+  // f(centre) + |half width| (scaled) bounds the box. The incumbent sits on the lower peak.
+  const double range_m = 20.0;
+  const auto scaled = [&](const Xi& d) {
+    return std::hypot(deg_to_rad(d[2]) * range_m, d[3]);
+  };
+  const Xi peak_a{0, 0, 2.0, 0.3, 0, 0}, peak_b{0, 0, -3.0, -0.5, 0, 0};
+  const auto f = [&](const Xi& xi) {
+    Xi da{}, db{};
+    for (int k = 0; k < 6; ++k) da[k] = xi[k] - peak_a[k], db[k] = xi[k] - peak_b[k];
+    return std::max(10.0 - scaled(da), 9.97 - scaled(db));
+  };
+  BranchAndBoundProblem problem;
+  problem.evaluate = f;
+  problem.upper_bound = [&](const Xi& centre, const Xi& half) { return f(centre) + scaled(half); };
+  XiBox box{{0, 0, -6, -1, 0, 0}, {0, 0, 6, 1, 0, 0}};
+  const std::array<bool, 6> locked{true, true, false, false, true, true};
+  CertifyOptions options;
+  options.gap = 0.005;
+  options.characteristic_range_m = range_m;
+  options.min_width_m = 1e-6;
+  const Certificate c = branch_and_bound(problem, box, locked, peak_b, options);
+  EXPECT_TRUE(c.certified) << c.stop_reason;
+  EXPECT_EQ(c.stop_reason, "gap reached");
+  EXPECT_GE(c.best, 10.0 * (1.0 - 0.005));
+  EXPECT_LE(c.gap, 0.005);
+  EXPECT_GE(c.upper_bound, 10.0);  // the true maximum lies under the certified bound
+  EXPECT_NEAR(c.optimum[2], 2.0, 0.2);
+  // Both peaks are within 0.3% of each other and the gap is 0.5%: two regions, the higher first.
+  ASSERT_GE(c.regions.size(), 2u);
+  EXPECT_NEAR(c.regions[0].best_xi[2], 2.0, 0.3);
+  bool lower_found = false;
+  for (const CertifiedRegion& region : c.regions) lower_found |= std::abs(region.best_xi[2] + 3.0) < 0.3;
+  EXPECT_TRUE(lower_found);
+  EXPECT_EQ(c.tree.size(), c.boxes);
+  // A budget ends it honestly: not certified, the gap reached reported.
+  CertifyOptions tight = options;
+  tight.max_boxes = 9;
+  const Certificate cut = branch_and_bound(problem, box, locked, peak_b, tight);
+  EXPECT_FALSE(cut.certified);
+  EXPECT_EQ(cut.stop_reason, "box budget");
+  EXPECT_GT(cut.gap, 0.005);
+  EXPECT_GE(cut.upper_bound, 10.0);
+}
+
+TEST(BranchAndBound, CertifiedOptimumMatchesAnExhaustiveGridPlusRefinement) {
+  const CostFunction cost = small_cost();
+  const MountRotation mount = mount_from_name("rx180");
+  const std::array<bool, 6> locked{true, true, false, false, false, true};
+  const Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
+  XiBox box{guess, guess};
+  box.lower[2] -= 1.5, box.upper[2] += 1.5;
+  for (int k : {3, 4}) box.lower[k] -= 0.25, box.upper[k] += 0.25;
+  CalibrationOptions refinement;
+  refinement.locked = locked;
+  // The exhaustive grid (13^3) and a refinement from its best.
+  double grid_best = -1.0;
+  Xi grid_xi = guess;
+  for (int a = 0; a <= 12; ++a)
+    for (int b = 0; b <= 12; ++b)
+      for (int c = 0; c <= 12; ++c) {
+        Xi xi = guess;
+        xi[2] = box.lower[2] + (box.upper[2] - box.lower[2]) * a / 12.0;
+        xi[3] = box.lower[3] + (box.upper[3] - box.lower[3]) * b / 12.0;
+        xi[4] = box.lower[4] + (box.upper[4] - box.lower[4]) * c / 12.0;
+        const double value = cost.objective(T_from_xi(xi, mount));
+        if (value > grid_best) grid_best = value, grid_xi = xi;
+      }
+  const LocalResult refined = refine_locally(cost, mount, grid_xi, box.lower, box.upper, refinement);
+  CertifyOptions options;
+  options.gap = 0.01;
+  // Seeded with the guess, not the grid's optimum: the certificate finds its own.
+  const Certificate c = certify_phi(cost, mount, box, locked, guess, refinement, options);
+  ASSERT_TRUE(c.certified) << c.stop_reason << ", gap " << c.gap;
+  EXPECT_GE(c.best, refined.objective * (1.0 - c.target_gap));
+  EXPECT_GE(c.upper_bound, refined.objective);
+  EXPECT_NEAR(c.optimum[2], kTruth[2], 0.1);
+  EXPECT_NEAR(c.optimum[3], kTruth[3], 0.03);
+  EXPECT_NEAR(c.optimum[4], kTruth[4], 0.03);
+}
