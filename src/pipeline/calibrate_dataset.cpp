@@ -1,5 +1,6 @@
 #include "liraco/pipeline/calibrate_dataset.hpp"
 
+#include "liraco/cost/phi_bound.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 
 #include <chrono>
@@ -42,6 +43,30 @@ CalibrationResult search(const CostFunction& cost, const MountRotation& mount, c
   CalibrationResult result = global_calibration(cost, mount, initial, settings, global);
   report.global = std::move(global);
   return result;
+}
+
+// phi's branch-and-bound over the search box around the guess (locked parameters held), seeded
+// with the search's optimum; a better point becomes the estimate.
+void certify_estimate(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
+                      const PipelineSettings& settings, CalibrationReport& report) {
+  if (!settings.certify) return;
+  XiBox box = bounds_around(initial, settings.calibration);
+  for (int k = 0; k < 6; ++k)
+    if (settings.calibration.locked[k]) box.lower[k] = box.upper[k] = initial[k];
+  CertifiedEstimate certified;
+  certified.search_objective = report.result.objective;
+  certified.certificate = certify_phi(cost, mount, box, settings.calibration.locked, report.result.xi,
+                                      settings.calibration, *settings.certify, settings.certify_progress);
+  const Certificate& c = certified.certificate;
+  certified.search_gap = c.best != 0.0 ? (c.upper_bound - certified.search_objective) / std::abs(c.best) : c.gap;
+  certified.search_within_gap = certified.search_gap <= c.target_gap;
+  report.result.evaluations += c.evaluations;
+  if (c.best > report.result.objective) {
+    report.result.xi = c.optimum;
+    report.result.objective = c.best;
+    certified.adopted = true;
+  }
+  report.certified = std::move(certified);
 }
 
 // The correlation of the estimate's parameters from the resampling covariance (identity where
@@ -118,6 +143,14 @@ void PipelineSettings::validate() const {
   if (!range_offset_grid.empty()) secondary_grid(range_offset_grid, 0.0);
   check_antenna_tilt_sigma(antenna_tilt_sigma_deg);
   if (!time_offset_grid.empty()) secondary_grid(time_offset_grid, 0.0);
+  if (certify) certify->validate();
+}
+
+void PipelineSettings::validate_with(const EngineSettings& engine) const {
+  validate();
+  if (!certify) return;
+  const char* why = PhiUpperBound::refusal(engine.cost.objective);
+  if (*why) throw std::invalid_argument(std::string("--certify bounds phi only: ") + why);
 }
 
 Dataset with_range_offset(const Dataset& dataset, double offset_m) {
@@ -132,6 +165,7 @@ CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& 
   settings.validate();
   CalibrationReport report;
   report.result = search(cost, mount, initial, settings, report);
+  certify_estimate(cost, mount, initial, settings, report);
   report_uncertainty_of(cost, mount, settings, variants, report);
   report.seconds = seconds_since(start);
   return report;
@@ -140,9 +174,10 @@ CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& 
 DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
                                      const Xi& initial, const PipelineSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
-  settings.validate();
+  settings.validate_with(engine);
   EngineSettings used = engine;
   DatasetCalibration out{CalibrationReport{}, build_cost_function(dataset, used), used};
+
   CalibrationReport& report = out.report;
   report.result = search(out.cost, mount, initial, settings, report);
   Xi xi = report.result.xi;
@@ -179,6 +214,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     final_result.evaluations += report.result.evaluations;
     report.result = std::move(final_result);
   }
+  certify_estimate(out.cost, mount, initial, settings, report);
   // The model variants on the dataset as finally used (the estimated range offset applied).
   std::shared_ptr<const Dataset> shifted;
   if (report.range_offset_m) shifted = std::make_shared<const Dataset>(with_range_offset(dataset, report.range_offset_m->estimate));

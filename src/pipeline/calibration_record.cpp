@@ -1,5 +1,7 @@
 #include "liraco/pipeline/calibration_record.hpp"
 
+#include "liraco/pipeline/certificate_file.hpp"
+
 #include <cmath>
 
 #include "liraco/io/extrinsic_file.hpp"
@@ -190,6 +192,13 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
   }
   if (report.global) out["global_search"] = global_json(*report.global, settings.global_options);
   if (report.range_offset_m || report.time_offset_ms) out["secondary_parameters"] = secondary_json(report);
+  if (report.certified) {
+    out["certificate"] = certificate_json(report.certified->certificate);
+    out["certificate"]["search_objective"] = report.certified->search_objective;
+    out["certificate"]["search_gap"] = report.certified->search_gap;
+    out["certificate"]["search_within_gap"] = report.certified->search_within_gap;
+    out["certificate"]["adopted"] = report.certified->adopted;
+  }
   return out;
 }
 

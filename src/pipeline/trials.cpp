@@ -25,6 +25,7 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   settings.profile = options.profile;
   settings.prior = options.prior;
   settings.antenna_tilt_sigma_deg = options.antenna_tilt_sigma_deg;
+  settings.certify = options.certify;
   const CalibrationReport report = calibrate_cost(cost, mount, start, settings, variants);
   result.starts.push_back(start);
   result.truths.push_back(truth);
@@ -34,11 +35,24 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   result.evaluations.push_back(report.result.evaluations);
   result.seeds.push_back(settings.calibration.seed);
   result.reported_sigma.push_back(report.reported.sigma);
+  if (report.certified) {
+    result.certified_gap.push_back(report.certified->certificate.gap);
+    result.search_gap.push_back(report.certified->search_gap);
+    result.certified_best.push_back(report.certified->certificate.best);
+    result.certified_adopted.push_back(report.certified->adopted);
+    result.search_within_gap.push_back(report.certified->search_within_gap);
+  }
 }
 
 }  // namespace
 
 std::uint64_t trial_seed(std::uint64_t seed, int trial) { return seed * 1000003ULL + static_cast<std::uint64_t>(trial); }
+
+int TrialsResult::searches_within_gap() const {
+  int n = 0;
+  for (bool within : search_within_gap) n += within ? 1 : 0;
+  return n;
+}
 
 int TrialsResult::successes() const {
   int n = 0;

@@ -9,12 +9,15 @@
 //                 intervals (a better point found on a profile is adopted as the estimate), the
 //                 optima of alternative sensor models (model_variants.hpp), and the sigma reported
 //                 from them (reported_uncertainty.hpp)
+//   certify       optionally phi's branch-and-bound over the search box, seeded with the search's
+//                 optimum: a better point it finds becomes the estimate (before the uncertainty)
 //   prior         optionally a Gaussian prior: the estimate becomes the MAP and sigma its posterior
 #include <functional>
 #include <optional>
 #include <string>
 
 #include "liraco/pipeline/engine_settings.hpp"
+#include "liraco/search/branch_and_bound.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/model_spread.hpp"
@@ -36,8 +39,21 @@ struct PipelineSettings {
   GaussianPrior prior;                 // given: the estimate is the MAP with it (prior.hpp)
   std::string range_offset_grid;       // "RANGE_M:STEP_M" around the dataset's offset; empty: not estimated
   std::string time_offset_grid;        // "RANGE_MS:STEP_MS" around the engine's; empty: not estimated
+  std::optional<CertifyOptions> certify;  // given: certify the optimum over the search box (phi only)
   std::function<void(std::size_t done, std::size_t total)> progress;  // the global search's steps
+  std::function<void(const GapStep&)> certify_progress;               // the branch-and-bound's steps
   void validate() const;  // throws std::invalid_argument naming the setting
+  // Also what needs the engine: --certify with an objective it cannot bound.
+  void validate_with(const EngineSettings& engine) const;
+};
+
+// The certificate of the search's optimum and what became of it.
+struct CertifiedEstimate {
+  Certificate certificate;
+  double search_objective = 0.0;  // the search's optimum before the branch-and-bound
+  double search_gap = 0.0;         // (upper bound - search's optimum) / best
+  bool search_within_gap = false;  // search_gap <= the target: the search's optimum was certified
+  bool adopted = false;            // the branch-and-bound found a better point: now the estimate
 };
 
 struct CalibrationReport {
@@ -49,6 +65,7 @@ struct CalibrationReport {
   ReportedUncertainty reported;
   bool profile_point_adopted = false;  // a profile step beat the search's optimum and became the estimate
   std::optional<GlobalSearchResult> global;
+  std::optional<CertifiedEstimate> certified;
   std::optional<SecondaryCurve> range_offset_m, time_offset_ms;
   double seconds = 0.0;
 };

@@ -6,9 +6,11 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "liraco/search/branch_and_bound.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
@@ -28,6 +30,7 @@ struct TrialsOptions {
   const ModelVariants* model_variants = nullptr;
   GaussianPrior prior;  // given: each trial's end is the MAP with it, as calibrate --prior
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
+  std::optional<CertifyOptions> certify;  // given: each trial is certified, as calibrate --certify
   // Success: |error| within these, per parameter (yaw 0.1 deg, roll/pitch 0.3 deg, x/y 3 cm, z 5 cm).
   std::array<double, 6> success_tolerance{0.3, 0.3, 0.1, 0.03, 0.03, 0.05};
 };
@@ -39,6 +42,12 @@ struct TrialsResult {
   std::vector<std::uint64_t> seeds;  // of each trial's random starts (trial_seed)
   std::vector<Xi> reported_sigma;  // what calibrate would report per trial (reported_uncertainty.hpp); 0: locked
   std::vector<bool> success;  // against the reference, free parameters only
+  // With certify: per trial the certified gap, the search's own gap to the upper bound, the
+  // certified best, and whether the branch-and-bound's better point became the end.
+  std::vector<double> certified_gap, search_gap, certified_best;
+  std::vector<bool> certified_adopted;
+  std::vector<bool> search_within_gap;  // the search's end was within the target gap of the upper bound
+  int searches_within_gap() const;      // trials whose search was already at the certified optimum
   std::array<double, 6> mean_error{}, std_error{};
   std::array<double, 6> median_reported_sigma{};
   // Root mean square of the finite reported sigmas (the sigma whose square is their mean
