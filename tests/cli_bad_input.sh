@@ -124,6 +124,10 @@ expect_one_line_error "curve sampling overflow" "more than 1000001 samples" "$li
 expect_one_line_error "a grid of 1e15 evaluations" "at most 2.5e8" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 100000 --out "$tmp/l.h5"
 expect_one_line_error "a grid beyond the budget" "give --force" "$liraco" landscape "$data" --curves none --grid yaw,x,y --grid-steps 300 --out "$tmp/l.h5"
 expect_one_line_error "a global grid beyond the budget" "give --force" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --global --grid-steps 30 --out "$tmp/r"
+expect_one_line_error "--certify with the coverage objective" "--certify bounds phi only" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --certify --objective coverage --out "$tmp/r"
+expect_one_line_error "a --certify-gap that is not a share" "--certify-gap 'abc'" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --certify --certify-gap abc --out "$tmp/r"
+expect_one_line_error "a --certify-gap of 150%" "below 100%" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --certify --certify-gap 150% --out "$tmp/r"
+expect_one_line_error "trials --certify with the normalised cost" "--certify bounds phi only" "$liraco" trials "$data" --certify --objective normalised --trials 1 --out "$tmp/t.h5"
 expect_one_line_error "too many trials" "give --force" "$liraco" trials "$data" --trials 200000 --out "$tmp/t.h5"
 (cd "$tmp" && mkdir -p cwd && cd cwd && "$liraco" landscape "$data" --curves yaw --curve-range-deg 0.2 --out "" >/dev/null 2>"$tmp/err")
 check "an empty --out is refused" grep -q "output path must name a file" "$tmp/err"

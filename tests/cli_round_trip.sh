@@ -124,3 +124,27 @@ assert not confident_and_wrong, (confident_and_wrong, err)
 assert sum(per[p]["poorly_constrained"] for p in bars) >= 3, per
 PY
 echo "ok: the open road's result is flagged as poorly constrained"
+# A certified optimum: yaw / t_x / t_y on two simulated frames, certified to 2%; the certificate,
+# certify.h5 and the figure agree.
+"$liraco" simulate --rig boreas --frames 2 --lidar-beams 32 --seed 4 --out "$tmp/cert" >/dev/null
+"$liraco" calibrate "$tmp/cert" --init-xi 0,0,-1.5,0.2,-0.1,0.21 --lock roll,pitch,z --bound-deg 5 --bound-m 1 --no-profile \
+  --no-model-spread --no-curves --no-figures --certify --certify-gap 2% --out "$tmp/cert-cal" >"$tmp/cert-cal.log" 2>/dev/null
+grep -q "^certificate: certified" "$tmp/cert-cal.log"
+"$python" analysis/certify.py "$tmp/cert-cal/certify.h5" --out "$tmp/cert-cal/certify.png" >/dev/null
+"$python" - "$tmp/cert-cal" <<'PY'
+import json, os, sys
+import h5py
+folder = sys.argv[1]
+result = json.load(open(os.path.join(folder, "calibration.json")))
+c = result["certificate"]
+assert c["certified"] and c["gap"] <= 0.02 and c["stop_reason"] == "gap reached", c
+assert c["upper_bound"] >= c["best"] and c["best"] >= c["search_objective"], c
+assert abs(result["cost"]["estimate"]["phi"] - c["best"]) <= 1e-9 * c["best"], (result["cost"], c["best"])
+assert c["free_parameters"] == ["yaw_deg", "tx_m", "ty_m"] and c["regions"], c
+with h5py.File(os.path.join(folder, "certify.h5"), "r") as f:
+    boxes = f["/certificate/boxes/upper_bound"][()]
+    assert len(boxes) == c["boxes"] and abs(f["/certificate"].attrs["gap"] - c["gap"]) < 1e-15
+    assert boxes[0] >= c["upper_bound"] * (1 - 1e-12)  # a part's bound never exceeds its whole's
+assert os.path.getsize(os.path.join(folder, "certify.png")) > 10000
+PY
+echo "ok: a certified optimum, its certificate, certify.h5 and the figure"

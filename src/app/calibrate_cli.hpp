@@ -2,6 +2,7 @@
 // The calibrate command's settings, shared with the demo that runs the same flow.
 #include <string>
 
+#include "certify_cli.hpp"
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "work_budget.hpp"
@@ -32,6 +33,7 @@ struct CalibrateCli {
   WorkBudget budget;
   std::string estimate_time_offset;   // "RANGE_MS:STEP_MS" around --lidar-time-offset-ms
   std::string estimate_range_offset;  // "RANGE_M:STEP_M" around the dataset's range offset
+  CertifyCli certify;
 };
 
 // --algorithm, --max-evals, --initial-step-deg/-m, --starts and --no-phi-stage: every command that calibrates.

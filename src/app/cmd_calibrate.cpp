@@ -18,6 +18,7 @@
 #include "liraco/pipeline/overlay_export.hpp"
 #include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/pipeline/calibration_record.hpp"
+#include "liraco/pipeline/certificate_file.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/profile_uncertainty.hpp"
 #include "liraco/search/reported_uncertainty.hpp"
@@ -158,6 +159,17 @@ void write_curves(const CalibrateCli& cli, const Dataset& dataset, const CostFun
   std::cout << "wrote " << path << " (six 1-D curves around the estimate, " << info.evaluations << " evaluations)\n";
 }
 
+void print_certificate(const nlohmann::json& out) {
+  if (!out.contains("certificate")) return;
+  const auto& c = out["certificate"];
+  std::cout << std::defaultfloat << std::setprecision(4) << "certificate: " << (c["certified"].get<bool>() ? "certified" : "NOT certified")
+            << ", gap " << 100.0 * c["gap"].get<double>() << "% (target " << 100.0 * c["target_gap"].get<double>()
+            << "%, " << c["stop_reason"].get<std::string>() << "), " << c["boxes"] << " boxes, " << c["evaluations"]
+            << " evaluations, " << c["regions"].size() << " near-optimal region(s); the search's optimum is within "
+            << 100.0 * c["search_gap"].get<double>() << "% of the upper bound"
+            << (c["adopted"].get<bool>() ? " (the better point found is the estimate)" : "") << '\n';
+}
+
 }  // namespace
 
 void print_secondary(const char* label, const std::optional<SecondaryCurve>& curve, const char* unit) {
@@ -178,13 +190,15 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
   settings.progress = progress.callback();
+  settings.certify = cli.certify.resolve();
+  if (settings.certify) settings.certify_progress = certify_progress();
   return settings;
 }
 
 // The output folder can be made and takes files; checked first, so a long search does not end
 // in a write that fails. The folders the probe makes are removed again, so a run that fails
 // later leaves nothing behind.
-void probe_output_folder(const std::string& out_dir, bool curves) {
+void probe_output_folder(const std::string& out_dir, bool curves, bool certify) {
   if (out_dir.empty()) throw InputError("--out", "an output folder must be named");
   std::error_code error;
   std::filesystem::path first_made;
@@ -197,6 +211,7 @@ void probe_output_folder(const std::string& out_dir, bool curves) {
   if (error) throw InputError(out_dir, "cannot create the output folder: " + error.message());
   try {
     check_output_writable((std::filesystem::path(out_dir) / "calibration.json").string());
+    if (certify) check_output_writable((std::filesystem::path(out_dir) / "certify.h5").string());
     if (curves) {
       const std::string landscape = (std::filesystem::path(out_dir) / "landscape.h5").string();
       check_output_writable(landscape);
@@ -224,9 +239,9 @@ int run_calibrate(CalibrateCli& cli) {
     if (cli.overlay_frame < 0) throw std::invalid_argument("--overlay-frame must not be negative");
     Progress progress("global search", 0);
     const PipelineSettings settings = pipeline_settings(cli, progress);
-    settings.validate();
+    settings.validate_with(cli.engine);
     check_global_budget(cli);
-    probe_output_folder(cli.out_dir, !cli.no_curves);
+    probe_output_folder(cli.out_dir, !cli.no_curves, cli.certify.certify);
     const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
     if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
       throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
@@ -247,7 +262,13 @@ int run_calibrate(CalibrateCli& cli) {
     write_file_atomically(path, out.dump(2) + "\n");
     write_file_atomically((std::filesystem::path(cli.out_dir) / "T_radar_lidar.txt").string(),
                           format_boreas_transform(T_from_xi(result.xi, mount)));
+    if (calibration.report.certified) {
+      const std::string certify_path = (std::filesystem::path(cli.out_dir) / "certify.h5").string();
+      write_certificate_file(certify_path, calibration.report.certified->certificate);
+      std::cout << "wrote " << certify_path << '\n';
+    }
     print_summary(out);
+    print_certificate(out);
     std::cout << "wrote " << path << '\n';
     write_curves(cli, dataset, calibration.cost, mount, result);
     write_figures(cli, dataset, calibration.cost, mount, result);
@@ -308,6 +329,7 @@ CommandRunner add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--candidates", cli->global_options.candidates, "global: distinct coarse maxima refined")
       ->capture_default_str();
+  cli->certify.add_to(*command);
   cli->budget.add_to(*command);
   return [cli]() { return run_calibrate(*cli); };
 }

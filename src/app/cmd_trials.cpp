@@ -11,6 +11,7 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/hdf5_file.hpp"
+#include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/io/pending_output.hpp"
@@ -38,6 +39,7 @@ struct TrialsCli {
   std::string thresholds = "30:60,50:80,70:100";
   bool no_model_spread = false;
   std::string prior;
+  CertifyCli certify;
   WorkBudget budget;
 };
 
@@ -143,6 +145,13 @@ void print_table(const TrialsCli& cli, const TrialsResult& r) {
   std::cout << "success (|error| <= " << std::setprecision(2);
   for (int k = 0; k < 6; ++k) std::cout << (k ? ", " : "") << cli.trials.success_tolerance[k];
   std::cout << "): " << r.successes() << " of " << r.ends.size() << '\n';
+  if (!r.certified_gap.empty()) {
+    double widest = 0.0;
+    for (double gap : r.certified_gap) widest = std::max(widest, gap);
+    std::cout << "certified (phi's branch-and-bound, gaps up to " << std::setprecision(3) << 100.0 * widest
+              << "%): the search was already at the certified optimum in " << r.searches_within_gap() << " of "
+              << r.ends.size() << " trials\n";
+  }
 }
 
 }  // namespace
@@ -158,6 +167,7 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--spread-m", t.spread_m, "guesses within reference +- this [m]")->capture_default_str();
   command->add_option("--seed", t.seed, "seed of the guesses and of each calibration's starts")->capture_default_str();
   add_optimiser_options(*command, t.calibration);
+  cli->certify.add_to(*command);
   command->add_option("--reference", cli->reference, "truth, a result FILE, or xi")->capture_default_str();
   command->add_option("--lock", cli->lock, "parameters held at the reference");
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster; a better point on them is not adopted)");
@@ -185,6 +195,12 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
+    cli->trials.certify = cli->certify.resolve();
+    if (cli->trials.certify) {
+      PipelineSettings check;
+      check.certify = cli->trials.certify;
+      check.validate_with(cli->engine);
+    }
     check_antenna_tilt_sigma(cli->trials.antenna_tilt_sigma_deg);
     cli->trials.calibration.locked = parse_locked_parameters(cli->lock);
     cli->trials.success_tolerance = parse_tolerance(cli->tolerance);

@@ -25,6 +25,14 @@ void write_trials_result(Hdf5File& file, const std::string& group, const TrialsR
   for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
   write_vector("/success", success);
   const std::string object = group.empty() ? "/" : group;
+  if (!r.certified_gap.empty()) {
+    write_vector("/certified_gap", r.certified_gap);
+    write_vector("/search_gap", r.search_gap);
+    write_vector("/certified_best", r.certified_best);
+    write_vector("/certified_adopted", std::vector<double>(r.certified_adopted.begin(), r.certified_adopted.end()));
+    write_vector("/search_within_gap", std::vector<double>(r.search_within_gap.begin(), r.search_within_gap.end()));
+    file.set_attribute(object, "searches_within_gap", static_cast<std::int64_t>(r.searches_within_gap()));
+  }
   file.set_attribute(object, "mean_error", std::vector<double>(r.mean_error.begin(), r.mean_error.end()));
   file.set_attribute(object, "std_error", std::vector<double>(r.std_error.begin(), r.std_error.end()));
   if (!r.reported_sigma.empty()) {
