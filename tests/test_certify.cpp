@@ -303,3 +303,74 @@ TEST(BranchAndBound, CertifiedOptimumMatchesAnExhaustiveGridPlusRefinement) {
   EXPECT_NEAR(c.optimum[3], kTruth[3], 0.03);
   EXPECT_NEAR(c.optimum[4], kTruth[4], 0.03);
 }
+
+namespace {
+
+// The best of an exhaustive grid over the box's free parameters (`steps` a parameter), then a
+// bounded local search from it.
+double grid_plus_refinement(const CostFunction& cost, const MountRotation& mount, const XiBox& box,
+                            const std::array<bool, 6>& locked, int steps) {
+  std::vector<int> free;
+  for (int k = 0; k < 6; ++k)
+    if (!locked[k]) free.push_back(k);
+  double best = -1.0;
+  Xi best_xi = box.lower;
+  std::vector<int> index(free.size(), 0);
+  while (true) {
+    Xi xi = box.lower;
+    for (std::size_t j = 0; j < free.size(); ++j)
+      xi[free[j]] = box.lower[free[j]] + (box.upper[free[j]] - box.lower[free[j]]) * index[j] / (steps - 1.0);
+    const double value = cost.objective(T_from_xi(xi, mount));
+    if (value > best) best = value, best_xi = xi;
+    std::size_t j = 0;
+    while (j < free.size() && ++index[j] == steps) index[j++] = 0;
+    if (j == free.size()) break;
+  }
+  CalibrationOptions refinement;
+  refinement.locked = locked;
+  return std::max(best, refine_locally(cost, mount, best_xi, box.lower, box.upper, refinement).objective);
+}
+
+}  // namespace
+
+TEST(BranchAndBound, SixDofOnASmallSimulatedSetMatchesAGridPlusRefinement) {
+  const CostFunction cost = small_cost();
+  const MountRotation mount = mount_from_name("rx180");
+  const std::array<bool, 6> locked{};
+  XiBox box{kTruth, kTruth};
+  for (int k = 0; k < 6; ++k) {
+    const double w = xi_param_is_angle(k) ? 0.04 : 0.008;
+    box.lower[k] -= w, box.upper[k] += w;
+  }
+  const double reference = grid_plus_refinement(cost, mount, box, locked, 4);
+  CertifyOptions options;
+  options.gap = 0.05;
+  options.max_boxes = 30000;
+  const Xi guess{kTruth[0] + 0.03, kTruth[1] - 0.03, kTruth[2] + 0.03, kTruth[3], kTruth[4] + 0.005, kTruth[5] - 0.005};
+  const Certificate c = certify_phi(cost, mount, box, locked, guess, CalibrationOptions{}, options);
+  ASSERT_TRUE(c.certified) << c.stop_reason << ", gap " << c.gap << " after " << c.boxes << " boxes";
+  EXPECT_GE(c.best, reference * (1.0 - c.target_gap));
+  EXPECT_GE(c.upper_bound, reference);
+}
+
+TEST(BranchAndBound, OrrYawAndTranslationMatchAGridPlusRefinement) {
+  LIRACO_REQUIRE_SHARED(dir, "orr-2019-01-10-14-36-48");
+  DatasetOptions reading;
+  reading.pairing = Pairing::kOverlap;
+  const Dataset dataset = load_dataset(dir, reading);
+  const CostFunction cost(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m), {});
+  const std::array<bool, 6> locked{true, true, false, false, false, true};
+  // Around the optimum of the frusta as recorded (docs/performance.md, "Certified optimum").
+  const Xi centre{-0.2865, 0.4584, 0.41, -0.33, -0.52, 0.2819};
+  XiBox box{centre, centre};
+  box.lower[2] -= 0.3, box.upper[2] += 0.3;
+  for (int k : {3, 4}) box.lower[k] -= 0.06, box.upper[k] += 0.06;
+  const double reference = grid_plus_refinement(cost, dataset.mount, box, locked, 9);
+  CertifyOptions options;
+  options.gap = 0.03;
+  CalibrationOptions refinement;
+  const Certificate c = certify_phi(cost, dataset.mount, box, locked, centre, refinement, options);
+  ASSERT_TRUE(c.certified) << c.stop_reason << ", gap " << c.gap << " after " << c.boxes << " boxes";
+  EXPECT_GE(c.best, reference * (1.0 - c.target_gap));
+  EXPECT_GE(c.upper_bound, reference);
+}

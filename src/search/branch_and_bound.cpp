@@ -127,146 +127,200 @@ void CertifyOptions::validate() const {
     throw std::invalid_argument("the certify box widths must be positive numbers");
 }
 
+namespace {
+
+// One branch-and-bound run: the tree, the queue of open boxes and the largest bound of the boxes
+// settled (pruned or left as leaves) -- together what the certified upper bound is over.
+class BranchAndBound {
+ public:
+  BranchAndBound(const BranchAndBoundProblem& problem, const XiBox& box, const std::array<bool, 6>& locked,
+                 const CertifyOptions& options, const std::function<void(const GapStep&)>& progress)
+      : problem_(problem), box_(box), locked_(locked), options_(options), progress_(progress),
+        start_(std::chrono::steady_clock::now()) {
+    out_.target_gap = options.gap;
+    out_.box = box;
+    out_.locked = locked;
+    out_.characteristic_range_m = options.characteristic_range_m;
+  }
+
+  Certificate run(const Xi& incumbent) {
+    add_box(box_.lower, box_.upper, nullptr, false);
+    Xi seed = incumbent;
+    for (int k = 0; k < 6; ++k) seed[k] = std::clamp(seed[k], box_.lower[k], box_.upper[k]);
+    found(out_.tree[0], seed, problem_.evaluate(seed));
+    ++out_.evaluations;
+    open_.push({out_.tree[0].bound, 0});
+    record();
+    out_.stop_reason = "no box left";
+    while (!open_.empty() && !should_stop()) {
+      const std::size_t id = open_.top().second;
+      open_.pop();
+      step(id);
+    }
+    finish();
+    return std::move(out_);
+  }
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  bool within_gap(double bound) const { return bound - out_.best <= options_.gap * std::abs(out_.best); }
+  double upper_bound() const {
+    return std::max({out_.best, settled_max_, open_.empty() ? -INFINITY : open_.top().first});
+  }
+
+  // A point found inside a box: the box's best and perhaps the best of all.
+  void found(SearchBox& b, const Xi& xi, double value) {
+    if (value > b.best_value) b.best_value = value, b.best_xi = xi;
+    if (value > out_.best) out_.best = value, out_.optimum = xi;
+  }
+
+  // `from`: the box split (a part is bounded by its whole's bound too); `inherit`: take its best
+  // point when that lies inside. A centre that cannot score within the gap of the best (its bound
+  // is below) is not evaluated: NaN in the record.
+  std::size_t add_box(const Xi& lower, const Xi& upper, const SearchBox* from, bool inherit) {
+    SearchBox b;
+    b.lower = lower, b.upper = upper;
+    b.parent = from ? from->self : -1;
+    b.depth = from ? from->depth + 1 : 0;
+    b.refined = from && from->refined;
+    b.self = static_cast<std::int64_t>(out_.tree.size());
+    b.bound = problem_.upper_bound(centre_of(b), half_width_of(b));
+    if (from) b.bound = std::min(b.bound, from->bound);
+    const bool worth = !from || b.bound >= out_.best - options_.gap * std::abs(out_.best);
+    b.centre_value = worth ? problem_.evaluate(centre_of(b)) : NAN;
+    b.best_xi = centre_of(b), b.best_value = worth ? b.centre_value : -INFINITY;
+    out_.evaluations += worth ? 1 : 0;
+    ++out_.boxes;
+    if (!from) out_.best = b.centre_value, out_.optimum = b.best_xi;
+    found(b, b.best_xi, b.best_value);
+    if (from && inherit && inside(from->best_xi, {lower, upper})) found(b, from->best_xi, from->best_value);
+    out_.tree.push_back(b);
+    return out_.tree.size() - 1;
+  }
+
+  bool should_stop() {
+    if (within_gap(open_.top().first)) {
+      out_.stop_reason = "gap reached";
+      return true;
+    }
+    if (out_.boxes + 2 > options_.max_boxes) {
+      out_.stop_reason = "box budget";
+      return true;
+    }
+    if (options_.max_seconds > 0.0 && elapsed() > options_.max_seconds) {
+      out_.stop_reason = "time budget";
+      return true;
+    }
+    return false;
+  }
+
+  void settle(std::size_t id, BoxFate fate) {
+    out_.tree[id].fate = fate;
+    settled_max_ = std::max(settled_max_, out_.tree[id].bound);
+  }
+
+  // The box with the highest bound: refined once when small and near the best, then split (or
+  // left as a leaf when too small to split).
+  void step(std::size_t id) {
+    double width = 0.0;
+    const int k = widest_parameter(out_.tree[id], locked_, options_.characteristic_range_m, width);
+    if (problem_.refine && !out_.tree[id].refined && width <= options_.refine_width_m &&
+        out_.tree[id].best_value >= out_.best - kRefineShare * std::abs(out_.best)) {
+      refine(id);
+      if (within_gap(out_.tree[id].bound)) {
+        settle(id, BoxFate::kPruned);
+        record();
+        return;
+      }
+    }
+    if (k < 0 || width <= options_.min_width_m) {
+      settle(id, BoxFate::kLeaf);
+      return;
+    }
+    split(id, k);
+    record();
+  }
+
+  // One bounded local search from the box's centre, within the box widened by its own width.
+  void refine(std::size_t id) {
+    SearchBox& b = out_.tree[id];
+    b.refined = true;
+    Xi lower{}, upper{};
+    for (int j = 0; j < 6; ++j) {
+      const double w = b.upper[j] - b.lower[j];
+      lower[j] = std::max(box_.lower[j], b.lower[j] - w);
+      upper[j] = std::min(box_.upper[j], b.upper[j] + w);
+    }
+    const LocalResult local = problem_.refine(centre_of(b), lower, upper);
+    out_.evaluations += local.evaluations;
+    ++out_.refinements;
+    if (inside(local.xi, {b.lower, b.upper}))
+      found(b, local.xi, local.objective);
+    else if (local.objective > out_.best)
+      out_.best = local.objective, out_.optimum = local.xi;
+  }
+
+  void split(std::size_t id, int k) {
+    out_.tree[id].fate = BoxFate::kSplit;
+    const SearchBox whole = out_.tree[id];  // a copy: adding boxes moves the tree
+    const double middle = 0.5 * (whole.lower[k] + whole.upper[k]);
+    Xi upper_of_low = whole.upper, lower_of_high = whole.lower;
+    upper_of_low[k] = middle, lower_of_high[k] = middle;
+    const bool in_low = inside(whole.best_xi, {whole.lower, upper_of_low});
+    const std::size_t parts[2] = {add_box(whole.lower, upper_of_low, &whole, true),
+                                  add_box(lower_of_high, whole.upper, &whole, !in_low)};
+    for (std::size_t part : parts) {
+      if (within_gap(out_.tree[part].bound))
+        settle(part, BoxFate::kPruned);
+      else
+        open_.push({out_.tree[part].bound, part});
+    }
+  }
+
+  void record() {
+    GapStep step;
+    step.seconds = elapsed(), step.boxes = out_.boxes, step.best = out_.best;
+    step.upper_bound = upper_bound();
+    out_.trace.push_back(step);
+    if (progress_) progress_(step);
+  }
+
+  void finish() {
+    out_.upper_bound = upper_bound();
+    out_.gap = out_.best != 0.0 ? (out_.upper_bound - out_.best) / std::abs(out_.best)
+                                : (out_.upper_bound > 0.0 ? INFINITY : 0.0);
+    out_.certified = out_.gap <= options_.gap;
+    if (out_.certified) out_.stop_reason = "gap reached";
+    out_.seconds = elapsed();
+    // The optimum may have come from a local search that left its box: give it to the box holding it.
+    for (SearchBox& b : out_.tree)
+      if (b.fate != BoxFate::kSplit && inside(out_.optimum, {b.lower, b.upper})) {
+        found(b, out_.optimum, out_.best);
+        break;
+      }
+    out_.regions = near_optimal_regions(out_.tree, out_);
+    if (out_.trace.empty() || out_.trace.back().boxes != out_.boxes) record();
+  }
+
+  const BranchAndBoundProblem& problem_;
+  const XiBox box_;
+  const std::array<bool, 6> locked_;
+  const CertifyOptions options_;
+  const std::function<void(const GapStep&)>& progress_;
+  const std::chrono::steady_clock::time_point start_;
+  Certificate out_;
+  std::priority_queue<std::pair<double, std::size_t>> open_;  // (bound, box)
+  double settled_max_ = -INFINITY;
+};
+
+}  // namespace
+
 Certificate branch_and_bound(const BranchAndBoundProblem& problem, const XiBox& box, const std::array<bool, 6>& locked,
                              const Xi& incumbent, const CertifyOptions& options,
                              const std::function<void(const GapStep&)>& progress) {
   options.validate();
   if (options.characteristic_range_m <= 0.0) throw std::invalid_argument("the characteristic range must be positive");
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  Certificate out;
-  out.target_gap = options.gap;
-  out.box = box;
-  out.locked = locked;
-  out.characteristic_range_m = options.characteristic_range_m;
-  std::vector<SearchBox>& tree = out.tree;
-  // A point found inside a box: the box's best and perhaps the best of all.
-  const auto found = [&](SearchBox& b, const Xi& xi, double value) {
-    if (value > b.best_value) b.best_value = value, b.best_xi = xi;
-    if (value > out.best) out.best = value, out.optimum = xi;
-  };
-  // `from`: the box split (its bound caps this one's); `inherit`: take its best point if inside.
-  const auto add_box = [&](const Xi& lower, const Xi& upper, std::int64_t parent, int depth, bool refined,
-                           const SearchBox* from, bool inherit) {
-    SearchBox b;
-    b.lower = lower, b.upper = upper, b.parent = parent, b.depth = depth, b.refined = refined;
-    // A part of a box is bounded by the whole's bound too.
-    b.bound = problem.upper_bound(centre_of(b), half_width_of(b));
-    if (from) b.bound = std::min(b.bound, from->bound);
-    // The centre cannot score above the bound: below the best less the gap it cannot improve
-    // the best or mark a near-optimal region, and is not evaluated (NaN in the record).
-    const bool worth = out.boxes == 0 || b.bound >= out.best - options.gap * std::abs(out.best);
-    b.centre_value = worth ? problem.evaluate(centre_of(b)) : NAN;
-    b.best_xi = centre_of(b), b.best_value = worth ? b.centre_value : -INFINITY;
-    out.evaluations += worth ? 1 : 0;
-    ++out.boxes;
-    if (out.boxes == 1) out.best = b.centre_value, out.optimum = b.best_xi;
-    found(b, b.best_xi, b.best_value);
-    if (from && inherit && inside(from->best_xi, {lower, upper})) found(b, from->best_xi, from->best_value);
-    tree.push_back(b);
-    return tree.size() - 1;
-  };
-  add_box(box.lower, box.upper, -1, 0, false, nullptr, false);
-  Xi seed = incumbent;
-  for (int k = 0; k < 6; ++k) seed[k] = std::clamp(seed[k], box.lower[k], box.upper[k]);
-  found(tree[0], seed, problem.evaluate(seed));
-  ++out.evaluations;
-
-  const auto within_gap = [&](double bound) { return bound - out.best <= options.gap * std::abs(out.best); };
-  double settled_max = -INFINITY;  // the largest bound of the boxes pruned or left as leaves
-  using Entry = std::pair<double, std::size_t>;
-  std::priority_queue<Entry> open;
-  open.push({tree[0].bound, 0});
-  const auto record = [&] {
-    GapStep step;
-    step.seconds = elapsed(), step.boxes = out.boxes, step.best = out.best;
-    step.upper_bound = std::max({out.best, settled_max, open.empty() ? -INFINITY : open.top().first});
-    out.trace.push_back(step);
-    if (progress) progress(step);
-  };
-  record();
-  out.stop_reason = "no box left";
-  while (!open.empty()) {
-    const auto [bound, id] = open.top();
-    if (within_gap(bound)) {
-      out.stop_reason = "gap reached";
-      break;
-    }
-    if (out.boxes + 2 > options.max_boxes) {
-      out.stop_reason = "box budget";
-      break;
-    }
-    if (options.max_seconds > 0.0 && elapsed() > options.max_seconds) {
-      out.stop_reason = "time budget";
-      break;
-    }
-    open.pop();
-    double width = 0.0;
-    const int k = widest_parameter(tree[id], locked, options.characteristic_range_m, width);
-    // A local search where a small box's centre already scores near the best (within 5%).
-    if (problem.refine && !tree[id].refined && width <= options.refine_width_m &&
-        tree[id].best_value >= out.best - kRefineShare * std::abs(out.best)) {
-      tree[id].refined = true;
-      Xi lower{}, upper{};
-      for (int j = 0; j < 6; ++j) {
-        const double w = tree[id].upper[j] - tree[id].lower[j];
-        lower[j] = std::max(box.lower[j], tree[id].lower[j] - w);
-        upper[j] = std::min(box.upper[j], tree[id].upper[j] + w);
-      }
-      const LocalResult local = problem.refine(centre_of(tree[id]), lower, upper);
-      out.evaluations += local.evaluations;
-      ++out.refinements;
-      if (inside(local.xi, {tree[id].lower, tree[id].upper}))
-        found(tree[id], local.xi, local.objective);
-      else if (local.objective > out.best)
-        out.best = local.objective, out.optimum = local.xi;
-      if (within_gap(bound)) {
-        tree[id].fate = BoxFate::kPruned;
-        settled_max = std::max(settled_max, bound);
-        record();
-        continue;
-      }
-    }
-    if (k < 0 || width <= options.min_width_m) {
-      tree[id].fate = BoxFate::kLeaf;
-      settled_max = std::max(settled_max, bound);
-      continue;
-    }
-    tree[id].fate = BoxFate::kSplit;
-    const double middle = 0.5 * (tree[id].lower[k] + tree[id].upper[k]);
-    const SearchBox parent = tree[id];
-    Xi upper_of_low = parent.upper, lower_of_high = parent.lower;
-    upper_of_low[k] = middle, lower_of_high[k] = middle;
-    const std::size_t low = add_box(parent.lower, upper_of_low, static_cast<std::int64_t>(id), parent.depth + 1,
-                                    parent.refined, &parent, true);
-    const bool in_low = inside(parent.best_xi, {parent.lower, upper_of_low});
-    const std::size_t high = add_box(lower_of_high, parent.upper, static_cast<std::int64_t>(id), parent.depth + 1,
-                                     parent.refined, &parent, !in_low);
-    const std::size_t children[2] = {low, high};
-    for (std::size_t child : children) {
-      if (within_gap(tree[child].bound)) {
-        tree[child].fate = BoxFate::kPruned;
-        settled_max = std::max(settled_max, tree[child].bound);
-      } else {
-        open.push({tree[child].bound, child});
-      }
-    }
-    record();
-  }
-  out.upper_bound = std::max({out.best, settled_max, open.empty() ? -INFINITY : open.top().first});
-  out.gap = out.best != 0.0 ? (out.upper_bound - out.best) / std::abs(out.best) : (out.upper_bound > 0.0 ? INFINITY : 0.0);
-  out.certified = out.gap <= options.gap;
-  if (out.certified) out.stop_reason = "gap reached";
-  out.seconds = elapsed();
-  // The optimum may have come from a local search that left its box: give it to the box holding it.
-  for (SearchBox& b : tree)
-    if (b.fate != BoxFate::kSplit && inside(out.optimum, {b.lower, b.upper})) {
-      found(b, out.optimum, out.best);
-      break;
-    }
-  out.regions = near_optimal_regions(tree, out);
-  if (out.trace.empty() || out.trace.back().boxes != out.boxes) record();
-  return out;
+  return BranchAndBound(problem, box, locked, options, progress).run(incumbent);
 }
 
 Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, const XiBox& box,

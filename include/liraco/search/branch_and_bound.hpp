@@ -36,7 +36,8 @@ struct SearchBox {
   double centre_value = 0.0;
   Xi best_xi{};  // the best point known inside: the centre, or the guess or a local search's end
   double best_value = 0.0;
-  std::int64_t parent = -1;
+  std::int64_t self = 0;     // its index in the tree
+  std::int64_t parent = -1;  // the box it was split from
   int depth = 0;
   BoxFate fate = BoxFate::kOpen;
   bool refined = false;  // this box or an ancestor had its local search
