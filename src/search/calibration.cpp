@@ -85,7 +85,7 @@ void CalibrationOptions::validate() const {
     throw std::invalid_argument("bounds must be at most 180 deg and 100 m");
   if (polish_rounds < 0 || polish_rounds > 100 || !(polish_step_deg > 0.0) || !(polish_step_m > 0.0))
     throw std::invalid_argument("--polish-rounds must not be negative and the polish steps must be positive");
-  if (start_spread_deg > bound_deg || start_spread_m > bound_m)
+  if (random_starts > 0 && (start_spread_deg > bound_deg || start_spread_m > bound_m))
     throw std::invalid_argument("random starts must lie inside the bounds (spread <= bound)");
   if (std::all_of(locked.begin(), locked.end(), [](bool b) { return b; }))
     throw std::invalid_argument("all six parameters are locked: nothing to calibrate");
