@@ -166,7 +166,8 @@ void print_certificate(const nlohmann::json& out) {
             << ", gap " << 100.0 * c["gap"].get<double>() << "% (target " << 100.0 * c["target_gap"].get<double>()
             << "%, " << c["stop_reason"].get<std::string>() << "), " << c["boxes"] << " boxes, " << c["evaluations"]
             << " evaluations, " << c["regions"].size() << " near-optimal region(s); the search's optimum is within "
-            << 100.0 * c["search_gap"].get<double>() << "% of the upper bound"
+            << 100.0 * c["search_shortfall"].get<double>() << "% below the best found and "
+            << 100.0 * c["search_gap"].get<double>() << "% below the upper bound"
             << (c["adopted"].get<bool>() ? " (the better point found is the estimate)" : "") << '\n';
 }
 

@@ -146,11 +146,12 @@ void print_table(const TrialsCli& cli, const TrialsResult& r) {
   for (int k = 0; k < 6; ++k) std::cout << (k ? ", " : "") << cli.trials.success_tolerance[k];
   std::cout << "): " << r.successes() << " of " << r.ends.size() << '\n';
   if (!r.certified_gap.empty()) {
-    double widest = 0.0;
+    double widest = 0.0, shortfall = 0.0;
     for (double gap : r.certified_gap) widest = std::max(widest, gap);
+    for (double s : r.search_shortfall) shortfall = std::max(shortfall, s);
     std::cout << "certified (phi's branch-and-bound, gaps up to " << std::setprecision(3) << 100.0 * widest
               << "%): the search was already at the certified optimum in " << r.searches_within_gap() << " of "
-              << r.ends.size() << " trials\n";
+              << r.ends.size() << " trials (its end at most " << 100.0 * shortfall << "% below the best found)\n";
   }
 }
 

@@ -28,6 +28,7 @@ void write_trials_result(Hdf5File& file, const std::string& group, const TrialsR
   if (!r.certified_gap.empty()) {
     write_vector("/certified_gap", r.certified_gap);
     write_vector("/search_gap", r.search_gap);
+    write_vector("/search_shortfall", r.search_shortfall);
     write_vector("/certified_best", r.certified_best);
     write_vector("/certified_adopted", std::vector<double>(r.certified_adopted.begin(), r.certified_adopted.end()));
     write_vector("/search_within_gap", std::vector<double>(r.search_within_gap.begin(), r.search_within_gap.end()));

@@ -82,12 +82,8 @@ int bin_at(const OccupancyGrid& grid, double r) {
   return static_cast<int>(std::floor(u));
 }
 
-}  // namespace
-
-namespace {
-
-// Where a point at centre (x, y, z) can be, rho sideways and rho_z in height, and what it can score
-// there in a grid seen from one frame (the sweep's, or one row's own for posed frusta).
+// How far a point can be from where the box's centre puts it: rho sideways, and the least |z|
+// it can reach.
 struct PointReach {
   double rho, z_min;
 };

@@ -59,7 +59,8 @@ void certify_estimate(const CostFunction& cost, const MountRotation& mount, cons
                                       settings.calibration, *settings.certify, settings.certify_progress);
   const Certificate& c = certified.certificate;
   certified.search_gap = c.best != 0.0 ? (c.upper_bound - certified.search_objective) / std::abs(c.best) : c.gap;
-  certified.search_within_gap = certified.search_gap <= c.target_gap;
+  certified.search_shortfall = c.best != 0.0 ? (c.best - certified.search_objective) / std::abs(c.best) : 0.0;
+  certified.search_within_gap = certified.search_shortfall <= c.target_gap;
   report.result.evaluations += c.evaluations;
   if (c.best > report.result.objective) {
     report.result.xi = c.optimum;

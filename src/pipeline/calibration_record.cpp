@@ -196,6 +196,7 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
     out["certificate"] = certificate_json(report.certified->certificate);
     out["certificate"]["search_objective"] = report.certified->search_objective;
     out["certificate"]["search_gap"] = report.certified->search_gap;
+    out["certificate"]["search_shortfall"] = report.certified->search_shortfall;
     out["certificate"]["search_within_gap"] = report.certified->search_within_gap;
     out["certificate"]["adopted"] = report.certified->adopted;
   }

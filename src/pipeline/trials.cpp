@@ -38,6 +38,7 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   if (report.certified) {
     result.certified_gap.push_back(report.certified->certificate.gap);
     result.search_gap.push_back(report.certified->search_gap);
+    result.search_shortfall.push_back(report.certified->search_shortfall);
     result.certified_best.push_back(report.certified->certificate.best);
     result.certified_adopted.push_back(report.certified->adopted);
     result.search_within_gap.push_back(report.certified->search_within_gap);

@@ -51,8 +51,9 @@ struct PipelineSettings {
 struct CertifiedEstimate {
   Certificate certificate;
   double search_objective = 0.0;  // the search's optimum before the branch-and-bound
-  double search_gap = 0.0;         // (upper bound - search's optimum) / best
-  bool search_within_gap = false;  // search_gap <= the target: the search's optimum was certified
+  double search_gap = 0.0;         // (upper bound - search's optimum) / best: its own certificate
+  double search_shortfall = 0.0;   // (best - search's optimum) / best: how much better the best found is
+  bool search_within_gap = false;  // search_shortfall <= the target: the search was at the optimum
   bool adopted = false;            // the branch-and-bound found a better point: now the estimate
 };
 

@@ -44,9 +44,9 @@ struct TrialsResult {
   std::vector<bool> success;  // against the reference, free parameters only
   // With certify: per trial the certified gap, the search's own gap to the upper bound, the
   // certified best, and whether the branch-and-bound's better point became the end.
-  std::vector<double> certified_gap, search_gap, certified_best;
+  std::vector<double> certified_gap, search_gap, search_shortfall, certified_best;
   std::vector<bool> certified_adopted;
-  std::vector<bool> search_within_gap;  // the search's end was within the target gap of the upper bound
+  std::vector<bool> search_within_gap;  // the search's end was within the target gap of the certified best
   int searches_within_gap() const;      // trials whose search was already at the certified optimum
   std::array<double, 6> mean_error{}, std_error{};
   std::array<double, 6> median_reported_sigma{};
