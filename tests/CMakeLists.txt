@@ -3,13 +3,19 @@ include(GoogleTest)
 
 set(LIRACO_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real sensor data (read-only, optional)")
 
+# ctest -j runs two OpenMP programs on the cores at once; libgomp's default idle spin (300000 polls
+# at every barrier) then steals the other program's core: two copies of one test took 10.5 s each
+# against 2.9 s alone. A short spin keeps a test alone as fast (3.0 s) and two at once at 4.6 s.
+set(LIRACO_TEST_ENVIRONMENT "GOMP_SPINCOUNT=1000")
+
 function(liraco_test name)
   add_executable(${name} ${name}.cpp test_support.cpp)
   # GCC 12 reports false array-bounds errors inside Eigen's SSE code for small dynamic vectors.
   target_compile_options(${name} PRIVATE ${LIRACO_WARNINGS} -Wno-array-bounds)
   target_compile_definitions(${name} PRIVATE LIRACO_SHARED_DATA="${LIRACO_SHARED_DATA}")
   target_link_libraries(${name} PRIVATE liraco_core GTest::gtest_main)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "${LIRACO_TEST_ENVIRONMENT}")
 endfunction()
 
 liraco_test(test_geometry)
@@ -51,7 +57,11 @@ if(LIRACO_PYTHON_MODULE_DIR)
   add_test(NAME python_module COMMAND ${LIRACO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${LIRACO_PYTHON_MODULE_DIR};LIRACO_EXE=$<TARGET_FILE:liraco>;LIRACO_ORR=${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48")
+    "${LIRACO_TEST_ENVIRONMENT};PYTHONPATH=${LIRACO_PYTHON_MODULE_DIR};LIRACO_EXE=$<TARGET_FILE:liraco>;LIRACO_ORR=${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48")
 endif()
+
+get_directory_property(liraco_script_tests TESTS)
+list(REMOVE_ITEM liraco_script_tests python_module)
+set_tests_properties(${liraco_script_tests} PROPERTIES ENVIRONMENT "${LIRACO_TEST_ENVIRONMENT}")
 
 add_subdirectory(fuzz)

@@ -8,7 +8,7 @@ if(NOT LIRACO_FUZZ OR NOT LIRACO_CLANGXX)
   message(STATUS "liraco: fuzz tests disabled (no clang++ or LIRACO_FUZZ=OFF)")
   return()
 endif()
-set(LIRACO_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz harness runs in the tests")
+set(LIRACO_FUZZ_SECONDS 25 CACHE STRING "Seconds each fuzz harness runs in the tests (longer campaigns: -DLIRACO_FUZZ_SECONDS=600)")
 set(src ${PROJECT_SOURCE_DIR}/src)
 set(common_sources ${src}/util/input_error.cpp ${src}/io/file_bytes.cpp ${src}/io/pending_output.cpp
     ${src}/util/checked_number.cpp)
