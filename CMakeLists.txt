@@ -5,6 +5,7 @@ option(LIRACO_BUILD_TESTS "Build the unit tests" ON)
 option(LIRACO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LIRACO_FUZZ "Build the libFuzzer harnesses with clang (found automatically)" ON)
 option(LIRACO_PYTHON_MODULE "Build the Python module (when pybind11 is found)" ON)
+option(LIRACO_MPI "Run across MPI ranks under mpirun (when an MPI is found: Debian's libopenmpi-dev)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -89,6 +90,18 @@ file(GLOB LIRACO_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(liraco ${LIRACO_APP_SOURCES})
 target_compile_options(liraco PRIVATE ${LIRACO_WARNINGS})
 target_link_libraries(liraco PRIVATE liraco_core CLI11::CLI11)
+# MPI is the CLI's alone (src/app/processes.cpp): the library and the Python module stay
+# single-process and take a TaskFarm (util/task_farm.hpp) where work can be spread.
+if(LIRACO_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(LIRACO_MPI AND MPI_C_FOUND)
+  target_link_libraries(liraco PRIVATE MPI::MPI_C)
+  target_compile_definitions(liraco PRIVATE LIRACO_HAVE_MPI)
+  message(STATUS "liraco: MPI found; `mpirun -np N liraco landscape|trials|calibrate --global` spreads the work")
+else()
+  message(STATUS "liraco: built without MPI (LIRACO_MPI=OFF, or no libopenmpi-dev): one process")
+endif()
 # The analysis scripts run with Debian's python3 (python3-numpy/h5py/matplotlib); a python3
 # earlier on PATH may lack them. Both can be overridden at run time (LIRACO_PYTHON,
 # LIRACO_ANALYSIS_DIR).

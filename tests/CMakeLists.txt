@@ -60,6 +60,11 @@ if(LIRACO_PYTHON_MODULE_DIR)
     "${LIRACO_TEST_ENVIRONMENT};PYTHONPATH=${LIRACO_PYTHON_MODULE_DIR};LIRACO_EXE=$<TARGET_FILE:liraco>;LIRACO_ORR=${LIRACO_SHARED_DATA}/orr-2019-01-10-14-36-48")
 endif()
 
+if(LIRACO_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh $<TARGET_FILE:liraco> ${MPIEXEC_EXECUTABLE}
+           ${LIRACO_PYTHON} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 get_directory_property(liraco_script_tests TESTS)
 list(REMOVE_ITEM liraco_script_tests python_module)
 set_tests_properties(${liraco_script_tests} PROPERTIES ENVIRONMENT "${LIRACO_TEST_ENVIRONMENT}")

@@ -26,6 +26,7 @@
 #include "liraco/search/uncertainty.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "landscape_metadata.hpp"
+#include "processes.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
@@ -184,6 +185,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.calibration = cli.calibration;
   settings.global = cli.global;
   settings.global_options = cli.global_options;
+  settings.global_options.farm = &process_farm();
   settings.profile = !cli.no_profile;
   settings.model_spread = !cli.no_model_spread;
   settings.antenna_tilt_sigma_deg = cli.antenna_tilt_sigma_deg;
@@ -234,6 +236,9 @@ void check_global_budget(const CalibrateCli& cli) {
 }
 
 int run_calibrate(CalibrateCli& cli) {
+    if (process_count() > 1 && !cli.global)
+      throw std::invalid_argument("calibrate spreads across MPI ranks only with --global (the multi-start would run whole on "
+                                  "every rank): add --global or run without mpirun");
     cli.calibration.locked = parse_locked_parameters(cli.lock);
     cli.calibration.validate();
     cli.engine.resolve();
@@ -242,7 +247,9 @@ int run_calibrate(CalibrateCli& cli) {
     const PipelineSettings settings = pipeline_settings(cli, progress);
     settings.validate_with(cli.engine);
     check_global_budget(cli);
-    probe_output_folder(cli.out_dir, !cli.no_curves, cli.certify.certify);
+    // Under mpirun the ranks share the global search; the root alone writes (docs/scale-out.md).
+    const bool root = is_root_process();
+    if (root) probe_output_folder(cli.out_dir, !cli.no_curves, cli.certify.certify);
     const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
     if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
       throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
@@ -252,6 +259,7 @@ int run_calibrate(CalibrateCli& cli) {
     std::string init_source;
     const Xi initial = initial_guess(cli, dataset, mount, init_source);
     const DatasetCalibration calibration = calibrate_dataset(dataset, cli.engine, mount, initial, settings);
+    if (!root) return 0;
     if (cli.global) progress.finish();
     static_cast<EngineSettings&>(cli.engine) = calibration.engine;  // the decisions, for the record
     print_secondary("radar range offset: ", calibration.report.range_offset_m, "m");

@@ -9,6 +9,7 @@
 #include "liraco/search/landscape.hpp"
 #include "landscape_metadata.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "processes.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
 #include "work_budget.hpp"
@@ -64,7 +65,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
   cli->budget.add_to(*command);
   return [cli]() {
     cli->engine.resolve();
-    check_output_writable(cli->out);
+    if (is_root_process()) check_output_writable(cli->out);
     const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     LandscapeSpec spec;
@@ -86,7 +87,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
     announce_work("landscape", samples, seconds_per_call([&] { cost.evaluate(T_centre); }), cli->budget);
     Progress progress("landscape rows", 0);
     const LandscapeRunInfo info = run_landscape(cost, spec, landscape_metadata(dataset, cli->engine, cli->dataset.pairing, cost, cli->centre),
-                                                cli->out, progress.callback());
+                                                cli->out, progress.callback(), 0, process_farm());
     progress.finish();
     std::cout << "wrote " << cli->out << ": " << spec.sweeps.size() << " sweeps, " << info.rows_total << " rows ("
               << info.rows_resumed << " resumed), " << info.evaluations << " evaluations in " << info.seconds

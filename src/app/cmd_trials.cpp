@@ -5,6 +5,7 @@
 #include <sstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "calibrate_cli.hpp"
 #include "dataset_cli.hpp"
@@ -15,6 +16,7 @@
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "processes.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
 #include "trials_output.hpp"
@@ -192,7 +194,8 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->trials.trials < 1) throw std::invalid_argument("--trials must be at least 1");
     if (cli->trials.trials > kUnforcedTrials && !cli->budget.force)
       throw std::invalid_argument("--trials " + std::to_string(cli->trials.trials) + ": beyond 100000 trials; give --force to run them anyway");
-    check_output_writable(cli->out);
+    const bool root = is_root_process();  // under mpirun the root alone writes and prints
+    if (root) check_output_writable(cli->out);
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
@@ -217,12 +220,16 @@ CommandRunner add_trials_command(CLI::App& app) {
       progress.set_total(static_cast<std::size_t>(total));
       progress.update(static_cast<std::size_t>(done));
     };
-    PendingOutput output(cli->out);
-    Hdf5File file = Hdf5File::create_output(output);
-    write_settings(file, *cli, dataset, reference);
+    std::optional<PendingOutput> output;
+    std::optional<Hdf5File> file;
+    if (root) {
+      output.emplace(cli->out);
+      file.emplace(Hdf5File::create_output(*output));
+      write_settings(*file, *cli, dataset, reference);
+    }
     std::string index_name;
     if (cli->experiment == "thresholds") {
-      file.create_group("/thresholds");
+      if (root) file->create_group("/thresholds");
       for (const auto& [v, w] : parse_threshold_pairs(cli->thresholds)) {
         EngineCli engine = cli->engine;
         engine.prepare.occupancy.v_threshold = v;
@@ -232,14 +239,15 @@ CommandRunner add_trials_command(CLI::App& app) {
         TrialsOptions options = cli->trials;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
-        const TrialsResult result = run_trials(cost, mount, reference, options, on_trial);
+        const TrialsResult result = run_trials(cost, mount, reference, options, on_trial, process_farm());
+        if (!root) continue;
         std::ostringstream group;
         group << "/thresholds/v" << v << "_w" << w;
-        file.create_group(group.str());
-        write_trials_result(file, group.str(), result);
-        file.set_attribute(group.str(), "v_threshold", v);
-        file.set_attribute(group.str(), "w_threshold", w);
-        write_curves(file, group.str(), cost, mount, reference);
+        file->create_group(group.str());
+        write_trials_result(*file, group.str(), result);
+        file->set_attribute(group.str(), "v_threshold", v);
+        file->set_attribute(group.str(), "w_threshold", w);
+        write_curves(*file, group.str(), cost, mount, reference);
         progress.finish();
         std::cout << std::defaultfloat << "V_th " << v << ", W_th " << w << ":\n";
         print_table(*cli, result);
@@ -250,14 +258,17 @@ CommandRunner add_trials_command(CLI::App& app) {
       TrialsOptions options = cli->trials;
       const ModelVariants variants = model_variants_of(dataset, cli->engine);
       if (!cli->no_model_spread) options.model_variants = &variants;
-      const TrialsResult result = cli->experiment == "noise" ? run_noise_trials(cost, mount, reference, options, on_trial)
-                                                             : run_trials(cost, mount, reference, options, on_trial);
-      write_trials_result(file, "", result);
+      const TrialsResult result = cli->experiment == "noise"
+                                      ? run_noise_trials(cost, mount, reference, options, on_trial, process_farm())
+                                      : run_trials(cost, mount, reference, options, on_trial, process_farm());
+      if (!root) return 0;
+      write_trials_result(*file, "", result);
       progress.finish();
       print_table(*cli, result);
     }
-    file.close();
-    output.commit();
+    if (!root) return 0;
+    file->close();
+    output->commit();
     std::cout << "wrote " << cli->out << " (" << cli->experiment << " experiment, index " << index_name << ", seed "
               << cli->trials.seed << ")\n";
     return 0;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "processes.hpp"
+
 namespace liraco::app {
 namespace {
 
@@ -31,10 +33,13 @@ void WorkBudget::add_to(CLI::App& command) {
 void announce_work(const std::string& what, double evaluations, double seconds_per_evaluation, const WorkBudget& budget) {
   std::ostringstream line;
   line << what << ": " << std::defaultfloat << std::setprecision(4) << evaluations << " evaluations";
-  const double seconds = seconds_per_evaluation >= 0.0 ? evaluations * seconds_per_evaluation : -1.0;
+  const int processes = process_count();
+  const double seconds = seconds_per_evaluation >= 0.0 ? evaluations * seconds_per_evaluation / processes : -1.0;
   if (seconds >= 0.0) line << ", about " << duration_text(seconds) << " at " << seconds_per_evaluation * 1e3 << " ms each";
+  if (processes > 1) line << " on " << processes << " processes";
   std::cout << line.str() << '\n' << std::flush;
-  if (budget.force) return;
+  // The root decides alone (the ranks' timings differ); its refusal ends them all.
+  if (budget.force || !is_root_process()) return;
   if (evaluations > kUnforcedEvaluations || seconds > kUnforcedSeconds)
     throw std::invalid_argument(line.str() + ": beyond 1e7 evaluations or 12 h; give --force to run it anyway");
 }

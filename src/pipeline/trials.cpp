@@ -5,6 +5,8 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <cstring>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -15,10 +17,26 @@ namespace liraco {
 
 namespace {
 
+// One trial as a task's result: start, truth, end, the two objectives, evaluations, seed (its
+// bits), reported sigma, then whether certified and the certificate's six figures.
+constexpr std::size_t kTrialValues = 35;
+
+double bits_of(std::uint64_t value) {
+  double d;
+  std::memcpy(&d, &value, sizeof d);
+  return d;
+}
+
+std::uint64_t from_bits(double d) {
+  std::uint64_t value;
+  std::memcpy(&value, &d, sizeof value);
+  return value;
+}
+
 // Calibrates one trial exactly as `liraco calibrate` would from its guess (its own seed for the
-// random starts) and records it.
-void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& start, const Xi& truth, int trial,
-             const TrialsOptions& options, const ModelVariants* variants, TrialsResult& result) {
+// random starts).
+std::vector<double> run_one(const CostFunction& cost, const MountRotation& mount, const Xi& start, const Xi& truth,
+                            int trial, const TrialsOptions& options, const ModelVariants* variants) {
   PipelineSettings settings;
   settings.calibration = options.calibration;
   settings.calibration.seed = trial_seed(options.seed, trial);
@@ -27,22 +45,62 @@ void run_one(const CostFunction& cost, const MountRotation& mount, const Xi& sta
   settings.antenna_tilt_sigma_deg = options.antenna_tilt_sigma_deg;
   settings.certify = options.certify;
   const CalibrationReport report = calibrate_cost(cost, mount, start, settings, variants);
-  result.starts.push_back(start);
-  result.truths.push_back(truth);
-  result.ends.push_back(report.result.xi);
-  result.objective_start.push_back(report.result.objective_initial);
-  result.objective_end.push_back(report.result.objective);
-  result.evaluations.push_back(report.result.evaluations);
-  result.seeds.push_back(settings.calibration.seed);
-  result.reported_sigma.push_back(report.reported.sigma);
-  if (report.certified) {
-    result.certified_gap.push_back(report.certified->certificate.gap);
-    result.search_gap.push_back(report.certified->search_gap);
-    result.search_shortfall.push_back(report.certified->search_shortfall);
-    result.certified_best.push_back(report.certified->certificate.best);
-    result.certified_adopted.push_back(report.certified->adopted);
-    result.search_within_gap.push_back(report.certified->search_within_gap);
-  }
+  std::vector<double> packed;
+  for (const Xi* xi : {&start, &truth, &report.result.xi}) packed.insert(packed.end(), xi->begin(), xi->end());
+  packed.push_back(report.result.objective_initial);
+  packed.push_back(report.result.objective);
+  packed.push_back(report.result.evaluations);
+  packed.push_back(bits_of(settings.calibration.seed));
+  packed.insert(packed.end(), report.reported.sigma.begin(), report.reported.sigma.end());
+  const auto& c = report.certified;
+  packed.push_back(c ? 1.0 : 0.0);
+  for (double value : {c ? c->certificate.gap : 0.0, c ? c->search_gap : 0.0, c ? c->search_shortfall : 0.0,
+                       c ? c->certificate.best : 0.0, c && c->adopted ? 1.0 : 0.0, c && c->search_within_gap ? 1.0 : 0.0})
+    packed.push_back(value);
+  return packed;
+}
+
+Xi xi_at(const std::vector<double>& packed, std::size_t at) {
+  Xi xi;
+  std::copy(packed.begin() + static_cast<std::ptrdiff_t>(at), packed.begin() + static_cast<std::ptrdiff_t>(at + 6), xi.begin());
+  return xi;
+}
+
+void append_trial(TrialsResult& result, const std::vector<double>& packed) {
+  if (packed.size() != kTrialValues) throw std::runtime_error("a trial came back with the wrong length");
+  result.starts.push_back(xi_at(packed, 0));
+  result.truths.push_back(xi_at(packed, 6));
+  result.ends.push_back(xi_at(packed, 12));
+  result.objective_start.push_back(packed[18]);
+  result.objective_end.push_back(packed[19]);
+  result.evaluations.push_back(static_cast<int>(packed[20]));
+  result.seeds.push_back(from_bits(packed[21]));
+  result.reported_sigma.push_back(xi_at(packed, 22));
+  if (packed[28] == 0.0) return;
+  result.certified_gap.push_back(packed[29]);
+  result.search_gap.push_back(packed[30]);
+  result.search_shortfall.push_back(packed[31]);
+  result.certified_best.push_back(packed[32]);
+  result.certified_adopted.push_back(packed[33] != 0.0);
+  result.search_within_gap.push_back(packed[34] != 0.0);
+}
+
+// Every trial on the farm; the root assembles them in trial order and summarises.
+TrialsResult farm_trials(int trials, const TaskBody& body, const TrialsOptions& options, const TaskFarm& farm,
+                         const std::function<void(int, int)>& progress) {
+  std::vector<std::vector<double>> packed(static_cast<std::size_t>(trials));
+  std::vector<std::size_t> tasks;
+  for (std::size_t t = 0; t < packed.size(); ++t) tasks.push_back(t);
+  int done = 0;
+  farm.run(tasks, body, [&](std::size_t trial, std::vector<double>&& values) {
+    packed.at(trial) = std::move(values);
+    if (progress) progress(++done, trials);
+  });
+  TrialsResult result;
+  if (!farm.is_root()) return result;
+  for (const std::vector<double>& trial : packed) append_trial(result, trial);
+  summarise_trials(result, options);
+  return result;
 }
 
 }  // namespace
@@ -62,18 +120,20 @@ int TrialsResult::successes() const {
 }
 
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
-                        const TrialsOptions& options, const std::function<void(int, int)>& progress) {
-  TrialsResult result;
+                        const TrialsOptions& options, const std::function<void(int, int)>& progress,
+                        const TaskFarm& farm) {
   SeededRandom random(options.seed);
+  std::vector<Xi> starts;
   for (int trial = 0; trial < options.trials; ++trial) {
     const Xi offset = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
     Xi start = reference;
     for (int k = 0; k < 6; ++k) start[k] += offset[k];
-    run_one(cost, mount, start, reference, trial, options, options.model_variants, result);
-    if (progress) progress(trial + 1, options.trials);
+    starts.push_back(start);
   }
-  summarise_trials(result, options);
-  return result;
+  const TaskBody trial = [&](std::size_t t) {
+    return run_one(cost, mount, starts[t], reference, static_cast<int>(t), options, options.model_variants);
+  };
+  return farm_trials(options.trials, trial, options, farm, progress);
 }
 
 namespace {
@@ -131,13 +191,15 @@ void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
 }
 
 TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
-                              const TrialsOptions& options, const std::function<void(int, int)>& progress) {
-  TrialsResult result;
+                              const TrialsOptions& options, const std::function<void(int, int)>& progress,
+                              const TaskFarm& farm) {
   SeededRandom random(options.seed);
   const Eigen::Isometry3d T_reference = T_from_xi(reference, mount);
-  for (int trial = 0; trial < options.trials; ++trial) {
-    const Xi noise_xi = random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked);
-    const Eigen::Isometry3d N = T_from_xi(noise_xi, mount_from_name("identity"));
+  std::vector<Xi> noises;
+  for (int trial = 0; trial < options.trials; ++trial)
+    noises.push_back(random_offset(random, options.spread_deg, options.spread_m, options.calibration.locked));
+  const TaskBody trial = [&](std::size_t t) {
+    const Eigen::Isometry3d N = T_from_xi(noises[t], mount_from_name("identity"));
     std::vector<PreparedFrame> moved = cost.frames();
     for (PreparedFrame& frame : moved)
       for (std::size_t i = 0; i < frame.size(); ++i) {
@@ -147,11 +209,10 @@ TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mou
         frame.z_m[i] = static_cast<float>(p.z());
       }
     const CostFunction moved_cost(std::move(moved), cost.options());
-    run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), trial, options, nullptr, result);
-    if (progress) progress(trial + 1, options.trials);
-  }
-  summarise_trials(result, options);
-  return result;
+    return run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), static_cast<int>(t), options,
+                   nullptr);
+  };
+  return farm_trials(options.trials, trial, options, farm, progress);
 }
 
 }  // namespace liraco

@@ -26,25 +26,44 @@ double half_box(int parameter, const GlobalSearchOptions& o) {
   return xi_param_is_angle(parameter) ? o.refinement.bound_deg : o.refinement.bound_m;
 }
 
+// Coarse-grid samples per task: enough to outweigh a message, few enough to balance.
+constexpr std::size_t kGridBlock = 256;
+
+GridSample grid_sample(std::size_t flat, const Xi& centre, const std::vector<int>& free, const GlobalSearchOptions& o) {
+  GridSample s;
+  s.xi = centre;
+  std::size_t rest = flat;
+  for (int p : free) {
+    const int k = static_cast<int>(rest % static_cast<std::size_t>(o.grid_steps));
+    rest /= static_cast<std::size_t>(o.grid_steps);
+    s.index.push_back(k);
+    const double h = half_box(p, o);
+    s.xi[p] = centre[p] - h + 2.0 * h * k / (o.grid_steps - 1);
+  }
+  return s;
+}
+
 std::vector<GridSample> evaluate_grid(const CostFunction& coarse, const MountRotation& mount, const Xi& centre,
-                                      const std::vector<int>& free, const GlobalSearchOptions& o) {
+                                      const std::vector<int>& free, const GlobalSearchOptions& o, const TaskFarm& farm) {
   std::size_t total = 1;
   for (std::size_t k = 0; k < free.size(); ++k) total *= static_cast<std::size_t>(o.grid_steps);
   std::vector<GridSample> samples(total);
-  for (std::size_t flat = 0; flat < total; ++flat) {
-    GridSample& s = samples[flat];
-    s.xi = centre;
-    std::size_t rest = flat;
-    for (int p : free) {
-      const int k = static_cast<int>(rest % static_cast<std::size_t>(o.grid_steps));
-      rest /= static_cast<std::size_t>(o.grid_steps);
-      s.index.push_back(k);
-      const double h = half_box(p, o);
-      s.xi[p] = centre[p] - h + 2.0 * h * k / (o.grid_steps - 1);
-    }
-    s.objective = coarse.objective(T_from_xi(s.xi, mount));
-    if (o.progress && flat % 64 == 0) o.progress(flat, total + static_cast<std::size_t>(o.candidates));
-  }
+  for (std::size_t flat = 0; flat < total; ++flat) samples[flat] = grid_sample(flat, centre, free, o);
+  const std::size_t blocks = (total + kGridBlock - 1) / kGridBlock;
+  const std::size_t progress_total = total + static_cast<std::size_t>(o.candidates);
+  const auto values = map_tasks(
+      farm, blocks,
+      [&](std::size_t block) {
+        std::vector<double> objectives;
+        for (std::size_t flat = block * kGridBlock; flat < std::min(total, (block + 1) * kGridBlock); ++flat)
+          objectives.push_back(coarse.objective(T_from_xi(samples[flat].xi, mount)));
+        return objectives;
+      },
+      [&](std::size_t done) {
+        if (o.progress) o.progress(std::min(total, done * kGridBlock), progress_total);
+      });
+  for (std::size_t block = 0; block < blocks; ++block)
+    for (std::size_t k = 0; k < values[block].size(); ++k) samples[block * kGridBlock + k].objective = values[block][k];
   return samples;
 }
 
@@ -113,28 +132,46 @@ GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& 
   if (free.empty()) throw std::invalid_argument("global search: every parameter is locked");
   const CostFunction coarse(coarsen_frames(cost.frames(), options.coarse_factor, options.coarse_point_stride), cost.options());
   const CostFunction middle(coarsen_frames(cost.frames(), options.middle_factor, options.middle_point_stride), cost.options());
+  const TaskFarm& farm = options.farm ? *options.farm : serial_task_farm();
   GlobalSearchResult result;
-  const std::vector<GridSample> grid = evaluate_grid(coarse, mount, centre, free, options);
+  const std::vector<GridSample> grid = evaluate_grid(coarse, mount, centre, free, options, farm);
   result.coarse_evaluations = static_cast<int>(grid.size());
   const double step_deg = 2.0 * options.refinement.bound_deg / (options.grid_steps - 1);
   const double step_m = 2.0 * options.refinement.bound_m / (options.grid_steps - 1);
   const CalibrationOptions& refinement = options.refinement;
-  std::size_t refined = 0;
-  for (const GridSample& candidate : distinct_maxima(grid, options.grid_steps, options.candidates)) {
-    if (options.progress) options.progress(grid.size() + refined++, grid.size() + static_cast<std::size_t>(options.candidates));
-    const LocalResult mid = refine_at(middle, mount, candidate.xi, step_deg, step_m, options.middle_evaluations, refinement);
-    const LocalResult fine = refine_at(cost, mount, mid.xi, 0.5 * step_deg, 0.5 * step_m, refinement.max_evaluations, refinement);
-    result.middle_evaluations += mid.evaluations;
-    result.fine_evaluations += fine.evaluations;
+  const std::vector<GridSample> candidates = distinct_maxima(grid, options.grid_steps, options.candidates);
+  // Each candidate's refinement: the middle level's evaluations, then the fine end's xi, objective, evaluations.
+  const auto refined = map_tasks(
+      farm, candidates.size(),
+      [&](std::size_t c) {
+        const LocalResult mid = refine_at(middle, mount, candidates[c].xi, step_deg, step_m, options.middle_evaluations, refinement);
+        const LocalResult fine = refine_at(cost, mount, mid.xi, 0.5 * step_deg, 0.5 * step_m, refinement.max_evaluations, refinement);
+        std::vector<double> out{static_cast<double>(mid.evaluations)};
+        out.insert(out.end(), fine.xi.begin(), fine.xi.end());
+        out.push_back(fine.objective);
+        out.push_back(fine.evaluations);
+        return out;
+      },
+      [&](std::size_t done) {
+        if (options.progress) options.progress(grid.size() + done, grid.size() + static_cast<std::size_t>(options.candidates));
+      });
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const std::vector<double>& r = refined[c];
+    if (r.size() != 9) throw std::runtime_error("global search: a candidate's refinement came back with the wrong length");
+    Xi fine_xi;
+    std::copy(r.begin() + 1, r.begin() + 7, fine_xi.begin());
+    const double fine_objective = r[7];
+    result.middle_evaluations += static_cast<int>(r[0]);
+    result.fine_evaluations += static_cast<int>(r[8]);
     auto same = std::find_if(result.optima.begin(), result.optima.end(),
-                             [&](const LocalOptimum& o) { return same_optimum(o.xi, fine.xi); });
+                             [&](const LocalOptimum& o) { return same_optimum(o.xi, fine_xi); });
     if (same == result.optima.end()) {
-      result.optima.push_back({fine.xi, fine.objective, 1, candidate.xi});
+      result.optima.push_back({fine_xi, fine_objective, 1, candidates[c].xi});
     } else {
       ++same->candidates_converged;
-      if (fine.objective > same->objective) {
-        same->xi = fine.xi;
-        same->objective = fine.objective;
+      if (fine_objective > same->objective) {
+        same->xi = fine_xi;
+        same->objective = fine_objective;
       }
     }
   }

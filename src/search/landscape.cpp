@@ -321,36 +321,101 @@ std::vector<SweepValues> sample_landscape(const CostFunction& cost, const Landsc
   return values;
 }
 
+namespace {
+
+// The rows of every sweep as one list (sweep by sweep, row by row: the checkpoint's order).
+struct RowNumbering {
+  std::vector<std::size_t> first_row_of_sweep;
+  std::pair<std::size_t, std::size_t> sweep_and_row(std::size_t task) const {
+    const auto next = std::upper_bound(first_row_of_sweep.begin(), first_row_of_sweep.end(), task);
+    const auto s = static_cast<std::size_t>(next - first_row_of_sweep.begin()) - 1;
+    return {s, task - first_row_of_sweep[s]};
+  }
+};
+
+RowNumbering number_rows(const CheckpointShape& shape) {
+  RowNumbering numbering;
+  std::size_t total = 0;
+  for (std::size_t rows : shape.rows_per_sweep) {
+    numbering.first_row_of_sweep.push_back(total);
+    total += rows;
+  }
+  return numbering;
+}
+
+// A row's values as one task result: phi, normalised, objective, then the contained points
+// (exact as doubles below 2^53).
+std::vector<double> pack_row(const CheckpointRow& row) {
+  std::vector<double> packed(row.phi);
+  packed.insert(packed.end(), row.normalised.begin(), row.normalised.end());
+  packed.insert(packed.end(), row.objective.begin(), row.objective.end());
+  for (std::int64_t n : row.contained_points) packed.push_back(static_cast<double>(n));
+  return packed;
+}
+
+CheckpointRow unpack_row(const std::vector<double>& packed, std::size_t row_length) {
+  if (packed.size() != 4 * row_length) throw std::runtime_error("a landscape row came back with the wrong length");
+  const auto at = [&](std::size_t k) { return packed.begin() + static_cast<std::ptrdiff_t>(k * row_length); };
+  CheckpointRow row;
+  row.phi.assign(at(0), at(1));
+  row.normalised.assign(at(1), at(2));
+  row.objective.assign(at(2), at(3));
+  for (auto it = at(3); it != at(4); ++it) row.contained_points.push_back(static_cast<std::int64_t>(*it));
+  return row;
+}
+
+}  // namespace
+
 LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress_callback,
-                               std::size_t stop_after_rows) {
+                               std::size_t stop_after_rows, const TaskFarm& farm) {
   check_size(spec);
+  const CheckpointShape shape = checkpoint_shape(spec, metadata);
+  const RowNumbering numbering = number_rows(shape);
+  const TaskBody evaluate = [&](std::size_t task) {
+    const auto [s, row] = numbering.sweep_and_row(task);
+    CheckpointRow values;
+    evaluate_row(cost, spec, spec.sweeps[s], row, values.phi, values.normalised, values.objective, values.contained_points);
+    return pack_row(values);
+  };
+  LandscapeRunInfo info;
+  if (!farm.is_root()) {
+    farm.run({}, evaluate, {});
+    return info;
+  }
   check_output_writable(out_path);
   const auto start = std::chrono::steady_clock::now();
-  const CheckpointShape shape = checkpoint_shape(spec, metadata);
   CheckpointContents resumed;
   LandscapeCheckpoint checkpoint(out_path + ".partial", shape, resumed);
-  LandscapeRunInfo info;
   std::vector<SweepValues> values = empty_values(spec);
+  std::vector<std::size_t> tasks;
   for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
     for (std::size_t row = 0; row < resumed.rows[s].size(); ++row) store_row(values[s], row, shape.row_length[s], resumed.rows[s][row]);
+    for (std::size_t row = resumed.rows[s].size(); row < shape.rows_per_sweep[s]; ++row)
+      tasks.push_back(numbering.first_row_of_sweep[s] + row);
     info.rows_total += shape.rows_per_sweep[s];
     info.rows_resumed += resumed.rows[s].size();
   }
-  std::size_t rows_done = info.rows_resumed, rows_this_run = 0;
-  CheckpointRow row_values;
-  for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
-    for (std::size_t row = resumed.rows[s].size(); row < shape.rows_per_sweep[s]; ++row) {
-      if (stop_after_rows > 0 && rows_this_run >= stop_after_rows) return info;
-      evaluate_row(cost, spec, spec.sweeps[s], row, row_values.phi, row_values.normalised, row_values.objective,
-                   row_values.contained_points);
-      store_row(values[s], row, shape.row_length[s], row_values);
-      checkpoint.append(s, row, row_values);
-      info.evaluations += row_values.phi.size();
-      ++rows_this_run;
-      if (progress_callback) progress_callback(++rows_done, info.rows_total);
+  const bool stopping_early = stop_after_rows > 0 && stop_after_rows < tasks.size();
+  if (stopping_early) tasks.resize(stop_after_rows);
+  // Rows may come back in any order; the checkpoint takes them in list order, so a run killed at
+  // any moment resumes from whole rows.
+  std::map<std::size_t, CheckpointRow> waiting;
+  std::size_t next_to_checkpoint = 0, rows_done = info.rows_resumed;
+  farm.run(tasks, evaluate, [&](std::size_t task, std::vector<double>&& packed) {
+    const auto [s, row] = numbering.sweep_and_row(task);
+    CheckpointRow row_values = unpack_row(packed, shape.row_length[s]);
+    store_row(values[s], row, shape.row_length[s], row_values);
+    info.evaluations += row_values.phi.size();
+    waiting.emplace(task, std::move(row_values));
+    for (auto it = waiting.begin(); it != waiting.end() && it->first == tasks[next_to_checkpoint]; it = waiting.erase(it)) {
+      const auto [ready_sweep, ready_row] = numbering.sweep_and_row(it->first);
+      checkpoint.append(ready_sweep, ready_row, it->second);
+      ++next_to_checkpoint;
     }
-  }
+    if (progress_callback) progress_callback(++rows_done, info.rows_total);
+  });
+  if (stopping_early) return info;
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PendingOutput output(out_path);
   {

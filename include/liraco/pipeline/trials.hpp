@@ -14,6 +14,7 @@
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
 
@@ -63,14 +64,18 @@ struct TrialsResult {
 // The seed of trial `trial`'s random starts: `liraco calibrate --seed` with it reproduces the trial.
 std::uint64_t trial_seed(std::uint64_t seed, int trial);
 
+// The trials are the farm's tasks; on several processes only the root's result is filled (the
+// same as one process's), the others' is empty.
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
-                        const TrialsOptions& options, const std::function<void(int, int)>& progress = {});
+                        const TrialsOptions& options, const std::function<void(int, int)>& progress = {},
+                        const TaskFarm& farm = serial_task_farm());
 
 // The random-noise experiment: each trial moves the LiDAR cloud by a seeded random transform N
 // (within the spreads), so the true extrinsic becomes T_reference * inv(N); calibration starts
 // from the reference and its error is taken against the moved truth.
 TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
-                              const TrialsOptions& options, const std::function<void(int, int)>& progress = {});
+                              const TrialsOptions& options, const std::function<void(int, int)>& progress = {},
+                              const TaskFarm& farm = serial_task_farm());
 
 // Success flags, mean and std of end - truth (shared by both experiments).
 void summarise_trials(TrialsResult& result, const TrialsOptions& options);

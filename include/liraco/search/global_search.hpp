@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
 
@@ -22,6 +23,9 @@ struct GlobalSearchOptions {
   // (whose bounds also apply around each candidate).
   CalibrationOptions refinement;
   std::function<void(std::size_t done, std::size_t total)> progress;  // coarse grid and candidates
+  // Where the coarse grid's blocks and the candidates' refinements run (null: here); every
+  // process ends with the same result, the one a single process finds.
+  const TaskFarm* farm = nullptr;
 };
 
 struct LocalOptimum {

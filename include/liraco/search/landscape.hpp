@@ -9,6 +9,7 @@
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/geometry/extrinsic.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
 
@@ -91,9 +92,11 @@ std::vector<SweepValues> sample_landscape(const CostFunction& cost, const Landsc
 
 // Writes OUT; throws InputError on HDF5 faults, std::invalid_argument for a spec beyond
 // kMaxLandscapeSamples. `stop_after_rows` (tests) ends early, leaving
-// a resumable partial file, when > 0.
+// a resumable partial file, when > 0. The rows are the farm's tasks: on several processes the
+// root alone checkpoints and writes, and the file is the one a single process writes (the
+// values of /timing aside); the others return an empty info.
 LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress = {},
-                               std::size_t stop_after_rows = 0);
+                               std::size_t stop_after_rows = 0, const TaskFarm& farm = serial_task_farm());
 
 }  // namespace liraco

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Under mpirun -np 2 the landscape, the trials and the global search write what one process
+# writes (HDF5 datasets bit for bit, calibration.json but its seconds); a job killed mid-run
+# resumes to the same file; a rank that dies or fails ends the job with a message, never a hang.
+# Usage: mpi_ranks.sh LIRACO MPIEXEC PYTHON
+set -euo pipefail
+liraco=$1
+mpiexec=$2
+python=$3
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+mpi() { timeout 300 "$mpiexec" -np 2 --bind-to none "$liraco" "$@"; }
+same() { "$python" "$here/same_hdf5.py" "$1" "$2"; }
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$liraco" simulate --rig boreas --frames 3 --seed 5 --out sim > /dev/null
+
+echo "== landscape: curves, a slice and a grid"
+spec=(--curves yaw,x,z --slices roll:y --slice-steps 9 --grid yaw,x,y --grid-steps 5 --threads 1)
+"$liraco" landscape sim "${spec[@]}" --out one.h5 > /dev/null 2>&1
+mpi landscape sim "${spec[@]}" --out two.h5 > two.log 2>&1 || { cat two.log; fail "landscape under mpirun"; }
+same one.h5 two.h5
+grep -q "on 2 processes" two.log || fail "the landscape did not say it runs on 2 processes"
+[ "$(grep -c '^wrote' two.log)" = 1 ] || fail "only the root prints"
+
+echo "== trials"
+trials=(--trials 3 --no-profile --no-model-spread --threads 1)
+"$liraco" trials sim "${trials[@]}" --out one-trials.h5 > /dev/null 2>&1
+mpi trials sim "${trials[@]}" --out two-trials.h5 > /dev/null 2>&1 || fail "trials under mpirun"
+same one-trials.h5 two-trials.h5
+
+echo "== the global search"
+global=(--global --init-xi 2,-2,0,0.5,-0.5,0.6 --grid-steps 3 --no-figures --no-curves --no-profile --threads 1)
+"$liraco" calibrate sim "${global[@]}" --out one-cal > /dev/null 2>&1
+mpi calibrate sim "${global[@]}" --out two-cal > /dev/null 2>&1 || fail "calibrate --global under mpirun"
+diff <(grep -v '"seconds"' one-cal/calibration.json) <(grep -v '"seconds"' two-cal/calibration.json) ||
+  fail "calibration.json differs"
+cmp one-cal/T_radar_lidar.txt two-cal/T_radar_lidar.txt
+
+# The pid of rank R of a running liraco writing OUT.
+rank_pid() {
+  local out=$1 rank=$2 pid
+  for pid in $(pgrep -f "liraco landscape .*--out $out" || true); do
+    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$rank"; then echo "$pid"; return; fi
+  done
+}
+# Waits until OUT.partial holds more than its header, then kills rank R; the job must end non-zero.
+kill_rank_midway() {
+  local out=$1 rank=$2 pid="" waited=0
+  while [ "$waited" -lt 600 ]; do
+    if [ -f "$out.partial" ] && [ "$(stat -c %s "$out.partial")" -gt 4096 ]; then pid=$(rank_pid "$out" "$rank"); fi
+    [ -n "$pid" ] && break
+    sleep 0.05; waited=$((waited + 1))
+  done
+  [ -n "$pid" ] || fail "rank $rank of the landscape into $out was not seen running"
+  kill -KILL "$pid"
+}
+
+echo "== killed mid-run (the root), then resumed to the same file"
+long=(--curves none --slices yaw:x --slice-steps 41 --threads 1)
+"$liraco" landscape sim "${long[@]}" --out whole.h5 > /dev/null 2>&1
+mpi landscape sim "${long[@]}" --out killed.h5 > killed.log 2>&1 & job=$!
+kill_rank_midway killed.h5 0
+if wait "$job"; then fail "a job whose root was killed ended with 0"; fi
+[ ! -e killed.h5 ] || fail "a killed job left its output"
+mpi landscape sim "${long[@]}" --out killed.h5 > resumed.log 2>&1 || { cat resumed.log; fail "the resumed run"; }
+grep -Eq "\(([1-9][0-9]*) resumed\)" resumed.log || { cat resumed.log; fail "nothing was resumed"; }
+same whole.h5 killed.h5
+
+echo "== a worker that dies ends the job"
+mpi landscape sim "${long[@]}" --out dies.h5 > dies.log 2>&1 & job=$!
+kill_rank_midway dies.h5 1
+if wait "$job"; then fail "a job whose worker was killed ended with 0"; fi
+[ ! -e dies.h5 ] || fail "a job that lost a rank wrote its output"
+
+echo "== an error on every rank is told once, by the root"
+if mpi landscape no-such-folder --out x.h5 > error.log 2>&1; then fail "a missing dataset under mpirun ended with 0"; fi
+grep -q "liraco: error: rank 0: no-such-folder" error.log || { cat error.log; fail "the root's message"; }
+echo "mpi_ranks: all passed"
