@@ -19,6 +19,48 @@ if len(f.attrs["centre_xi"]) != 6:
 for attribute in ["seconds_last_run", "evaluations_last_run", "evaluations_per_second"]:
     if attribute not in f["timing"].attrs:
         problems.append(f"/timing:{attribute} missing")
+
+
+def grid_reduction_problems(name, sweep, shape):
+    """The reductions agree with the samples: every pair's max-projection and argmax, the local
+    maxima (none has a higher axis neighbour) and their basins (they add up to the grid), the
+    histogram's counts."""
+    found = []
+    values = sweep["objective"][...]
+    parameters = name.split("__")
+    for a in range(len(shape)):
+        for b in range(a + 1, len(shape)):
+            pair = f"{parameters[a]}__{parameters[b]}"
+            if pair not in sweep["max_projection"]:
+                found.append(f"grids/{name}: no max_projection/{pair}")
+                continue
+            other = tuple(k for k in range(len(shape)) if k not in (a, b))
+            expected = values.max(axis=other) if other else values
+            projection = sweep["max_projection"][pair]
+            if not np.array_equal(projection["objective"][...], expected):
+                found.append(f"grids/{name}/max_projection/{pair}: not the maximum over the other axes")
+            argmax = projection["argmax"][...]
+            if not np.array_equal(values.reshape(-1)[argmax], expected):
+                found.append(f"grids/{name}/max_projection/{pair}/argmax: does not point at the maxima")
+    maxima = sweep["local_maxima"]
+    flat = maxima["flat_index"][...]
+    if not np.array_equal(values.reshape(-1)[flat], maxima["objective"][...]) or maxima["objective"][0] != values.max():
+        found.append(f"grids/{name}/local_maxima: objective does not match the samples or misses the best")
+    for index in flat:
+        point = np.unravel_index(index, shape)
+        for axis in range(len(shape)):
+            for step in (-1, 1):
+                neighbour = list(point)
+                neighbour[axis] += step
+                if 0 <= neighbour[axis] < shape[axis] and values[tuple(neighbour)] > values[point]:
+                    found.append(f"grids/{name}/local_maxima: {index} has a higher neighbour")
+    if maxima["basin_samples"][...].sum() > values.size or maxima.attrs["count"] < len(flat):
+        found.append(f"grids/{name}/local_maxima: basins or count inconsistent")
+    if sweep["histogram"]["counts"][...].sum() != values.size:
+        found.append(f"grids/{name}/histogram: counts do not add up to the samples")
+    return found
+
+
 sweeps = 0
 for group in ["curves", "slices", "grids"]:
     for name, sweep in f[group].items():
@@ -43,6 +85,8 @@ for group in ["curves", "slices", "grids"]:
             unit = unit.decode() if isinstance(unit, bytes) else unit
             if unit != ("deg" if p.endswith("_deg") else "m"):
                 problems.append(f"{group}/{name}/axis{k}: bad unit")
+        if group == "grids" and len(parameters) >= 2:
+            problems += grid_reduction_problems(name, sweep, shape)
 if sweeps == 0:
     problems.append("no sweeps")
 for p in problems:

@@ -42,7 +42,7 @@ def check_image(path, height, width):
 
 try:
     for script in ["overlay.py", "curves.py", "slices.py", "trials.py", "thresholds.py", "report.py", "realism.py",
-                   "study.py", "compare.py"]:
+                   "study.py", "compare.py", "grid.py"]:
         run(python, os.path.join(analysis, script), "--help")
     result = os.path.join(tmp, "result")
     run(liraco, "demo", "--out", result, "--frames", "3", "--lidar-beams", "16", "--starts", "0")
@@ -59,7 +59,7 @@ try:
         print(f"{'ok' if ok else 'FAIL'}: calibrate's landscape.h5 holds the six curves around the estimate")
     run(liraco, "landscape", data, "--centre", os.path.join(result, "calibration.json"), "--out",
         os.path.join(result, "landscape-result.h5"), "--curve-range-deg", "2", "--curve-range-m", "0.5",
-        "--slices", "yaw:x,roll:pitch", "--slice-steps", "9")
+        "--slices", "yaw:x,roll:pitch", "--slice-steps", "9", "--grid", "yaw,x,y", "--grid-steps", "5")
     run(liraco, "landscape", data, "--centre", os.path.join(result, "calibration.json") + ":initial", "--out",
         os.path.join(result, "landscape-guess.h5"), "--curve-range-deg", "2", "--curve-range-m", "0.5")
     run(liraco, "trials", data, "--trials", "3", "--starts", "0", "--max-evals", "100", "--lock", "roll,pitch,z",
@@ -75,6 +75,9 @@ try:
     run(python, os.path.join(analysis, "slices.py"), os.path.join(result, "landscape-result.h5"), "--out",
         os.path.join(figures, "slices.png"))
     check_image(os.path.join(figures, "slices.png"), 430, 1000)
+    run(python, os.path.join(analysis, "grid.py"), os.path.join(result, "landscape-result.h5"), "--out",
+        os.path.join(figures, "grid.png"))
+    check_image(os.path.join(figures, "grid.png"), 480, 780)
     run(python, os.path.join(analysis, "trials.py"), os.path.join(result, "trials-guesses.h5"), "--out",
         os.path.join(figures, "trials.png"))
     check_image(os.path.join(figures, "trials.png"), 800, 1500)

@@ -8,7 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <type_traits>
+
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/search/grid_reductions.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/io/landscape_checkpoint.hpp"
@@ -135,6 +138,70 @@ std::vector<T> row_of(const std::vector<T>& values, std::size_t row, std::size_t
   return std::vector<T>(begin, begin + static_cast<std::ptrdiff_t>(row_length));
 }
 
+void write_matrix(Hdf5File& file, const std::string& name, std::size_t rows, std::size_t columns, const std::vector<double>& values) {
+  file.create_double_dataset(name, {rows, columns});
+  for (std::size_t r = 0; r < rows; ++r) file.write_double_row(name, r, row_of(values, r, columns));
+}
+
+void write_matrix(Hdf5File& file, const std::string& name, std::size_t rows, std::size_t columns,
+                  const std::vector<std::int64_t>& values) {
+  file.create_int64_dataset(name, {rows, columns});
+  for (std::size_t r = 0; r < rows; ++r) file.write_int64_row(name, r, row_of(values, r, columns));
+}
+
+template <typename T>
+void write_vector(Hdf5File& file, const std::string& name, const std::vector<T>& values) {
+  if constexpr (std::is_same_v<T, double>) {
+    file.create_double_dataset(name, {values.size()});
+    file.write_double_row(name, 0, values);
+  } else {
+    file.create_int64_dataset(name, {values.size()});
+    file.write_int64_row(name, 0, values);
+  }
+}
+
+// A grid's reductions of its objective (search/grid_reductions.hpp) beside its samples.
+void write_grid_reductions(Hdf5File& file, const LandscapeSpec& spec, const LandscapeSweep& sweep, const SweepValues& values) {
+  std::vector<std::size_t> shape;
+  for (const LandscapeAxis& axis : sweep.axes) shape.push_back(axis.offsets.size());
+  const GridReductions reductions = reduce_grid(shape, values.objective);
+  const std::string base = path_of(sweep);
+  file.create_group(base + "/max_projection");
+  for (const PairProjection& p : reductions.projections) {
+    const std::string path = base + "/max_projection/" + landscape_parameter_name(sweep.axes[p.axis_a].parameter) + "__" +
+                             landscape_parameter_name(sweep.axes[p.axis_b].parameter);
+    file.create_group(path);
+    write_matrix(file, path + "/objective", shape[p.axis_a], shape[p.axis_b], p.max_value);
+    write_matrix(file, path + "/argmax", shape[p.axis_a], shape[p.axis_b], p.argmax);
+    file.set_attribute(path, "axes", std::vector<double>{static_cast<double>(p.axis_a), static_cast<double>(p.axis_b)});
+  }
+  const std::string maxima = base + "/local_maxima";
+  file.create_group(maxima);
+  std::vector<std::int64_t> flat, basin;
+  std::vector<double> objective, xi;
+  for (const GridMaximum& m : reductions.maxima) {
+    flat.push_back(m.flat);
+    basin.push_back(m.basin_samples);
+    objective.push_back(m.value);
+    auto rest = static_cast<std::size_t>(m.flat);
+    std::vector<double> point(shape.size());
+    for (std::size_t a = shape.size(); a-- > 0;) {
+      point[a] = centre_of(spec, sweep.axes[a].parameter) + sweep.axes[a].offsets[rest % shape[a]];
+      rest /= shape[a];
+    }
+    xi.insert(xi.end(), point.begin(), point.end());
+  }
+  write_vector(file, maxima + "/flat_index", flat);
+  write_vector(file, maxima + "/objective", objective);
+  write_vector(file, maxima + "/basin_samples", basin);
+  write_matrix(file, maxima + "/position", reductions.maxima.size(), shape.size(), xi);
+  file.set_attribute(maxima, "count", static_cast<std::int64_t>(reductions.local_maxima));
+  const std::string histogram = base + "/histogram";
+  file.create_group(histogram);
+  write_vector(file, histogram + "/edges", reductions.histogram_edges);
+  write_vector(file, histogram + "/counts", reductions.histogram_counts);
+}
+
 // Writes the final file afresh, in a fixed order, from the values: an interrupted and an
 // uninterrupted run give the same bytes, all but the values of /timing.
 void write_final(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
@@ -152,6 +219,7 @@ void write_final(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetad
       file.write_double_row(base + "/objective", row, row_of(values[s].objective, row, row_length));
       file.write_int64_row(base + "/contained_points", row, row_of(values[s].contained_points, row, row_length));
     }
+    if (sweep.group == "grids" && sweep.axes.size() >= 2) write_grid_reductions(file, spec, sweep, values[s]);
   }
   file.create_group("/timing");
   file.set_attribute("/timing", "seconds_last_run", info.seconds);
