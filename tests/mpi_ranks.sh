@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Under mpirun -np 2 the landscape, the trials and the global search write what one process
+# Under mpirun -np 2 the landscape, the trials, the study and the global search write what one process
 # writes (HDF5 datasets bit for bit, calibration.json but its seconds); a job killed mid-run
 # resumes to the same file; a rank that dies or fails ends the job with a message, never a hang.
 # Usage: mpi_ranks.sh LIRACO MPIEXEC PYTHON
@@ -31,6 +31,12 @@ trials=(--trials 3 --no-profile --no-model-spread --threads 1)
 "$liraco" trials sim "${trials[@]}" --out one-trials.h5 > /dev/null 2>&1
 mpi trials sim "${trials[@]}" --out two-trials.h5 > /dev/null 2>&1 || fail "trials under mpirun"
 same one-trials.h5 two-trials.h5
+
+echo "== study (every rank simulates each world; the trials are spread)"
+study=(study --scenes urban --variants 2 --frames 2 --lidar-beams 16 --trials 2 --starts 0 --max-evals 60 --no-profile --threads 1)
+"$liraco" "${study[@]}" --out one-study.h5 > /dev/null 2>&1
+mpi "${study[@]}" --out two-study.h5 > /dev/null 2>&1 || fail "study under mpirun"
+same one-study.h5 two-study.h5
 
 echo "== the global search"
 global=(--global --init-xi 2,-2,0,0.5,-0.5,0.6 --grid-steps 3 --no-figures --no-curves --no-profile --threads 1)

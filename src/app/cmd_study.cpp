@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "calibrate_cli.hpp"
@@ -23,6 +24,7 @@
 #include "liraco/synth/sensor_variants.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"
+#include "processes.hpp"
 #include "progress.hpp"
 #include "trials_output.hpp"
 
@@ -151,22 +153,29 @@ CommandRunner add_study_command(CLI::App& app) {
     if (cli->trials.trials < 1 || cli->trials.trials > 100000) throw std::invalid_argument("--trials must be 1 to 100000");
     check_antenna_tilt_sigma(cli->trials.antenna_tilt_sigma_deg);
     for (const std::string& scene : scenes) load_scene_preset(scene);  // a bad name fails before any work
-    check_output_writable(cli->out);
+    // Under mpirun every rank simulates each world itself (seeded: the same data) and the trials
+    // are spread; the root alone writes and prints.
+    const bool root = is_root_process();
+    if (root) check_output_writable(cli->out);
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);
     cli->trials.calibration.bound_m = std::max(cli->trials.calibration.bound_m, 2.0 * cli->trials.spread_m);
     cli->trials.calibration.validate();
     cli->engine.resolve();
-    PendingOutput output(cli->out);
-    Hdf5File file = Hdf5File::create_output(output);
-    file.set_attribute("/", "liraco_version", std::string(LIRACO_VERSION));
-    file.set_attribute("/", "seed", static_cast<std::int64_t>(cli->seed));
-    file.set_attribute("/", "scenes", scenes);
-    file.set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
-    file.set_attribute("/", "objective", std::string(objective_name(cli->engine.cost.objective)));
-    file.set_attribute("/", "model_spread", static_cast<std::int64_t>(!cli->no_model_spread));
-    file.set_attribute("/", "success_tolerance",
-                       std::vector<double>(cli->trials.success_tolerance.begin(), cli->trials.success_tolerance.end()));
-    file.create_group("/runs");
+    std::optional<PendingOutput> output;
+    std::optional<Hdf5File> file;
+    if (root) {
+      output.emplace(cli->out);
+      file.emplace(Hdf5File::create_output(*output));
+      file->set_attribute("/", "liraco_version", std::string(LIRACO_VERSION));
+      file->set_attribute("/", "seed", static_cast<std::int64_t>(cli->seed));
+      file->set_attribute("/", "scenes", scenes);
+      file->set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
+      file->set_attribute("/", "objective", std::string(objective_name(cli->engine.cost.objective)));
+      file->set_attribute("/", "model_spread", static_cast<std::int64_t>(!cli->no_model_spread));
+      file->set_attribute("/", "success_tolerance",
+                          std::vector<double>(cli->trials.success_tolerance.begin(), cli->trials.success_tolerance.end()));
+      file->create_group("/runs");
+    }
     const int runs = static_cast<int>(scenes.size()) * cli->variants;
     int run = 0;
     // Every trial of every run is one step.
@@ -193,23 +202,25 @@ CommandRunner add_study_command(CLI::App& app) {
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
         const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
-        const TrialsResult result = run_trials(cost, dataset.mount, sim.truth_xi, options, [&](int done, int) {
-          progress.update(trials_before + static_cast<std::size_t>(done));
-        });
+        const TrialsResult result = run_trials(
+            cost, dataset.mount, sim.truth_xi, options,
+            [&](int done, int) { progress.update(trials_before + static_cast<std::size_t>(done)); }, process_farm());
+        if (!root) continue;
         const std::string name = scenes[s] + "_v" + std::to_string(v);
         const std::string group = "/runs/" + name;
-        file.create_group(group);
-        write_trials_result(file, group, result);
+        file->create_group(group);
+        write_trials_result(*file, group, result);
         const RunSummary summary = summarise_run(result, options);
-        write_run_attributes(file, group, scenes[s], v, world_seed, sim.truth_xi, summary, describe_radar_beam(radar));
-        file.flush();
+        write_run_attributes(*file, group, scenes[s], v, world_seed, sim.truth_xi, summary, describe_radar_beam(radar));
+        file->flush();
         std::cout << "[" << run + 1 << "/" << runs << "] " << describe_radar_beam(radar) << '\n';
         print_run(name, result, summary);
         std::cout << std::flush;
       }
+    if (!root) return 0;
     progress.finish();
-    file.close();
-    output.commit();
+    file->close();
+    output->commit();
     std::cout << "wrote " << cli->out << " (" << runs << " worlds x variants, " << cli->trials.trials << " trials each)\n";
     return 0;
   };

@@ -1,10 +1,10 @@
 #include "processes.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <deque>
 #include <exception>
 #include <iostream>
@@ -69,18 +69,6 @@ bool launched_by_mpirun() {
 
 constexpr int kTaskTag = 1, kResultTag = 2;
 constexpr std::uint64_t kStop = ~std::uint64_t{0};
-
-double bits_as_double(std::uint64_t bits) {
-  double value;
-  std::memcpy(&value, &bits, sizeof value);
-  return value;
-}
-
-std::uint64_t double_as_bits(double value) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  return bits;
-}
 
 // The tasks still to hand out, shared by the root's MPI loop and its own computing thread.
 class TaskQueue {
@@ -178,7 +166,7 @@ class MpiTaskFarm final : public TaskFarm {
         MPI_Recv(message.data(), count, MPI_DOUBLE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         send_task(status.MPI_SOURCE, queue.take().value_or(kStop));  // before the sink: the worker goes on at once
         if (message.empty()) throw std::runtime_error("rank " + std::to_string(status.MPI_SOURCE) + " sent an empty result");
-        sink(static_cast<std::size_t>(double_as_bits(message.front())), std::vector<double>(message.begin() + 1, message.end()));
+        sink(static_cast<std::size_t>(std::bit_cast<std::uint64_t>(message.front())), std::vector<double>(message.begin() + 1, message.end()));
         ++received;
         idle = false;
       }
@@ -201,7 +189,7 @@ class MpiTaskFarm final : public TaskFarm {
         if (!done) sleep_briefly();
       }
       if (task == kStop) return;
-      std::vector<double> message{bits_as_double(task)};
+      std::vector<double> message{std::bit_cast<double>(task)};  // the id, exactly
       const std::vector<double> result = body(static_cast<std::size_t>(task));
       message.insert(message.end(), result.begin(), result.end());
       MPI_Send(message.data(), static_cast<int>(message.size()), MPI_DOUBLE, 0, kResultTag, MPI_COMM_WORLD);
@@ -268,9 +256,9 @@ void abort_processes(int exit_code) {
 }
 
 void check_runs_on_processes(const std::string& command) {
-  if (size_ == 1 || command == "landscape" || command == "trials" || command == "calibrate") return;
-  throw std::invalid_argument("'" + command + "' does not spread across MPI ranks (landscape, trials and calibrate --global "
-                              "do): run it without mpirun");
+  if (size_ == 1 || command == "landscape" || command == "trials" || command == "study" || command == "calibrate") return;
+  throw std::invalid_argument("'" + command + "' does not spread across MPI ranks (landscape, trials, study and calibrate "
+                              "--global do): run it without mpirun");
 }
 
 const TaskFarm& process_farm() {

@@ -17,7 +17,7 @@ void finish_processes();
 // After an error: ends every rank (MPI_Abort) when there are several, so none is left waiting.
 [[noreturn]] void abort_processes(int exit_code);
 
-// Under mpirun with several ranks: only landscape, trials and calibrate (--global) spread their
+// Under mpirun with several ranks: only landscape, trials, study and calibrate (--global) spread their
 // work; any other command would run whole on every rank, so it is refused.
 void check_runs_on_processes(const std::string& command);
 

@@ -5,7 +5,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
-#include <cstring>
+#include <bit>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -20,18 +20,6 @@ namespace {
 // One trial as a task's result: start, truth, end, the two objectives, evaluations, seed (its
 // bits), reported sigma, then whether certified and the certificate's six figures.
 constexpr std::size_t kTrialValues = 35;
-
-double bits_of(std::uint64_t value) {
-  double d;
-  std::memcpy(&d, &value, sizeof d);
-  return d;
-}
-
-std::uint64_t from_bits(double d) {
-  std::uint64_t value;
-  std::memcpy(&value, &d, sizeof value);
-  return value;
-}
 
 // Calibrates one trial exactly as `liraco calibrate` would from its guess (its own seed for the
 // random starts).
@@ -50,7 +38,7 @@ std::vector<double> run_one(const CostFunction& cost, const MountRotation& mount
   packed.push_back(report.result.objective_initial);
   packed.push_back(report.result.objective);
   packed.push_back(report.result.evaluations);
-  packed.push_back(bits_of(settings.calibration.seed));
+  packed.push_back(std::bit_cast<double>(settings.calibration.seed));
   packed.insert(packed.end(), report.reported.sigma.begin(), report.reported.sigma.end());
   const auto& c = report.certified;
   packed.push_back(c ? 1.0 : 0.0);
@@ -74,7 +62,7 @@ void append_trial(TrialsResult& result, const std::vector<double>& packed) {
   result.objective_start.push_back(packed[18]);
   result.objective_end.push_back(packed[19]);
   result.evaluations.push_back(static_cast<int>(packed[20]));
-  result.seeds.push_back(from_bits(packed[21]));
+  result.seeds.push_back(std::bit_cast<std::uint64_t>(packed[21]));
   result.reported_sigma.push_back(xi_at(packed, 22));
   if (packed[28] == 0.0) return;
   result.certified_gap.push_back(packed[29]);
