@@ -29,7 +29,9 @@ namespace liraco::app {
 namespace {
 
 int rank_ = 0, size_ = 1;
+#ifdef LIRACO_HAVE_MPI
 bool mpi_started_ = false;
+#endif
 std::string prefix_;
 
 // Unbuffered writes to a file descriptor: the real stderr once the other ranks' fd 2 is /dev/null.

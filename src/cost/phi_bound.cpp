@@ -252,9 +252,13 @@ const char* PhiUpperBound::refusal(Objective objective) {
   return "unknown objective";
 }
 
-PhiUpperBound::PhiUpperBound(const CostFunction& cost) : cost_(cost) {
-  const char* why = refusal(cost.options().objective);
+void PhiUpperBound::check_boundable(Objective objective) {
+  const char* why = refusal(objective);
   if (*why) throw std::invalid_argument(std::string("--certify bounds phi only: ") + why);
+}
+
+PhiUpperBound::PhiUpperBound(const CostFunction& cost) : cost_(cost) {
+  check_boundable(cost.options().objective);
   const auto& frames = cost.frames();
   norm_m_.resize(frames.size());
   active_.resize(frames.size());

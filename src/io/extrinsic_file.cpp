@@ -13,6 +13,12 @@ const char* const kXiConvention =
     "p_radar = R p_lidar + t; R = R_mount * Rz(yaw_deg) Ry(pitch_deg) Rx(roll_deg); "
     "xi = (roll_deg, pitch_deg, yaw_deg, tx_m, ty_m, tz_m), t in radar axes";
 
+nlohmann::json xi_to_json(const Xi& xi) {
+  nlohmann::json out;
+  for (int i = 0; i < 6; ++i) out[kXiNames[i]] = xi[i];
+  return out;
+}
+
 nlohmann::json extrinsic_to_json(const Eigen::Isometry3d& T_radar_lidar, const MountRotation& mount) {
   nlohmann::json out;
   nlohmann::json matrix = nlohmann::json::array();
@@ -22,10 +28,7 @@ nlohmann::json extrinsic_to_json(const Eigen::Isometry3d& T_radar_lidar, const M
     matrix.push_back(row);
   }
   out["T_radar_lidar"] = matrix;
-  const Xi xi = xi_from_T(T_radar_lidar, mount);
-  nlohmann::json xi_object;
-  for (int i = 0; i < 6; ++i) xi_object[kXiNames[i]] = xi[i];
-  out["xi"] = xi_object;
+  out["xi"] = xi_to_json(xi_from_T(T_radar_lidar, mount));
   out["mount"] = mount.name;
   out["convention"] = kXiConvention;
   const Eigen::Quaterniond q(T_radar_lidar.linear());

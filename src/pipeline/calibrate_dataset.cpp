@@ -149,9 +149,7 @@ void PipelineSettings::validate() const {
 
 void PipelineSettings::validate_with(const EngineSettings& engine) const {
   validate();
-  if (!certify) return;
-  const char* why = PhiUpperBound::refusal(engine.cost.objective);
-  if (*why) throw std::invalid_argument(std::string("--certify bounds phi only: ") + why);
+  if (certify) PhiUpperBound::check_boundable(engine.cost.objective);
 }
 
 Dataset with_range_offset(const Dataset& dataset, double offset_m) {

@@ -1,17 +1,12 @@
 #include "liraco/pipeline/certificate_file.hpp"
 
+#include "liraco/io/extrinsic_file.hpp"
 #include "liraco/io/hdf5_file.hpp"
 
 namespace liraco {
 namespace {
 
 std::vector<double> as_vector(const Xi& xi) { return std::vector<double>(xi.begin(), xi.end()); }
-
-nlohmann::json xi_json(const Xi& xi) {
-  nlohmann::json out;
-  for (int k = 0; k < 6; ++k) out[kXiNames[k]] = xi[k];
-  return out;
-}
 
 std::vector<std::string> free_names(const std::array<bool, 6>& locked) {
   std::vector<std::string> names;
@@ -113,9 +108,9 @@ void write_certificate_file(const std::string& path, const Certificate& c) {
 nlohmann::json certificate_json(const Certificate& c) {
   nlohmann::json regions = nlohmann::json::array();
   for (const CertifiedRegion& region : c.regions)
-    regions.push_back({{"lower", xi_json(region.lower)},
-                       {"upper", xi_json(region.upper)},
-                       {"best_xi", xi_json(region.best_xi)},
+    regions.push_back({{"lower", xi_to_json(region.lower)},
+                       {"upper", xi_to_json(region.upper)},
+                       {"best_xi", xi_to_json(region.best_xi)},
                        {"best_value", region.best_value},
                        {"upper_bound", region.upper_bound},
                        {"boxes", region.boxes}});
@@ -126,8 +121,8 @@ nlohmann::json certificate_json(const Certificate& c) {
           {"stop_reason", c.stop_reason},
           {"best", c.best},
           {"upper_bound", c.upper_bound},
-          {"optimum", xi_json(c.optimum)},
-          {"box", {{"lower", xi_json(c.box.lower)}, {"upper", xi_json(c.box.upper)}}},
+          {"optimum", xi_to_json(c.optimum)},
+          {"box", {{"lower", xi_to_json(c.box.lower)}, {"upper", xi_to_json(c.box.upper)}}},
           {"free_parameters", free_names(c.locked)},
           {"characteristic_range_m", c.characteristic_range_m},
           {"boxes", c.boxes},

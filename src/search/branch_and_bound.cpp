@@ -18,17 +18,9 @@ constexpr std::size_t kMaxRegionBoxes = 5000;
 // Small boxes are refined only where their centre is within this share of the best.
 constexpr double kRefineShare = 0.05;
 
-Xi centre_of(const SearchBox& box) {
-  Xi c{};
-  for (int k = 0; k < 6; ++k) c[k] = 0.5 * (box.lower[k] + box.upper[k]);
-  return c;
-}
+Xi centre_of(const SearchBox& box) { return XiBox{box.lower, box.upper}.centre(); }
 
-Xi half_width_of(const SearchBox& box) {
-  Xi w{};
-  for (int k = 0; k < 6; ++k) w[k] = 0.5 * (box.upper[k] - box.lower[k]);
-  return w;
-}
+Xi half_width_of(const SearchBox& box) { return XiBox{box.lower, box.upper}.half_width(); }
 
 double scaled_half_width(const SearchBox& box, int k, double range_m) {
   const double w = 0.5 * (box.upper[k] - box.lower[k]);
@@ -327,11 +319,7 @@ Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, co
                         const std::array<bool, 6>& locked, const Xi& incumbent, const CalibrationOptions& refinement,
                         const CertifyOptions& options, const std::function<void(const GapStep&)>& progress) {
   PhiUpperBound bound(cost);
-  {
-    Xi centre{}, half_width{};
-    for (int k = 0; k < 6; ++k) centre[k] = 0.5 * (box.lower[k] + box.upper[k]), half_width[k] = 0.5 * (box.upper[k] - box.lower[k]);
-    bound.restrict_to(centre, half_width, mount);
-  }
+  bound.restrict_to(box.centre(), box.half_width(), mount);
   CertifyOptions used = options;
   if (used.characteristic_range_m == 0.0) used.characteristic_range_m = std::max(bound.mean_active_range_m(), 1.0);
   BranchAndBoundProblem problem;

@@ -41,6 +41,8 @@ class PhiUpperBound {
   double mean_active_range_m() const;
   // Why an objective cannot be bounded this way, or "" when it can.
   static const char* refusal(Objective objective);
+  // Throws std::invalid_argument with that reason, named for --certify.
+  static void check_boundable(Objective objective);
 
  private:
   struct Block {

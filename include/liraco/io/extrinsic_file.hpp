@@ -12,6 +12,8 @@ namespace liraco {
 extern const char* const kXiConvention;
 
 nlohmann::json extrinsic_to_json(const Eigen::Isometry3d& T_radar_lidar, const MountRotation& mount);
+// {"roll_deg": ..., ..., "tz_m": ...}
+nlohmann::json xi_to_json(const Xi& xi);
 // Reads "T_radar_lidar" (4x4) from an extrinsic object; throws InputError naming `name`.
 Eigen::Isometry3d extrinsic_from_json(const nlohmann::json& object, const std::string& name);
 

@@ -69,6 +69,16 @@ struct CalibrationResult {
 // The search box around a centre: +- options.bound_deg on angles, +- options.bound_m on translations.
 struct XiBox {
   Xi lower{}, upper{};
+  Xi centre() const {
+    Xi c{};
+    for (int k = 0; k < 6; ++k) c[k] = 0.5 * (lower[k] + upper[k]);
+    return c;
+  }
+  Xi half_width() const {
+    Xi w{};
+    for (int k = 0; k < 6; ++k) w[k] = 0.5 * (upper[k] - lower[k]);
+    return w;
+  }
 };
 XiBox bounds_around(const Xi& centre, const CalibrationOptions& options);
 
