@@ -29,19 +29,19 @@ grep -q "on 2 processes" two.log || fail "the landscape did not say it runs on 2
 echo "== trials"
 trials=(--trials 3 --no-profile --no-model-spread --threads 1)
 "$liraco" trials sim "${trials[@]}" --out one-trials.h5 > /dev/null 2>&1
-mpi trials sim "${trials[@]}" --out two-trials.h5 > /dev/null 2>&1 || fail "trials under mpirun"
+mpi trials sim "${trials[@]}" --out two-trials.h5 > two-trials.log 2>&1 || { cat two-trials.log; fail "trials under mpirun"; }
 same one-trials.h5 two-trials.h5
 
 echo "== study (every rank simulates each world; the trials are spread)"
 study=(study --scenes urban --variants 2 --frames 2 --lidar-beams 16 --trials 2 --starts 0 --max-evals 60 --no-profile --threads 1)
 "$liraco" "${study[@]}" --out one-study.h5 > /dev/null 2>&1
-mpi "${study[@]}" --out two-study.h5 > /dev/null 2>&1 || fail "study under mpirun"
+mpi "${study[@]}" --out two-study.h5 > two-study.log 2>&1 || { cat two-study.log; fail "study under mpirun"; }
 same one-study.h5 two-study.h5
 
-echo "== the global search"
-global=(--global --init-xi 2,-2,0,0.5,-0.5,0.6 --grid-steps 3 --no-figures --no-curves --no-profile --threads 1)
+echo "== the global search, its profile intervals and model variants"
+global=(--global --init-xi 2,-2,0,0.5,-0.5,0.6 --grid-steps 3 --no-figures --no-curves --threads 1)
 "$liraco" calibrate sim "${global[@]}" --out one-cal > /dev/null 2>&1
-mpi calibrate sim "${global[@]}" --out two-cal > /dev/null 2>&1 || fail "calibrate --global under mpirun"
+mpi calibrate sim "${global[@]}" --out two-cal > two-cal.log 2>&1 || { cat two-cal.log; fail "calibrate --global under mpirun"; }
 diff <(grep -v '"seconds"' one-cal/calibration.json) <(grep -v '"seconds"' two-cal/calibration.json) ||
   fail "calibration.json differs"
 cmp one-cal/T_radar_lidar.txt two-cal/T_radar_lidar.txt
@@ -72,7 +72,7 @@ mpi landscape sim "${long[@]}" --out killed.h5 > killed.log 2>&1 & job=$!
 kill_rank_midway killed.h5 0
 if wait "$job"; then fail "a job whose root was killed ended with 0"; fi
 [ ! -e killed.h5 ] || fail "a killed job left its output"
-mpi landscape sim "${long[@]}" --out killed.h5 > resumed.log 2>&1 || { cat resumed.log; fail "the resumed run"; }
+mpi landscape sim "${long[@]}" --out killed.h5 > resumed.log 2>&1 || { cat killed.log resumed.log; fail "the resumed run"; }
 grep -Eq "\(([1-9][0-9]*) resumed\)" resumed.log || { cat resumed.log; fail "nothing was resumed"; }
 same whole.h5 killed.h5
 
@@ -82,7 +82,7 @@ kill_rank_midway dies.h5 1
 if wait "$job"; then fail "a job whose worker was killed ended with 0"; fi
 [ ! -e dies.h5 ] || fail "a job that lost a rank wrote its output"
 
-echo "== an error on every rank is told once, by the root"
+echo "== an error every rank meets ends the job with its message (told by the root unless it lags 3 s)"
 if mpi landscape no-such-folder --out x.h5 > error.log 2>&1; then fail "a missing dataset under mpirun ended with 0"; fi
-grep -q "liraco: error: rank 0: no-such-folder" error.log || { cat error.log; fail "the root's message"; }
+grep -Eq "liraco: error: rank [01]: no-such-folder" error.log || { cat error.log; fail "no rank's message"; }
 echo "mpi_ranks: all passed"

@@ -185,7 +185,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.calibration = cli.calibration;
   settings.global = cli.global;
   settings.global_options = cli.global_options;
-  settings.global_options.farm = &process_farm();
+  settings.farm = &process_farm();
   settings.profile = !cli.no_profile;
   settings.model_spread = !cli.no_model_spread;
   settings.antenna_tilt_sigma_deg = cli.antenna_tilt_sigma_deg;

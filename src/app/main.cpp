@@ -23,9 +23,10 @@ int usage_error(const std::string& message) {
 }
 
 // A failure may be one rank's alone: the others are ended rather than left waiting for it. The
-// other ranks wait a moment first, so that an error every rank meets is told once, by the root.
+// other ranks wait first, so that an error every rank meets is told once, by the root (whose
+// abort ends them), unless the root is seconds behind.
 int failure(const std::string& message) {
-  if (!liraco::app::is_root_process()) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  if (!liraco::app::is_root_process()) std::this_thread::sleep_for(std::chrono::seconds(3));
   liraco::app::error_stream() << "liraco: error: " << liraco::app::rank_prefix() << liraco::printable_excerpt(message, 600)
                               << std::endl;
   if (liraco::app::process_count() > 1) liraco::app::abort_processes(kFailureExit);

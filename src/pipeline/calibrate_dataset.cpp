@@ -11,6 +11,8 @@
 namespace liraco {
 namespace {
 
+const TaskFarm& farm_of(const PipelineSettings& settings) { return settings.farm ? *settings.farm : serial_task_farm(); }
+
 // The global search in the shape of a multi-start result: one start per distinct optimum (from
 // its coarse grid candidate), the best kept.
 CalibrationResult global_calibration(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
@@ -18,6 +20,7 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
   GlobalSearchOptions options = settings.global_options;
   options.refinement = settings.calibration;
   options.progress = settings.progress;
+  if (settings.farm) options.farm = settings.farm;
   search = global_search(cost, mount, initial, options);
   CalibrationResult result;
   result.initial_xi = initial;
@@ -111,7 +114,7 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
   report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
   if (settings.profile) {
     report.profile = profile_intervals(cost, mount, result.xi, result.objective, settings.calibration,
-                                       profile_options_for(report.uncertainty, result.objective));
+                                       profile_options_for(report.uncertainty, result.objective), farm_of(settings));
     result.evaluations += report.profile->evaluations;
     if (report.profile->found_better) {
       result.xi = report.profile->better_xi;
@@ -122,7 +125,8 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
   }
   if (settings.model_spread && variants && !variants->empty()) {
     report.model_spread = fit_model_variants(cost, *variants, mount, result.xi, settings.calibration,
-                                             settings.antenna_tilt_sigma_deg);
+                                             settings.antenna_tilt_sigma_deg, kModelFitEvaluations,
+                                             farm_of(settings));
     result.evaluations += report.model_spread->evaluations;
   }
   report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr,

@@ -26,7 +26,7 @@ double scoring_range_m(const CostFunction& cost, const Eigen::Isometry3d& T_rada
 
 ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& variants, const MountRotation& mount,
                                const Xi& xi, const CalibrationOptions& calibration, double tilt_sigma_deg,
-                               int max_evaluations) {
+                               int max_evaluations, const TaskFarm& farm) {
   ModelSpread spread;
   CalibrationOptions local = calibration;
   local.max_evaluations = max_evaluations;
@@ -40,7 +40,8 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
   const auto count = [&](const Xi& end) {
     for (int k = 0; k < 6; ++k) largest[k] = std::max(largest[k], std::abs(end[k] - xi[k]));
   };
-  for (std::size_t v = 0; v < variants.names.size(); ++v) {
+  // One variant's fit as a task: the climb's end, the polished end, its objective, evaluations.
+  const auto fits = map_tasks(farm, variants.names.size(), [&](std::size_t v) {
     const CostFunction variant_cost = variants.build(v);
     // The climb from the estimate, then the polish from its end: on a rugged objective
     // (coverage's ridges) the two are distinct near-equal optima of the same model, and either
@@ -48,11 +49,23 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
     // the estimate's roll, nearly at the truth, and the polish back beside the estimate).
     const LocalResult climbed = refine_locally(variant_cost, mount, xi, lower, upper, local);
     const CalibrationResult polished = calibrate(variant_cost, mount, climbed.xi, local);
-    count(climbed.xi);
-    count(polished.xi);
-    spread.fits.push_back({variants.names[v], climbed.xi, polished.xi, polished.objective,
-                           climbed.evaluations + polished.evaluations});
-    spread.evaluations += climbed.evaluations + polished.evaluations;
+    std::vector<double> out(climbed.xi.begin(), climbed.xi.end());
+    out.insert(out.end(), polished.xi.begin(), polished.xi.end());
+    out.push_back(polished.objective);
+    out.push_back(static_cast<double>(climbed.evaluations + polished.evaluations));
+    return out;
+  });
+  for (std::size_t v = 0; v < variants.names.size(); ++v) {
+    const std::vector<double>& f = fits[v];
+    if (f.size() != 14) throw std::runtime_error("model variants: a fit came back with the wrong length");
+    Xi climbed_xi, polished_xi;
+    std::copy(f.begin(), f.begin() + 6, climbed_xi.begin());
+    std::copy(f.begin() + 6, f.begin() + 12, polished_xi.begin());
+    count(climbed_xi);
+    count(polished_xi);
+    const int evaluations = static_cast<int>(f[13]);
+    spread.fits.push_back({variants.names[v], climbed_xi, polished_xi, f[12], evaluations});
+    spread.evaluations += evaluations;
   }
   for (int k = 0; k < 6; ++k) spread.sigma[k] = calibration.locked[k] ? 0.0 : largest[k];
   spread.scoring_range_m = scoring_range_m(cost, T_from_xi(xi, mount));

@@ -83,22 +83,45 @@ ProfileOptions profile_options_for(const Uncertainty& curvature, double peak) {
 
 ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
                                 double peak, const CalibrationOptions& calibration,
-                                const ProfileOptions& options) {
-  ProfileResult result;
-  result.tolerance = options.tolerance;
-  result.better_objective = peak;
+                                const ProfileOptions& options, const TaskFarm& farm) {
+  std::vector<int> free;
+  for (int k = 0; k < 6; ++k)
+    if (!calibration.locked[static_cast<std::size_t>(k)]) free.push_back(k);
   const double floor = peak - options.tolerance * std::abs(peak);
-  for (int k = 0; k < 6; ++k) {
-    if (calibration.locked[static_cast<std::size_t>(k)]) continue;
+  // One parameter's profile as a task: its interval (offsets, open ends), evaluations and the
+  // best point it passed (beginning at the peak, so only a better one counts).
+  const auto profiles = map_tasks(farm, free.size(), [&](std::size_t task) {
+    const int k = free[task];
+    ProfileResult own;
+    own.better_objective = peak;
     Xi warm = xi;
     double side = 0.0;
     const auto best_at = [&](double offset) {
       if (offset * side <= 0.0) warm = xi;  // a new side starts from the optimum
       side = offset;
-      return profile_point(cost, mount, xi, warm, k, offset, calibration, options, result);
+      return profile_point(cost, mount, xi, warm, k, offset, calibration, options, own);
     };
     const double first = xi_param_is_angle(k) ? options.first_step_deg : options.first_step_m;
-    result.interval[static_cast<std::size_t>(k)] = profile_interval(best_at, first, floor, options.steps, options.growth);
+    const ProfileInterval interval = profile_interval(best_at, first, floor, options.steps, options.growth);
+    std::vector<double> out{interval.lower_offset, interval.upper_offset, interval.open_lower ? 1.0 : 0.0,
+                            interval.open_upper ? 1.0 : 0.0, static_cast<double>(own.evaluations), own.better_objective};
+    out.insert(out.end(), own.better_xi.begin(), own.better_xi.end());
+    return out;
+  });
+  ProfileResult result;
+  result.tolerance = options.tolerance;
+  result.better_objective = peak;
+  // In parameter order, a strictly better point replacing the one before: what one pass over
+  // the parameters in turn keeps.
+  for (std::size_t task = 0; task < free.size(); ++task) {
+    const std::vector<double>& p = profiles[task];
+    ProfileInterval& interval = result.interval[static_cast<std::size_t>(free[task])];
+    interval = {p.at(0), p.at(1), p.at(2) != 0.0, p.at(3) != 0.0};
+    result.evaluations += static_cast<int>(p.at(4));
+    if (p.at(5) > result.better_objective) {
+      result.better_objective = p[5];
+      std::copy(p.begin() + 6, p.begin() + 12, result.better_xi.begin());
+    }
   }
   result.found_better = result.better_objective > peak;
   return result;

@@ -33,6 +33,9 @@ struct PipelineSettings {
   CalibrationOptions calibration;  // the multi-start; its bounds and locks apply to every step
   bool global = false;             // the global search instead of the multi-start
   GlobalSearchOptions global_options;  // its grid and pyramid; bounds, locks and refinement from `calibration`
+  // Where the global search, the profile intervals and the model variants' fits run (null:
+  // here); every process ends with the same report, the one a single process makes.
+  const TaskFarm* farm = nullptr;
   bool profile = true;                 // the profile intervals (a better point on them is adopted)
   bool model_spread = true;            // the alternative sensor models' optima in sigma
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;  // the radar antenna's unknown tilt (model_spread.hpp)

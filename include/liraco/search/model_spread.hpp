@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
 
@@ -55,9 +56,14 @@ struct ModelSpread {
 // other than phi), no phi stage: the variant's own optima next to the estimate.
 // `cost` (the estimate's own) gives the scoring range for the tilt term, `tilt_sigma_deg` the
 // tilt's standard deviation (0: the antenna is known to be level).
+// The NLopt evaluations each variant's climb and its polish may take.
+constexpr int kModelFitEvaluations = 600;
+
+// The variants' fits are the farm's tasks; every process gets the same spread.
 ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& variants, const MountRotation& mount,
                                const Xi& xi, const CalibrationOptions& calibration,
-                               double tilt_sigma_deg = kAntennaTiltSigmaDeg, int max_evaluations = 600);
+                               double tilt_sigma_deg = kAntennaTiltSigmaDeg, int max_evaluations = kModelFitEvaluations,
+                               const TaskFarm& farm = serial_task_farm());
 
 // The mean horizontal range in the radar frame of the points inside a frustum at T, weighted by
 // the frustum's weight.

@@ -16,6 +16,7 @@
 
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/uncertainty.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
 
@@ -56,8 +57,9 @@ ProfileInterval profile_interval(const std::function<double(double)>& best_at, d
 ProfileOptions profile_options_for(const Uncertainty& curvature, double peak);
 
 // `calibration` gives the algorithm, locks and bounds style; `peak` is the objective at xi.
+// The free parameters' profiles are the farm's tasks; every process gets the same result.
 ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
                                 double peak, const CalibrationOptions& calibration,
-                                const ProfileOptions& options = {});
+                                const ProfileOptions& options = {}, const TaskFarm& farm = serial_task_farm());
 
 }  // namespace liraco
