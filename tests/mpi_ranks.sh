@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Under mpirun -np 2 the landscape, the trials, the study and the global search write what one process
-# writes (HDF5 datasets bit for bit, calibration.json but its seconds); a job killed mid-run
+# writes (HDF5 datasets bit for bit, calibration.json but its seconds); a landscape or trials job killed mid-run
 # resumes to the same file; a rank that dies or fails ends the job with a message, never a hang.
 # Usage: mpi_ranks.sh LIRACO MPIEXEC PYTHON
 set -euo pipefail
@@ -49,19 +49,19 @@ cmp one-cal/T_radar_lidar.txt two-cal/T_radar_lidar.txt
 # The pid of rank R of a running liraco writing OUT.
 rank_pid() {
   local out=$1 rank=$2 pid
-  for pid in $(pgrep -f "liraco landscape .*--out $out" || true); do
+  for pid in $(pgrep -f "liraco [a-z]+ .*--out $out" || true); do
     if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$rank"; then echo "$pid"; return; fi
   done
 }
-# Waits until OUT.partial holds more than its header, then kills rank R; the job must end non-zero.
+# Waits until OUT.partial holds more than BYTES (default 4096), then kills rank R; the job must end non-zero.
 kill_rank_midway() {
-  local out=$1 rank=$2 pid="" waited=0
+  local out=$1 rank=$2 bytes=${3:-4096} pid="" waited=0
   while [ "$waited" -lt 600 ]; do
-    if [ -f "$out.partial" ] && [ "$(stat -c %s "$out.partial")" -gt 4096 ]; then pid=$(rank_pid "$out" "$rank"); fi
+    if [ -f "$out.partial" ] && [ "$(stat -c %s "$out.partial")" -gt "$bytes" ]; then pid=$(rank_pid "$out" "$rank"); fi
     [ -n "$pid" ] && break
     sleep 0.05; waited=$((waited + 1))
   done
-  [ -n "$pid" ] || fail "rank $rank of the landscape into $out was not seen running"
+  [ -n "$pid" ] || fail "rank $rank of the job writing $out was not seen running"
   kill -KILL "$pid"
 }
 
@@ -75,6 +75,18 @@ if wait "$job"; then fail "a job whose root was killed ended with 0"; fi
 mpi landscape sim "${long[@]}" --out killed.h5 > resumed.log 2>&1 || { cat killed.log resumed.log; fail "the resumed run"; }
 grep -Eq "\(([1-9][0-9]*) resumed\)" resumed.log || { cat resumed.log; fail "nothing was resumed"; }
 same whole.h5 killed.h5
+
+echo "== trials killed after the first finished trial (the root), then resumed to the same file"
+eight=(--trials 8 --no-profile --no-model-spread --threads 1)  # ~0.5 s each: the kill lands with trials to go
+"$liraco" trials sim "${eight[@]}" --out eight.h5 > /dev/null 2>&1
+mpi trials sim "${eight[@]}" --out killed-trials.h5 > killed-trials.log 2>&1 & job=$!
+kill_rank_midway killed-trials.h5 0 28  # the checkpoint's header is 28 bytes
+if wait "$job"; then fail "a trials job whose root was killed ended with 0"; fi
+[ ! -e killed-trials.h5 ] || fail "a killed trials job left its output"
+mpi trials sim "${eight[@]}" --out killed-trials.h5 > resumed-trials.log 2>&1 || { cat resumed-trials.log; fail "the resumed trials"; }
+grep -Eq "trials: [1-9][0-9]* finished trials resumed" resumed-trials.log || { cat resumed-trials.log; fail "no trial was resumed"; }
+[ ! -e killed-trials.h5.partial ] || fail "the finished trials left their checkpoint"
+same eight.h5 killed-trials.h5
 
 echo "== a worker that dies ends the job"
 mpi landscape sim "${long[@]}" --out dies.h5 > dies.log 2>&1 & job=$!

@@ -22,6 +22,7 @@
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/io/landscape_checkpoint.hpp"
+#include "liraco/io/task_checkpoint.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "liraco/io/radar_png.hpp"
 #include "liraco/lidar/spin_times.hpp"
@@ -262,6 +263,64 @@ TEST(CostOptions, AThreadCountNoMachineHasIsRefused) {
   EXPECT_THROW(CostFunction({}, options), std::invalid_argument);
   options.num_threads = -1;
   EXPECT_THROW(CostFunction({}, options), std::invalid_argument);
+}
+
+TEST(TaskCheckpoint, RecordsInAnyOrderCountUntilTheFirstBadOne) {
+  const std::vector<double> a{1.5, -2.0, 3.25}, b{0.0}, c{7.0, 8.0};
+  std::vector<std::uint8_t> bytes = encode_task_checkpoint_header(77);
+  for (const auto& record : {encode_task_record(0, 2, a), encode_task_record(1, 0, b), encode_task_record(0, 2, c),
+                             encode_task_record(0, 0, c)})
+    bytes.insert(bytes.end(), record.begin(), record.end());
+  const TaskCheckpointContents contents = parse_task_checkpoint(bytes, 77);
+  ASSERT_TRUE(contents.same_run);
+  EXPECT_EQ(contents.good_bytes, bytes.size());
+  ASSERT_EQ(contents.results.size(), 3u);
+  EXPECT_EQ(contents.results.at({0, 2}), a);  // a task recorded twice keeps its first result
+  EXPECT_EQ(contents.results.at({1, 0}), b);
+  EXPECT_EQ(contents.results.at({0, 0}), c);
+  const std::vector<std::uint8_t> cut(bytes.begin(), bytes.end() - 3);  // killed mid-write
+  EXPECT_EQ(parse_task_checkpoint(cut, 77).results.size(), 2u);  // (0, 0) was the record cut
+  EXPECT_EQ(parse_task_checkpoint(cut, 77).good_bytes, bytes.size() - encode_task_record(0, 0, c).size());
+  std::vector<std::uint8_t> flipped = bytes;
+  flipped[kCheckpointHeaderBytes + 20] ^= 1;  // a changed value fails its checksum: nothing after it counts
+  EXPECT_TRUE(parse_task_checkpoint(flipped, 77).results.empty());
+  EXPECT_EQ(parse_task_checkpoint(flipped, 77).good_bytes, kCheckpointHeaderBytes);
+  std::vector<std::uint8_t> huge = encode_task_checkpoint_header(77);  // a length no result has
+  for (int i = 0; i < 16; ++i) huge.push_back(0xff);
+  EXPECT_TRUE(parse_task_checkpoint(huge, 77).results.empty());
+  EXPECT_FALSE(parse_task_checkpoint(bytes, 78).same_run);
+  const std::vector<std::uint8_t> landscape = encode_checkpoint_header(77);  // another kind's header
+  EXPECT_FALSE(parse_task_checkpoint(landscape, 77).same_run);
+}
+
+TEST(TaskCheckpoint, ResumesItsOwnRunStartsAfreshOnAnotherAndRefusesALink) {
+  const std::string dir = test::scratch_dir("task-checkpoint");
+  const std::string path = dir + "/t.h5.partial";
+  {
+    TaskCheckpoint checkpoint(path, 5);
+    EXPECT_EQ(checkpoint.resumed_count(), 0u);
+    checkpoint.append(0, 3, {1.0, 2.0});
+    checkpoint.append(2, 1, {4.0});
+  }
+  {
+    TaskCheckpoint checkpoint(path, 5);
+    EXPECT_EQ(checkpoint.resumed_count(), 2u);
+    EXPECT_EQ(checkpoint.resumed(0), (std::map<std::size_t, std::vector<double>>{{3, {1.0, 2.0}}}));
+    EXPECT_EQ(checkpoint.resumed(2).at(1), std::vector<double>{4.0});
+    EXPECT_TRUE(checkpoint.resumed(1).empty());
+  }
+  {
+    TaskCheckpoint other(path, 6);  // another run's settings: its records are not used
+    EXPECT_EQ(other.resumed_count(), 0u);
+    other.remove();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  const std::string victim = dir + "/victim";
+  std::ofstream(victim) << "precious";
+  std::filesystem::create_symlink(victim, path);
+  EXPECT_THROW(TaskCheckpoint(path, 5), InputError);
+  const std::vector<std::uint8_t> kept = read_file_bytes(victim);
+  EXPECT_EQ(std::string(kept.begin(), kept.end()), "precious");
 }
 
 TEST(LandscapeCheckpoint, OnlyWholeInOrderRecordsWithTheirChecksumCount) {

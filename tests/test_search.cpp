@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "liraco/io/file_bytes.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/search/landscape.hpp"
@@ -265,6 +266,38 @@ TEST(Trials, SeededGuessesStatisticsAndSuccess) {
   }
   options.seed = 2;
   EXPECT_NE(run_trials(cost, mount, kTruth, options).starts, a.starts);
+}
+
+TEST(Trials, AKilledRunResumesFromItsCheckpointToTheSameResult) {
+  const CostFunction cost = small_cost();
+  const TrialsOptions options = small_trials(3, 200);
+  const MountRotation mount = mount_from_name("rx180");
+  const std::string path = test::scratch_dir("trials-resume") + "/t.h5.partial";
+  TrialsResult whole;
+  {
+    TaskCheckpoint checkpoint(path, 9);
+    whole = run_trials(cost, mount, kTruth, options, {}, serial_task_farm(), {&checkpoint, 4});
+  }
+  // Killed after two trials, the third record half-written.
+  const TaskCheckpointContents written = parse_task_checkpoint(read_file_bytes(path), 9);
+  ASSERT_EQ(written.results.size(), 3u);
+  std::filesystem::resize_file(path, written.good_bytes - 5);
+  std::vector<int> done;
+  TaskCheckpoint checkpoint(path, 9);
+  EXPECT_EQ(checkpoint.resumed_count(), 2u);
+  const TrialsResult resumed =
+      run_trials(cost, mount, kTruth, options, [&](int d, int) { done.push_back(d); }, serial_task_farm(), {&checkpoint, 4});
+  EXPECT_EQ(done, (std::vector<int>{2, 3}));  // two resumed, one run
+  EXPECT_EQ(resumed.starts, whole.starts);
+  EXPECT_EQ(resumed.ends, whole.ends);
+  EXPECT_EQ(resumed.objective_end, whole.objective_end);
+  EXPECT_EQ(resumed.evaluations, whole.evaluations);
+  EXPECT_EQ(resumed.reported_sigma, whole.reported_sigma);
+  EXPECT_EQ(resumed.seeds, whole.seeds);
+  // Another section of the same file (a study's next world) resumes nothing.
+  std::vector<int> fresh;
+  run_trials(cost, mount, kTruth, options, [&](int d, int) { fresh.push_back(d); }, serial_task_farm(), {&checkpoint, 5});
+  EXPECT_EQ(fresh, (std::vector<int>{1, 2, 3}));
 }
 
 TEST(OccupancyPyramid, CoarseCellsCoverTheFineOnesWithTheLargestWeight) {

@@ -26,6 +26,7 @@
 #include "liraco/util/seeded_random.hpp"
 #include "processes.hpp"
 #include "progress.hpp"
+#include "run_digest.hpp"
 #include "trials_output.hpp"
 
 namespace fs = std::filesystem;
@@ -144,7 +145,7 @@ CommandRunner add_study_command(CLI::App& app) {
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
-  return [cli]() {
+  return [cli, command]() {
     const std::vector<std::string> scenes = split(cli->scenes);
     if (scenes.empty()) throw std::invalid_argument("--scenes: give at least one scene");
     if (cli->variants < 1 || cli->variants > 1000 || cli->first_variant < 0)
@@ -176,6 +177,14 @@ CommandRunner add_study_command(CLI::App& app) {
                           std::vector<double>(cli->trials.success_tolerance.begin(), cli->trials.success_tolerance.end()));
       file->create_group("/runs");
     }
+    // Finished trials go to OUT.partial (on the root), section = the run; a rerun of the same
+    // command resumes them (its worlds are simulated again: seeded, the same data).
+    std::optional<TaskCheckpoint> checkpoint;
+    if (root) {
+      checkpoint.emplace(cli->out + ".partial", run_digest(*command, "simulated"));
+      if (checkpoint->resumed_count() > 0)
+        std::cout << "study: " << checkpoint->resumed_count() << " finished trials resumed from " << checkpoint->path() << '\n';
+    }
     const int runs = static_cast<int>(scenes.size()) * cli->variants;
     int run = 0;
     // Every trial of every run is one step.
@@ -204,7 +213,8 @@ CommandRunner add_study_command(CLI::App& app) {
         const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
         const TrialsResult result = run_trials(
             cost, dataset.mount, sim.truth_xi, options,
-            [&](int done, int) { progress.update(trials_before + static_cast<std::size_t>(done)); }, process_farm());
+            [&](int done, int) { progress.update(trials_before + static_cast<std::size_t>(done)); }, process_farm(),
+            {checkpoint ? &*checkpoint : nullptr, static_cast<std::size_t>(run)});
         if (!root) continue;
         const std::string name = scenes[s] + "_v" + std::to_string(v);
         const std::string group = "/runs/" + name;
@@ -221,6 +231,7 @@ CommandRunner add_study_command(CLI::App& app) {
     progress.finish();
     file->close();
     output->commit();
+    if (checkpoint) checkpoint->remove();
     std::cout << "wrote " << cli->out << " (" << runs << " worlds x variants, " << cli->trials.trials << " trials each)\n";
     return 0;
   };

@@ -19,6 +19,7 @@
 #include "processes.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
+#include "run_digest.hpp"
 #include "trials_output.hpp"
 #include "work_budget.hpp"
 #include "xi_source.hpp"
@@ -190,7 +191,7 @@ CommandRunner add_trials_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--thresholds", cli->thresholds, "V_th:W_th pairs for the thresholds experiment")->capture_default_str();
   cli->budget.add_to(*command);
-  return [cli]() {
+  return [cli, command]() {
     if (cli->trials.trials < 1) throw std::invalid_argument("--trials must be at least 1");
     if (cli->trials.trials > kUnforcedTrials && !cli->budget.force)
       throw std::invalid_argument("--trials " + std::to_string(cli->trials.trials) + ": beyond 100000 trials; give --force to run them anyway");
@@ -227,7 +228,20 @@ CommandRunner add_trials_command(CLI::App& app) {
       file.emplace(Hdf5File::create_output(*output));
       write_settings(*file, *cli, dataset, reference);
     }
+    // Finished trials go to OUT.partial (on the root) as they come back; a rerun of the same
+    // command resumes them. Opened with the first cost: its value at the reference keys the data.
+    std::optional<TaskCheckpoint> checkpoint;
+    const auto resume_at = [&](const CostFunction& cost, std::size_t section) -> TrialsResume {
+      if (!root) return {};
+      if (!checkpoint) {
+        checkpoint.emplace(cli->out + ".partial", run_digest(*command, cost_fingerprint(cost, T_from_xi(reference, mount))));
+        if (checkpoint->resumed_count() > 0)
+          std::cout << "trials: " << checkpoint->resumed_count() << " finished trials resumed from " << checkpoint->path() << '\n';
+      }
+      return {&*checkpoint, section};
+    };
     std::string index_name;
+    std::size_t section = 0;
     if (cli->experiment == "thresholds") {
       if (root) file->create_group("/thresholds");
       for (const auto& [v, w] : parse_threshold_pairs(cli->thresholds)) {
@@ -239,7 +253,8 @@ CommandRunner add_trials_command(CLI::App& app) {
         TrialsOptions options = cli->trials;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
-        const TrialsResult result = run_trials(cost, mount, reference, options, on_trial, process_farm());
+        const TrialsResult result =
+            run_trials(cost, mount, reference, options, on_trial, process_farm(), resume_at(cost, section++));
         if (!root) continue;
         std::ostringstream group;
         group << "/thresholds/v" << v << "_w" << w;
@@ -258,9 +273,10 @@ CommandRunner add_trials_command(CLI::App& app) {
       TrialsOptions options = cli->trials;
       const ModelVariants variants = model_variants_of(dataset, cli->engine);
       if (!cli->no_model_spread) options.model_variants = &variants;
+      const TrialsResume resume = resume_at(cost, section);
       const TrialsResult result = cli->experiment == "noise"
-                                      ? run_noise_trials(cost, mount, reference, options, on_trial, process_farm())
-                                      : run_trials(cost, mount, reference, options, on_trial, process_farm());
+                                      ? run_noise_trials(cost, mount, reference, options, on_trial, process_farm(), resume)
+                                      : run_trials(cost, mount, reference, options, on_trial, process_farm(), resume);
       if (!root) return 0;
       write_trials_result(*file, "", result);
       progress.finish();
@@ -269,6 +285,7 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (!root) return 0;
     file->close();
     output->commit();
+    if (checkpoint) checkpoint->remove();
     std::cout << "wrote " << cli->out << " (" << cli->experiment << " experiment, index " << index_name << ", seed "
               << cli->trials.seed << ")\n";
     return 0;

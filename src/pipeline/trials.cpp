@@ -73,14 +73,21 @@ void append_trial(TrialsResult& result, const std::vector<double>& packed) {
   result.search_within_gap.push_back(packed[34] != 0.0);
 }
 
-// Every trial on the farm; the root assembles them in trial order and summarises.
+// Every trial on the farm but those the checkpoint holds; the root records each as it comes
+// back, assembles them in trial order and summarises.
 TrialsResult farm_trials(int trials, const TaskBody& body, const TrialsOptions& options, const TaskFarm& farm,
-                         const std::function<void(int, int)>& progress) {
+                         const std::function<void(int, int)>& progress, const TrialsResume& resume) {
   std::vector<std::vector<double>> packed(static_cast<std::size_t>(trials));
+  if (farm.is_root() && resume.checkpoint)
+    for (auto& [trial, values] : resume.checkpoint->resumed(resume.section))
+      if (trial < packed.size() && values.size() == kTrialValues) packed[trial] = std::move(values);
   std::vector<std::size_t> tasks;
-  for (std::size_t t = 0; t < packed.size(); ++t) tasks.push_back(t);
-  int done = 0;
+  for (std::size_t t = 0; t < packed.size(); ++t)
+    if (packed[t].empty()) tasks.push_back(t);
+  int done = trials - static_cast<int>(tasks.size());
+  if (progress && done > 0) progress(done, trials);
   farm.run(tasks, body, [&](std::size_t trial, std::vector<double>&& values) {
+    if (resume.checkpoint) resume.checkpoint->append(resume.section, trial, values);
     packed.at(trial) = std::move(values);
     if (progress) progress(++done, trials);
   });
@@ -109,7 +116,7 @@ int TrialsResult::successes() const {
 
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                         const TrialsOptions& options, const std::function<void(int, int)>& progress,
-                        const TaskFarm& farm) {
+                        const TaskFarm& farm, const TrialsResume& resume) {
   SeededRandom random(options.seed);
   std::vector<Xi> starts;
   for (int trial = 0; trial < options.trials; ++trial) {
@@ -121,7 +128,7 @@ TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, co
   const TaskBody trial = [&](std::size_t t) {
     return run_one(cost, mount, starts[t], reference, static_cast<int>(t), options, options.model_variants);
   };
-  return farm_trials(options.trials, trial, options, farm, progress);
+  return farm_trials(options.trials, trial, options, farm, progress, resume);
 }
 
 namespace {
@@ -180,7 +187,7 @@ void summarise_trials(TrialsResult& result, const TrialsOptions& options) {
 
 TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                               const TrialsOptions& options, const std::function<void(int, int)>& progress,
-                              const TaskFarm& farm) {
+                              const TaskFarm& farm, const TrialsResume& resume) {
   SeededRandom random(options.seed);
   const Eigen::Isometry3d T_reference = T_from_xi(reference, mount);
   std::vector<Xi> noises;
@@ -200,7 +207,7 @@ TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mou
     return run_one(moved_cost, mount, reference, xi_from_T(T_reference * N.inverse(), mount), static_cast<int>(t), options,
                    nullptr);
   };
-  return farm_trials(options.trials, trial, options, farm, progress);
+  return farm_trials(options.trials, trial, options, farm, progress, resume);
 }
 
 }  // namespace liraco

@@ -30,12 +30,6 @@ double range_for(int parameter, double range_deg, double range_m, double range_m
   return parameter == kTimeOffsetParameter ? range_ms : xi_param_is_angle(parameter) ? range_deg : range_m;
 }
 
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t hash = 1469598103934665603ULL;
-  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
-  return hash;
-}
-
 std::string describe(const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   std::ostringstream out;
   out.precision(17);
@@ -246,7 +240,7 @@ void check_size(const LandscapeSpec& spec) {
 
 CheckpointShape checkpoint_shape(const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   CheckpointShape shape;
-  shape.digest = fnv1a(describe(spec, metadata));
+  shape.digest = checkpoint_digest(describe(spec, metadata));
   for (const LandscapeSweep& sweep : spec.sweeps) {
     shape.rows_per_sweep.push_back(rows_of(sweep));
     shape.row_length.push_back(sweep.axes.back().offsets.size());

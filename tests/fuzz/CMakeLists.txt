@@ -1,5 +1,5 @@
 # libFuzzer harnesses for every reader of untrusted bytes (radar PNG, LiDAR .bin, CSV tables and
-# the ego-motion readers, text extrinsics, JSON guesses, the landscape resume checkpoint, and the
+# the ego-motion readers, text extrinsics, JSON guesses, the landscape and task resume checkpoints, and the
 # described layouts' images, LiDAR text / PCD, stamp files and YAML), built
 # with clang (libFuzzer is clang's) from the reader sources directly, and each run for a
 # bounded time as a test from its checked-in seed corpus.
@@ -23,8 +23,9 @@ set(fuzz_csv_ego_motion_sources ${src}/io/csv_table.cpp ${src}/io/ego_motion_fil
     ${src}/geometry/rotation.cpp)
 set(fuzz_extrinsic_sources ${extrinsic_sources})
 set(fuzz_json_guess_sources ${extrinsic_sources})
-set(fuzz_landscape_checkpoint_sources ${src}/io/landscape_checkpoint.cpp)
-foreach(target radar_png lidar_bin csv_ego_motion extrinsic json_guess landscape_checkpoint layout_inputs)
+set(fuzz_landscape_checkpoint_sources ${src}/io/landscape_checkpoint.cpp ${src}/io/checkpoint_file.cpp)
+set(fuzz_task_checkpoint_sources ${src}/io/task_checkpoint.cpp ${src}/io/checkpoint_file.cpp)
+foreach(target radar_png lidar_bin csv_ego_motion extrinsic json_guess landscape_checkpoint task_checkpoint layout_inputs)
   set(binary ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${target})
   set(sources ${fuzz_${target}_sources} ${common_sources})
   list(REMOVE_DUPLICATES sources)

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "liraco/io/checkpoint_file.hpp"
+
 namespace liraco {
 
 struct CheckpointRow {
@@ -33,25 +35,17 @@ CheckpointContents parse_landscape_checkpoint(const std::vector<std::uint8_t>& b
 std::vector<std::uint8_t> encode_checkpoint_header(std::uint64_t digest);
 std::vector<std::uint8_t> encode_checkpoint_row(std::size_t sweep, std::size_t row, const CheckpointRow& values);
 
-// True when a checkpoint file exists at `path`; throws InputError when something there is not
-// one a run may use (a symbolic link, a folder). Callers that write other files first check early.
-bool check_checkpoint_path(const std::string& path);
-
 class LandscapeCheckpoint {
  public:
   // Resumes `path` when it holds rows of this run (cut back to its good rows), or starts it
   // afresh; `resumed` receives the good rows. Throws InputError for a link or a non-file there.
   LandscapeCheckpoint(const std::string& path, const CheckpointShape& shape, CheckpointContents& resumed);
-  ~LandscapeCheckpoint();
-  LandscapeCheckpoint(const LandscapeCheckpoint&) = delete;
-  LandscapeCheckpoint& operator=(const LandscapeCheckpoint&) = delete;
   // Appends one row's record with a single write (a kill leaves at most one partial record).
   void append(std::size_t sweep, std::size_t row, const CheckpointRow& values);
-  void remove();  // the run is finished
+  void remove() { file_.remove(); }  // the run is finished
 
  private:
-  std::string path_;
-  int fd_ = -1;
+  CheckpointFile file_;
 };
 
 }  // namespace liraco

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "liraco/io/task_checkpoint.hpp"
 #include "liraco/search/branch_and_bound.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/model_spread.hpp"
@@ -61,21 +62,28 @@ struct TrialsResult {
   int successes() const;
 };
 
+// Where finished trials are recorded so a killed run resumes (on the root; null: nowhere), and
+// which of the checkpoint's sections holds this run's (a study's world, a threshold pair).
+struct TrialsResume {
+  TaskCheckpoint* checkpoint = nullptr;
+  std::size_t section = 0;
+};
+
 // The seed of trial `trial`'s random starts: `liraco calibrate --seed` with it reproduces the trial.
 std::uint64_t trial_seed(std::uint64_t seed, int trial);
 
 // The trials are the farm's tasks; on several processes only the root's result is filled (the
-// same as one process's), the others' is empty.
+// same as one process's), the others' is empty. Trials found in the checkpoint are not run again.
 TrialsResult run_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                         const TrialsOptions& options, const std::function<void(int, int)>& progress = {},
-                        const TaskFarm& farm = serial_task_farm());
+                        const TaskFarm& farm = serial_task_farm(), const TrialsResume& resume = {});
 
 // The random-noise experiment: each trial moves the LiDAR cloud by a seeded random transform N
 // (within the spreads), so the true extrinsic becomes T_reference * inv(N); calibration starts
 // from the reference and its error is taken against the moved truth.
 TrialsResult run_noise_trials(const CostFunction& cost, const MountRotation& mount, const Xi& reference,
                               const TrialsOptions& options, const std::function<void(int, int)>& progress = {},
-                              const TaskFarm& farm = serial_task_farm());
+                              const TaskFarm& farm = serial_task_farm(), const TrialsResume& resume = {});
 
 // Success flags, mean and std of end - truth (shared by both experiments).
 void summarise_trials(TrialsResult& result, const TrialsOptions& options);

@@ -1,0 +1,28 @@
+#include "run_digest.hpp"
+
+#include <bit>
+#include <sstream>
+
+#include "liraco/io/task_checkpoint.hpp"
+
+namespace liraco::app {
+
+std::uint64_t run_digest(const CLI::App& command, const std::string& data_fingerprint) {
+  std::istringstream options(command.config_to_str(true, false));
+  std::ostringstream description;
+  description << command.get_name() << '|' << LIRACO_VERSION << '|' << data_fingerprint;
+  for (std::string line; std::getline(options, line);)
+    if (line.rfind("threads=", 0) != 0 && line.rfind("out=", 0) != 0) description << '|' << line;
+  return checkpoint_digest(description.str());
+}
+
+std::string cost_fingerprint(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
+  const CostValue value = cost.evaluate(T_radar_lidar);
+  std::ostringstream out;
+  out << cost.frames().size() << ',' << cost.point_count() << ',' << std::hex << std::bit_cast<std::uint64_t>(value.phi)
+      << ',' << std::bit_cast<std::uint64_t>(value.band_weight) << ','
+      << std::bit_cast<std::uint64_t>(value.objective(cost.options())) << ',' << value.contained_points;
+  return out.str();
+}
+
+}  // namespace liraco::app
