@@ -69,6 +69,13 @@ for group in ["curves", "slices", "grids"]:
         if [p.decode() if isinstance(p, bytes) else p for p in sweep.attrs["parameters"]] != parameters:
             problems.append(f"{group}/{name}: parameters attribute does not match the name")
         shape = tuple(len(sweep[f"axis{k}"]) for k in range(len(parameters)))
+        if group == "grids" and "objective" not in sweep:  # --no-grid-samples: the reductions alone
+            for member in ["max_projection", "local_maxima", "histogram"]:
+                if member not in sweep:
+                    problems.append(f"grids/{name}: no samples and no {member}")
+            if any(d in sweep for d in ["phi", "normalised", "contained_points"]):
+                problems.append(f"grids/{name}: some sample arrays but no objective")
+            continue
         for dataset in ["phi", "normalised", "objective", "contained_points"]:
             d = sweep[dataset]
             if d.shape != shape:

@@ -26,6 +26,20 @@ assert set(c["curves"]) == {"roll_deg", "pitch_deg", "yaw_deg", "tx_m", "ty_m", 
 assert c["curves"]["ty_m"]["local_maxima"] >= 1 and "hessian_at_centre" in c
 assert set(c["slices"]) == {"yaw_deg__tx_m", "roll_deg__pitch_deg"}
 PY
+# --no-grid-samples: the same file but the grid's four sample arrays.
+"$liraco" "${args[@]}" --no-grid-samples --out "$tmp/reduced.h5" >/dev/null 2>&1
+"$python" "$here/check_landscape_schema.py" "$tmp/reduced.h5"
+"$python" - "$tmp/whole.h5" "$tmp/reduced.h5" <<'PY'
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+names = lambda f: sorted(n for n in (lambda out: (f.visit(out.append), out)[1])([]) if isinstance(f[n], h5py.Dataset))
+samples = {f"grids/yaw_deg__tx_m__ty_m/{d}" for d in ["phi", "normalised", "objective", "contained_points"]}
+assert set(names(a)) - set(names(b)) == samples and set(names(b)) <= set(names(a)), set(names(a)) ^ set(names(b))
+for n in names(b):
+    if not n.startswith("timing"):
+        assert np.array_equal(a[n][...], b[n][...]), n
+print("--no-grid-samples: the reductions and every other dataset equal the full file's")
+PY
 # Kill midway: wait until some rows are checkpointed, then SIGKILL. The six curves' records are
 # ~5.2 KB and a slice row's 0.5 KB, so 8 KB in the checkpoint is past the curves and into the
 # first slice. The wait allows a loaded machine 30 s to reach it; the 15^3 grid after it keeps

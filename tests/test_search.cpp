@@ -188,6 +188,15 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
   std::size_t differing = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i] ? 1 : 0;
   EXPECT_LE(differing, 24u);
+  // Stopped inside the grid (3 curves and 7 slice rows come first): its resumed rows feed the
+  // reductions too, byte for byte.
+  run_landscape(cost, spec, kMetadata, dir + "/into-grid.h5", {}, 13);
+  EXPECT_EQ(run_landscape(cost, spec, kMetadata, dir + "/into-grid.h5").rows_resumed, 13u);
+  const std::string c = file_bytes(dir + "/into-grid.h5");
+  ASSERT_EQ(a.size(), c.size());
+  differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != c[i] ? 1 : 0;
+  EXPECT_LE(differing, 24u);
   // Changed arguments do not resume a stale partial file.
   LandscapeSpec other = spec;
   other.centre[2] += 0.5;

@@ -34,6 +34,7 @@ struct LandscapeCli {
   std::string grid = "none";
   double grid_range_deg = 2.0, grid_range_m = 0.5;
   int grid_steps = 9;
+  bool grid_samples = true;
   WorkBudget budget;
 };
 
@@ -62,6 +63,9 @@ CommandRunner add_landscape_command(CLI::App& app) {
   command->add_option("--grid-range-deg", cli->grid_range_deg)->capture_default_str();
   command->add_option("--grid-range-m", cli->grid_range_m)->capture_default_str();
   command->add_option("--grid-steps", cli->grid_steps, "samples per grid axis")->capture_default_str();
+  command->add_flag("!--no-grid-samples", cli->grid_samples,
+                    "the file holds the grid's axes and reductions (max-projections, local maxima, histogram), not its "
+                    "N-D arrays of samples");
   cli->budget.add_to(*command);
   return [cli]() {
     cli->engine.resolve();
@@ -78,10 +82,12 @@ CommandRunner add_landscape_command(CLI::App& app) {
                cli->curve_range_ms);
     add_grid(spec, parse_parameter_list(cli->grid), cli->grid_range_deg, cli->grid_range_m, cli->grid_steps,
              cli->curve_range_ms);
+    for (LandscapeSweep& sweep : spec.sweeps)
+      if (sweep.group == "grids") sweep.keep_samples = cli->grid_samples;
     const double samples = landscape_evaluations(spec);
     if (samples > kMaxLandscapeSamples)
       throw std::invalid_argument("the landscape would have " + (std::ostringstream() << samples).str() +
-                                  " samples; at most 2.5e8 fit in memory");
+                                  " samples; at most 2.5e8 (the checkpoint holds 32 bytes a sample)");
     const CostFunction cost = build_cost(dataset, cli->engine);
     const Eigen::Isometry3d T_centre = T_from_xi(spec.centre, mount);
     announce_work("landscape", samples, seconds_per_call([&] { cost.evaluate(T_centre); }), cli->budget);

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstring>
@@ -50,19 +51,55 @@ std::vector<std::uint8_t> encode_checkpoint_header(const char (&magic)[9], std::
   return out;
 }
 
-namespace {
-
-std::vector<std::uint8_t> read_all(int fd, const std::string& path) {
-  std::vector<std::uint8_t> bytes;
-  std::uint8_t buffer[65536];
-  for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputError(path, std::string("cannot read the checkpoint: ") + std::strerror(errno));
-    if (got == 0) return bytes;
-    bytes.insert(bytes.end(), buffer, buffer + got);
+bool CheckpointSource::read_exactly(std::vector<std::uint8_t>& out, std::size_t size) {
+  out.resize(size);
+  std::size_t got = 0;
+  while (got < size) {
+    const std::size_t n = read(out.data() + got, size - got);
+    if (n == 0) return false;
+    got += n;
   }
+  return true;
 }
+
+std::size_t BytesSource::read(std::uint8_t* out, std::size_t size) {
+  const std::size_t n = std::min(size, bytes_.size() - at_);
+  std::copy(bytes_.begin() + static_cast<std::ptrdiff_t>(at_), bytes_.begin() + static_cast<std::ptrdiff_t>(at_ + n), out);
+  at_ += n;
+  return n;
+}
+
+FileSource::FileSource(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(path, std::string("cannot open the checkpoint: ") + std::strerror(errno));
+}
+
+FileSource::~FileSource() {
+  if (owned_ && fd_ >= 0) ::close(fd_);
+}
+
+std::size_t FileSource::read(std::uint8_t* out, std::size_t size) {
+  std::size_t done = 0;
+  while (done < size) {
+    if (at_ == buffered_) {
+      buffer_.resize(1 << 16);
+      ssize_t got = 0;
+      do got = ::read(fd_, buffer_.data(), buffer_.size());
+      while (got < 0 && errno == EINTR);
+      if (got < 0) throw InputError(path_, std::string("cannot read the checkpoint: ") + std::strerror(errno));
+      if (got == 0) return done;
+      buffered_ = static_cast<std::size_t>(got);
+      at_ = 0;
+    }
+    const std::size_t n = std::min(size - done, buffered_ - at_);
+    std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(at_), buffer_.begin() + static_cast<std::ptrdiff_t>(at_ + n), out + done);
+    at_ += n;
+    done += n;
+  }
+  return done;
+}
+
+namespace {
 
 void write_all(int fd, const std::vector<std::uint8_t>& bytes, const std::string& path) {
   std::size_t done = 0;
@@ -89,7 +126,11 @@ CheckpointFile::CheckpointFile(const std::string& path, const std::vector<std::u
   if (check_checkpoint_path(path)) {
     fd_ = ::open(path.c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
     if (fd_ < 0) throw InputError(path, std::string("cannot open the checkpoint: ") + std::strerror(errno));
-    const std::size_t good = read(read_all(fd_, path));
+    std::size_t good = 0;
+    {
+      FileSource source(fd_, path);
+      good = read(source);
+    }
     if (good > 0) {
       if (::ftruncate(fd_, static_cast<off_t>(good)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
         throw InputError(path, std::string("cannot cut the checkpoint to its good records: ") + std::strerror(errno));
@@ -102,7 +143,8 @@ CheckpointFile::CheckpointFile(const std::string& path, const std::vector<std::u
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path, std::string("cannot create the checkpoint: ") + std::strerror(errno));
   write_all(fd_, header, path);
-  read(header);
+  BytesSource source(header);
+  read(source);
 }
 
 CheckpointFile::~CheckpointFile() {

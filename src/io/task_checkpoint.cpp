@@ -1,6 +1,5 @@
 #include "liraco/io/task_checkpoint.hpp"
 
-#include <algorithm>
 
 namespace liraco {
 namespace {
@@ -28,33 +27,41 @@ std::vector<std::uint8_t> encode_task_record(std::size_t section, std::size_t ta
   return out;
 }
 
-TaskCheckpointContents parse_task_checkpoint(const std::vector<std::uint8_t>& bytes, std::uint64_t digest) {
+namespace {
+
+TaskCheckpointContents read_task_checkpoint(CheckpointSource& source, std::uint64_t digest) {
   TaskCheckpointContents contents;
-  const std::vector<std::uint8_t> header = encode_task_checkpoint_header(digest);
-  if (bytes.size() < kCheckpointHeaderBytes || !std::equal(header.begin(), header.end(), bytes.begin())) return contents;
+  std::vector<std::uint8_t> header;
+  if (!source.read_exactly(header, kCheckpointHeaderBytes) || header != encode_task_checkpoint_header(digest)) return contents;
   contents.same_run = true;
-  std::size_t offset = kCheckpointHeaderBytes;
-  while (bytes.size() - offset >= kRecordOverheadBytes) {
-    const std::uint8_t* p = bytes.data() + offset;
-    const std::uint64_t length = get_checkpoint_field(p + 12, 4);
-    if (length > kMaxResultValues) break;
-    const std::size_t record_bytes = kRecordOverheadBytes + 8 * static_cast<std::size_t>(length);
-    if (bytes.size() - offset < record_bytes) break;
-    if (get_checkpoint_field(p + record_bytes - 8, 8) != checkpoint_checksum(p, record_bytes - 8)) break;
+  contents.good_bytes = kCheckpointHeaderBytes;
+  std::vector<std::uint8_t> record, rest;
+  while (source.read_exactly(record, kRecordOverheadBytes - 8)) {
+    const std::uint64_t length = get_checkpoint_field(record.data() + 12, 4);
+    if (length > kMaxResultValues || !source.read_exactly(rest, 8 * static_cast<std::size_t>(length) + 8)) break;
+    record.insert(record.end(), rest.begin(), rest.end());
+    const std::size_t values_end = record.size() - 8;
+    if (get_checkpoint_field(record.data() + values_end, 8) != checkpoint_checksum(record.data(), values_end)) break;
     std::vector<double> result(static_cast<std::size_t>(length));
-    for (std::size_t i = 0; i < result.size(); ++i) result[i] = get_checkpoint_double(p + 16 + 8 * i);
-    contents.results.emplace(std::make_pair(static_cast<std::size_t>(get_checkpoint_field(p, 4)),
-                                            static_cast<std::size_t>(get_checkpoint_field(p + 4, 8))),
+    for (std::size_t i = 0; i < result.size(); ++i) result[i] = get_checkpoint_double(record.data() + 16 + 8 * i);
+    contents.results.emplace(std::make_pair(static_cast<std::size_t>(get_checkpoint_field(record.data(), 4)),
+                                            static_cast<std::size_t>(get_checkpoint_field(record.data() + 4, 8))),
                              std::move(result));
-    offset += record_bytes;
+    contents.good_bytes += record.size();
   }
-  contents.good_bytes = offset;
   return contents;
 }
 
+}  // namespace
+
+TaskCheckpointContents parse_task_checkpoint(const std::vector<std::uint8_t>& bytes, std::uint64_t digest) {
+  BytesSource source(bytes);
+  return read_task_checkpoint(source, digest);
+}
+
 TaskCheckpoint::TaskCheckpoint(const std::string& path, std::uint64_t digest)
-    : path_(path), file_(path, encode_task_checkpoint_header(digest), [&](const std::vector<std::uint8_t>& bytes) {
-        TaskCheckpointContents contents = parse_task_checkpoint(bytes, digest);
+    : path_(path), file_(path, encode_task_checkpoint_header(digest), [&](CheckpointSource& source) {
+        TaskCheckpointContents contents = read_task_checkpoint(source, digest);
         resumed_ = std::move(contents.results);
         return contents.same_run ? contents.good_bytes : std::size_t{0};
       }) {}

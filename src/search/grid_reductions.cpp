@@ -1,6 +1,8 @@
 #include "liraco/search/grid_reductions.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <unordered_map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -48,30 +50,40 @@ std::size_t ascent_step(std::size_t flat, const std::vector<std::size_t>& shape,
   return best;
 }
 
-void find_maxima(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& strides,
-                 const std::vector<double>& values, std::size_t top_k, GridReductions& out) {
-  std::vector<std::size_t> root(values.size());
-  for (std::size_t flat = 0; flat < values.size(); ++flat) root[flat] = ascent_step(flat, shape, strides, values);
+// Every sample's steepest-ascent root, as `Index` (32 bits when the grid allows: 4 bytes a sample).
+template <typename Index>
+void find_maxima_with(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& strides,
+                      const std::vector<double>& values, std::size_t top_k, GridReductions& out) {
+  std::vector<Index> root(values.size());
+  for (std::size_t flat = 0; flat < values.size(); ++flat) root[flat] = static_cast<Index>(ascent_step(flat, shape, strides, values));
   // Every step goes up in (value, -flat), so the chains end; halving them keeps this linear.
   for (std::size_t flat = 0; flat < values.size(); ++flat) {
-    std::size_t r = flat;
+    Index r = static_cast<Index>(flat);
     while (root[r] != r) {
       root[r] = root[root[r]];
       r = root[r];
     }
     root[flat] = r;
   }
-  std::vector<std::int64_t> basin(values.size(), 0);
+  std::unordered_map<Index, std::int64_t> basin;
   for (std::size_t flat = 0; flat < values.size(); ++flat) ++basin[root[flat]];
   std::vector<GridMaximum> maxima;
   for (std::size_t flat = 0; flat < values.size(); ++flat)
-    if (root[flat] == flat) maxima.push_back({static_cast<std::int64_t>(flat), values[flat], basin[flat]});
+    if (root[flat] == flat) maxima.push_back({static_cast<std::int64_t>(flat), values[flat], basin[static_cast<Index>(flat)]});
   out.local_maxima = maxima.size();
   std::sort(maxima.begin(), maxima.end(), [](const GridMaximum& x, const GridMaximum& y) {
     return x.value != y.value ? x.value > y.value : x.flat < y.flat;
   });
   if (maxima.size() > top_k) maxima.resize(top_k);
   out.maxima = std::move(maxima);
+}
+
+void find_maxima(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& strides,
+                 const std::vector<double>& values, std::size_t top_k, GridReductions& out) {
+  if (values.size() <= std::numeric_limits<std::uint32_t>::max())
+    find_maxima_with<std::uint32_t>(shape, strides, values, top_k, out);
+  else
+    find_maxima_with<std::size_t>(shape, strides, values, top_k, out);
 }
 
 void histogram(const std::vector<double>& values, std::size_t bins, GridReductions& out) {

@@ -36,7 +36,7 @@ std::string describe(const LandscapeSpec& spec, const LandscapeMetadata& metadat
   out << format_xi(spec.centre, 12) << '|' << spec.mount.name;
   if (spec.centre_time_offset_ms != 0.0) out << "|dt=" << spec.centre_time_offset_ms;
   for (const auto& sweep : spec.sweeps) {
-    out << '|' << sweep.group << '/' << sweep.name();
+    out << '|' << sweep.group << '/' << sweep.name() << (sweep.keep_samples ? "" : "/reductions");
     for (const auto& axis : sweep.axes)
       for (double v : axis.offsets) out << ',' << v;
   }
@@ -79,10 +79,12 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const LandscapeSp
     file.set_attribute(axis_name, "unit", std::string(unit_of(axis.parameter)));
     file.set_attribute(axis_name, "centre", centre_of(spec, axis.parameter));
   }
-  file.create_double_dataset(path + "/phi", dims);
-  file.create_double_dataset(path + "/normalised", dims);
-  file.create_double_dataset(path + "/objective", dims);
-  file.create_int64_dataset(path + "/contained_points", dims);
+  if (sweep.keep_samples) {
+    file.create_double_dataset(path + "/phi", dims);
+    file.create_double_dataset(path + "/normalised", dims);
+    file.create_double_dataset(path + "/objective", dims);
+    file.create_int64_dataset(path + "/contained_points", dims);
+  }
   file.set_attribute(path, "parameters", names);
   file.set_attribute(path, "units", units);
 }
@@ -155,10 +157,11 @@ void write_vector(Hdf5File& file, const std::string& name, const std::vector<T>&
 }
 
 // A grid's reductions of its objective (search/grid_reductions.hpp) beside its samples.
-void write_grid_reductions(Hdf5File& file, const LandscapeSpec& spec, const LandscapeSweep& sweep, const SweepValues& values) {
+void write_grid_reductions(Hdf5File& file, const LandscapeSpec& spec, const LandscapeSweep& sweep,
+                           const std::vector<double>& objective_samples) {
   std::vector<std::size_t> shape;
   for (const LandscapeAxis& axis : sweep.axes) shape.push_back(axis.offsets.size());
-  const GridReductions reductions = reduce_grid(shape, values.objective);
+  const GridReductions reductions = reduce_grid(shape, objective_samples);
   const std::string base = path_of(sweep);
   file.create_group(base + "/max_projection");
   for (const PairProjection& p : reductions.projections) {
@@ -196,30 +199,53 @@ void write_grid_reductions(Hdf5File& file, const LandscapeSpec& spec, const Land
   write_vector(file, histogram + "/counts", reductions.histogram_counts);
 }
 
-// Writes the final file afresh, in a fixed order, from the values: an interrupted and an
-// uninterrupted run give the same bytes, all but the values of /timing.
+bool has_reductions(const LandscapeSweep& sweep) { return sweep.group == "grids" && sweep.axes.size() >= 2; }
+
+// Writes the final file afresh, in a fixed order, from the checkpoint's rows (read in order,
+// one at a time) and the grids' objectives: an interrupted and an uninterrupted run give the
+// same bytes, all but the values of /timing.
 void write_final(Hdf5File& file, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
-                 const std::vector<SweepValues>& values, const LandscapeRunInfo& info) {
+                 LandscapeCheckpointReader& rows, const std::vector<std::vector<double>>& grid_objectives,
+                 const LandscapeRunInfo& info) {
   write_root_attributes(file, spec, metadata);
   for (const std::string group : {"curves", "slices", "grids"}) file.create_group("/" + group);
+  CheckpointRow values;
   for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
     const LandscapeSweep& sweep = spec.sweeps[s];
     create_sweep(file, sweep, spec);
     const std::string base = path_of(sweep);
-    const std::size_t row_length = sweep.axes.back().offsets.size();
     for (std::size_t row = 0; row < rows_of(sweep); ++row) {
-      file.write_double_row(base + "/phi", row, row_of(values[s].phi, row, row_length));
-      file.write_double_row(base + "/normalised", row, row_of(values[s].normalised, row, row_length));
-      file.write_double_row(base + "/objective", row, row_of(values[s].objective, row, row_length));
-      file.write_int64_row(base + "/contained_points", row, row_of(values[s].contained_points, row, row_length));
+      std::size_t read_sweep = 0, read_row = 0;
+      if (!rows.next(read_sweep, read_row, values) || read_sweep != s || read_row != row)
+        throw std::runtime_error("the landscape's checkpoint lost row " + std::to_string(row) + " of " + base);
+      if (!sweep.keep_samples) continue;
+      file.write_double_row(base + "/phi", row, values.phi);
+      file.write_double_row(base + "/normalised", row, values.normalised);
+      file.write_double_row(base + "/objective", row, values.objective);
+      file.write_int64_row(base + "/contained_points", row, values.contained_points);
     }
-    if (sweep.group == "grids" && sweep.axes.size() >= 2) write_grid_reductions(file, spec, sweep, values[s]);
+    if (has_reductions(sweep)) write_grid_reductions(file, spec, sweep, grid_objectives[s]);
   }
   file.create_group("/timing");
   file.set_attribute("/timing", "seconds_last_run", info.seconds);
   file.set_attribute("/timing", "evaluations_last_run", static_cast<std::int64_t>(info.evaluations));
   file.set_attribute("/timing", "evaluations_per_second",
                      info.seconds > 0.0 ? static_cast<double>(info.evaluations) / info.seconds : 0.0);
+}
+
+// What the root keeps of each sweep while it runs: a grid's objective, for its reductions; the
+// rest stays in the checkpoint until the final write.
+std::vector<std::vector<double>> grid_objectives_of(const LandscapeSpec& spec) {
+  std::vector<std::vector<double>> objectives(spec.sweeps.size());
+  for (std::size_t s = 0; s < spec.sweeps.size(); ++s)
+    if (has_reductions(spec.sweeps[s])) objectives[s].resize(spec.sweeps[s].samples());
+  return objectives;
+}
+
+void keep_objective(std::vector<double>& grid_objective, std::size_t row, const CheckpointRow& values) {
+  if (grid_objective.empty()) return;
+  std::copy(values.objective.begin(), values.objective.end(),
+            grid_objective.begin() + static_cast<std::ptrdiff_t>(row * values.objective.size()));
 }
 
 std::vector<SweepValues> empty_values(const LandscapeSpec& spec) {
@@ -447,16 +473,16 @@ LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& sp
   }
   check_output_writable(out_path);
   const auto start = std::chrono::steady_clock::now();
-  CheckpointContents resumed;
-  LandscapeCheckpoint checkpoint(out_path + ".partial", shape, resumed);
-  std::vector<SweepValues> values = empty_values(spec);
+  std::vector<std::vector<double>> grid_objectives = grid_objectives_of(spec);
+  LandscapeCheckpoint checkpoint(out_path + ".partial", shape, [&](std::size_t s, std::size_t row, CheckpointRow&& values) {
+    keep_objective(grid_objectives[s], row, values);
+  });
   std::vector<std::size_t> tasks;
   for (std::size_t s = 0; s < spec.sweeps.size(); ++s) {
-    for (std::size_t row = 0; row < resumed.rows[s].size(); ++row) store_row(values[s], row, shape.row_length[s], resumed.rows[s][row]);
-    for (std::size_t row = resumed.rows[s].size(); row < shape.rows_per_sweep[s]; ++row)
+    for (std::size_t row = checkpoint.rows_resumed()[s]; row < shape.rows_per_sweep[s]; ++row)
       tasks.push_back(numbering.first_row_of_sweep[s] + row);
     info.rows_total += shape.rows_per_sweep[s];
-    info.rows_resumed += resumed.rows[s].size();
+    info.rows_resumed += checkpoint.rows_resumed()[s];
   }
   const bool stopping_early = stop_after_rows > 0 && stop_after_rows < tasks.size();
   if (stopping_early) tasks.resize(stop_after_rows);
@@ -467,7 +493,7 @@ LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& sp
   farm.run(tasks, evaluate, [&](std::size_t task, std::vector<double>&& packed) {
     const auto [s, row] = numbering.sweep_and_row(task);
     CheckpointRow row_values = unpack_row(packed, shape.row_length[s]);
-    store_row(values[s], row, shape.row_length[s], row_values);
+    keep_objective(grid_objectives[s], row, row_values);
     info.evaluations += row_values.phi.size();
     waiting.emplace(task, std::move(row_values));
     for (auto it = waiting.begin(); it != waiting.end() && it->first == tasks[next_to_checkpoint]; it = waiting.erase(it)) {
@@ -481,8 +507,10 @@ LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& sp
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PendingOutput output(out_path);
   {
+    FileSource source(checkpoint.path());
+    LandscapeCheckpointReader rows(source, shape);
     Hdf5File file = Hdf5File::create_output(output);
-    write_final(file, spec, metadata, values, info);
+    write_final(file, spec, metadata, rows, grid_objectives, info);
   }
   output.commit();
   checkpoint.remove();

@@ -5,6 +5,7 @@
 // file that was cut mid-write, tampered with or claims more than it holds resumes from its last
 // good row. Opened without following links; a link there is refused.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,24 @@ struct CheckpointContents {
   std::size_t good_bytes = 0;                  // the header and the good records
 };
 
+// Reads a landscape checkpoint's good rows from `source`, in sweep then row order.
+class LandscapeCheckpointReader {
+ public:
+  LandscapeCheckpointReader(CheckpointSource& source, const CheckpointShape& shape);
+  bool same_run() const { return same_run_; }  // the header is whole and its digest matches
+  // The next row into (sweep, row, values); false at the end or the first record that is not
+  // whole, in order, of its row's length and with its checksum.
+  bool next(std::size_t& sweep, std::size_t& row, CheckpointRow& values);
+  std::size_t good_bytes() const { return good_bytes_; }
+
+ private:
+  CheckpointSource& source_;
+  const CheckpointShape& shape_;
+  bool same_run_ = false;
+  std::size_t sweep_ = 0, row_ = 0, good_bytes_ = 0;
+  std::vector<std::uint8_t> record_;
+};
+
 // Never throws: bytes of any kind give the good rows they hold (none for a foreign file).
 CheckpointContents parse_landscape_checkpoint(const std::vector<std::uint8_t>& bytes, const CheckpointShape& shape);
 std::vector<std::uint8_t> encode_checkpoint_header(std::uint64_t digest);
@@ -37,14 +56,20 @@ std::vector<std::uint8_t> encode_checkpoint_row(std::size_t sweep, std::size_t r
 
 class LandscapeCheckpoint {
  public:
-  // Resumes `path` when it holds rows of this run (cut back to its good rows), or starts it
-  // afresh; `resumed` receives the good rows. Throws InputError for a link or a non-file there.
-  LandscapeCheckpoint(const std::string& path, const CheckpointShape& shape, CheckpointContents& resumed);
+  using RowVisitor = std::function<void(std::size_t sweep, std::size_t row, CheckpointRow&& values)>;
+  // Resumes `path` when it holds rows of this run (cut back to its good rows, each handed to
+  // `resumed_row` in order, none kept here), or starts it afresh. Throws InputError for a link
+  // or a non-file there.
+  LandscapeCheckpoint(const std::string& path, const CheckpointShape& shape, const RowVisitor& resumed_row);
+  const std::string& path() const { return path_; }
+  const std::vector<std::size_t>& rows_resumed() const { return rows_resumed_; }  // per sweep, from row 0
   // Appends one row's record with a single write (a kill leaves at most one partial record).
   void append(std::size_t sweep, std::size_t row, const CheckpointRow& values);
   void remove() { file_.remove(); }  // the run is finished
 
  private:
+  std::string path_;
+  std::vector<std::size_t> rows_resumed_;
   CheckpointFile file_;
 };
 

@@ -2,7 +2,8 @@
 // Cost landscapes: 1-D curves, 2-D slices and N-D grids of the cost around a centre xi,
 // written to HDF5 (docs/hdf5-schema.md). Resumable: each row is checkpointed in order into
 // OUT.partial (io/landscape_checkpoint.hpp, every row checksummed); a rerun with the same
-// arguments continues after the last good row, and OUT appears only when every row is done.
+// arguments continues after the last good row, and OUT appears only when every row is done,
+// written from the checkpoint (rank 0 holds only the grids' objectives, for their reductions).
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct LandscapeAxis {
 struct LandscapeSweep {
   std::string group;  // "curves", "slices" or "grids"
   std::vector<LandscapeAxis> axes;
+  bool keep_samples = true;  // false: the file holds the axes and (a grid's) reductions, not the samples
   std::string name() const;  // e.g. "yaw_deg" or "roll_deg__pitch_deg"
   std::size_t samples() const;
 };
@@ -75,7 +77,8 @@ struct LandscapeRunInfo {
 
 using LandscapeProgress = std::function<void(std::size_t rows_done, std::size_t rows_total)>;
 
-// A run holds every sample in memory (32 bytes each): never more than this.
+// Never more samples than this: run_landscape keeps a grid's objective in memory (8 bytes a
+// sample) and every sample in the checkpoint (32 bytes); sample_landscape every sample (32).
 constexpr double kMaxLandscapeSamples = 2.5e8;
 // Cost evaluations the spec asks for (a double: it may exceed any integer type).
 double landscape_evaluations(const LandscapeSpec& spec);
