@@ -179,8 +179,16 @@ rm "$tmp/landscape.h5.partial" && ln -s "$tmp/victim" "$tmp/landscape.h5"
 "$liraco" "${largs[@]}" --out "$tmp/landscape.h5" >/dev/null 2>&1
 check "landscape: a link at the output is replaced" test -f "$tmp/landscape.h5" -a ! -L "$tmp/landscape.h5"
 ln -s "$tmp/victim" "$tmp/trials.h5.partial" && ln -s "$tmp/victim" "$tmp/trials.h5"
+expect_one_line_error "trials: a link at the checkpoint" "symbolic link" "$liraco" trials "$data" --trials 1 --starts 0 \
+  --max-evals 20 --no-profile --out "$tmp/trials.h5"
+rm "$tmp/trials.h5.partial"
 "$liraco" trials "$data" --trials 1 --starts 0 --max-evals 20 --no-profile --out "$tmp/trials.h5" >/dev/null 2>&1
 check "trials: planted links not written through" test -f "$tmp/trials.h5" -a ! -L "$tmp/trials.h5"
+check "trials: the victim is intact" victim_intact
+ln -s "$tmp/victim" "$tmp/study.h5.partial"
+expect_one_line_error "study: a link at the checkpoint" "symbolic link" "$liraco" study --scenes urban --variants 1 \
+  --frames 1 --lidar-beams 16 --trials 1 --starts 0 --max-evals 20 --no-profile --out "$tmp/study.h5"
+rm "$tmp/study.h5.partial"
 mkdir -p "$tmp/sim" "$tmp/elsewhere" && ln -s "$tmp/elsewhere" "$tmp/sim/radar"
 expect_one_line_error "simulate: a planted subfolder" "exists and is not empty" "$liraco" simulate --frames 1 --lidar-beams 8 --out "$tmp/sim"
 check "simulate: nothing written through the linked folder" test -z "$(ls -A "$tmp/elsewhere")"

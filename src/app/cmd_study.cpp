@@ -157,7 +157,10 @@ CommandRunner add_study_command(CLI::App& app) {
     // Under mpirun every rank simulates each world itself (seeded: the same data) and the trials
     // are spread; the root alone writes and prints.
     const bool root = is_root_process();
-    if (root) check_output_writable(cli->out);
+    if (root) {
+      check_output_writable(cli->out);
+      check_checkpoint_path(cli->out + ".partial");  // a link there is refused before any work
+    }
     cli->trials.calibration.bound_deg = std::max(cli->trials.calibration.bound_deg, 2.0 * cli->trials.spread_deg);
     cli->trials.calibration.bound_m = std::max(cli->trials.calibration.bound_m, 2.0 * cli->trials.spread_m);
     cli->trials.calibration.validate();

@@ -196,7 +196,10 @@ CommandRunner add_trials_command(CLI::App& app) {
     if (cli->trials.trials > kUnforcedTrials && !cli->budget.force)
       throw std::invalid_argument("--trials " + std::to_string(cli->trials.trials) + ": beyond 100000 trials; give --force to run them anyway");
     const bool root = is_root_process();  // under mpirun the root alone writes and prints
-    if (root) check_output_writable(cli->out);
+    if (root) {
+      check_output_writable(cli->out);
+      check_checkpoint_path(cli->out + ".partial");  // a link there is refused before any work
+    }
     if (cli->experiment != "guesses" && cli->experiment != "noise" && cli->experiment != "thresholds")
       throw std::invalid_argument("--experiment: guesses, noise or thresholds");
     if (!cli->prior.empty()) cli->trials.prior = parse_prior(cli->prior);
