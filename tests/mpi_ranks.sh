@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Under mpirun -np 2 the landscape, the trials, the study and the global search write what one process
+# Under mpirun -np 2 the landscape, the trials, the study, the global search and its certificate write what one process
 # writes (HDF5 datasets bit for bit, calibration.json but its seconds); a landscape or trials job killed mid-run
 # resumes to the same file; a rank that dies or fails ends the job with a message, never a hang.
 # Usage: mpi_ranks.sh LIRACO MPIEXEC PYTHON
@@ -45,6 +45,15 @@ mpi calibrate sim "${global[@]}" --out two-cal > two-cal.log 2>&1 || { cat two-c
 diff <(grep -v '"seconds"' one-cal/calibration.json) <(grep -v '"seconds"' two-cal/calibration.json) ||
   fail "calibration.json differs"
 cmp one-cal/T_radar_lidar.txt two-cal/T_radar_lidar.txt
+
+echo "== the certificate's branch-and-bound (a batch of boxes a step, their halves spread)"
+certify=(--global --init-xi 0,0,-1,0.3,-0.2,0 --lock roll,pitch,z --grid-steps 3 --no-profile --no-model-spread
+         --no-figures --no-curves --threads 1 --certify --certify-gap 2% --certify-batch 4 --certify-max-boxes 400)
+"$liraco" calibrate sim "${certify[@]}" --out one-cert > /dev/null 2>&1
+mpi calibrate sim "${certify[@]}" --out two-cert > two-cert.log 2>&1 || { cat two-cert.log; fail "calibrate --certify under mpirun"; }
+grep -q '"batch": 4' one-cert/calibration.json || fail "the certificate does not record its batch"
+diff <(grep -v '"seconds"' one-cert/calibration.json) <(grep -v '"seconds"' two-cert/calibration.json) ||
+  fail "the certified calibration.json differs"
 
 # The pid of rank R of a running liraco writing OUT.
 rank_pid() {

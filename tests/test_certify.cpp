@@ -268,6 +268,54 @@ TEST(BranchAndBound, FindsTheHigherOfTwoPeaksFromTheLowerAndNamesBoth) {
   EXPECT_GE(cut.upper_bound, 10.0);
 }
 
+namespace {
+
+// Reports three processes and hands results back in reverse order, as ranks might: what
+// map_tasks returns must not depend on it.
+class ReversingFarm final : public TaskFarm {
+ public:
+  bool is_root() const override { return true; }
+  int processes() const override { return 3; }
+  void run(const std::vector<std::size_t>& tasks, const TaskBody& body, const TaskSink& sink) const override {
+    for (auto it = tasks.rbegin(); it != tasks.rend(); ++it) sink(*it, body(*it));
+  }
+  void broadcast(std::vector<double>&) const override {}
+};
+
+}  // namespace
+
+TEST(BranchAndBound, ABatchOfBoxesCertifiesTooAndDoesNotDependOnTheProcesses) {
+  const CostFunction cost = small_cost();
+  const MountRotation mount = mount_from_name("rx180");
+  const std::array<bool, 6> locked{true, true, false, false, false, true};
+  const Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
+  XiBox box{guess, guess};
+  for (int k : {2, 3, 4}) box.lower[k] -= xi_param_is_angle(k) ? 2.0 : 0.3, box.upper[k] += xi_param_is_angle(k) ? 2.0 : 0.3;
+  CalibrationOptions refinement;
+  CertifyOptions options;
+  options.gap = 0.02;
+  const Certificate one = certify_phi(cost, mount, box, locked, guess, refinement, options);
+  options.batch = 8;
+  const Certificate serial = certify_phi(cost, mount, box, locked, guess, refinement, options);
+  const Certificate farmed = certify_phi(cost, mount, box, locked, guess, refinement, options, {}, ReversingFarm());
+  ASSERT_TRUE(one.certified) << one.stop_reason;
+  ASSERT_TRUE(serial.certified) << serial.stop_reason;
+  EXPECT_EQ(serial.batch, 8);
+  EXPECT_NEAR(serial.best, one.best, options.gap * one.best);  // both certified: within the gap of each other
+  EXPECT_EQ(farmed.optimum, serial.optimum);
+  EXPECT_EQ(farmed.best, serial.best);
+  EXPECT_EQ(farmed.upper_bound, serial.upper_bound);
+  EXPECT_EQ(farmed.boxes, serial.boxes);
+  EXPECT_EQ(farmed.evaluations, serial.evaluations);
+  ASSERT_EQ(farmed.tree.size(), serial.tree.size());
+  for (std::size_t i = 0; i < serial.tree.size(); ++i) {
+    EXPECT_EQ(farmed.tree[i].bound, serial.tree[i].bound);
+    EXPECT_EQ(farmed.tree[i].fate, serial.tree[i].fate);
+  }
+  options.batch = 0;
+  EXPECT_THROW(certify_phi(cost, mount, box, locked, guess, refinement, options), std::invalid_argument);
+}
+
 TEST(BranchAndBound, CertifiedOptimumMatchesAnExhaustiveGridPlusRefinement) {
   const CostFunction cost = small_cost();
   const MountRotation mount = mount_from_name("rx180");

@@ -19,6 +19,10 @@ void CertifyCli::add_to(CLI::App& command) {
   command.add_option("--certify-max-seconds", options.max_seconds,
                      "certify: stop after this long (0: no limit); the gap reached is then reported")
       ->capture_default_str();
+  command.add_option("--certify-batch", options.batch,
+                     "certify: boxes split a step, their halves bounded together (across MPI ranks: give at least "
+                     "twice the ranks); the search depends on it, never on the ranks")
+      ->capture_default_str();
   command.add_option("--certify-range-m", options.characteristic_range_m,
                      "certify: boxes split along their widest parameter, angles as arcs at this range [m] (0: the scoring "
                      "points' mean range)")

@@ -59,7 +59,7 @@ void certify_estimate(const CostFunction& cost, const MountRotation& mount, cons
   CertifiedEstimate certified;
   certified.search_objective = report.result.objective;
   certified.certificate = certify_phi(cost, mount, box, settings.calibration.locked, report.result.xi,
-                                      settings.calibration, *settings.certify, settings.certify_progress);
+                                      settings.calibration, *settings.certify, settings.certify_progress, farm_of(settings));
   const Certificate& c = certified.certificate;
   certified.search_gap = c.best != 0.0 ? (c.upper_bound - certified.search_objective) / std::abs(c.best) : c.gap;
   certified.search_shortfall = c.best != 0.0 ? (c.best - certified.search_objective) / std::abs(c.best) : 0.0;

@@ -49,6 +49,7 @@ void write_certificate_file(const std::string& path, const Certificate& c) {
     file.set_attribute("/certificate", "box_lower_xi", as_vector(c.box.lower));
     file.set_attribute("/certificate", "box_upper_xi", as_vector(c.box.upper));
     file.set_attribute("/certificate", "characteristic_range_m", c.characteristic_range_m);
+    file.set_attribute("/certificate", "batch", static_cast<std::int64_t>(c.batch));
     file.set_attribute("/certificate", "free_parameters", free_names(c.locked));
     file.set_attribute("/certificate", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
     std::vector<std::string> fates;
@@ -125,6 +126,7 @@ nlohmann::json certificate_json(const Certificate& c) {
           {"box", {{"lower", xi_to_json(c.box.lower)}, {"upper", xi_to_json(c.box.upper)}}},
           {"free_parameters", free_names(c.locked)},
           {"characteristic_range_m", c.characteristic_range_m},
+          {"batch", c.batch},
           {"boxes", c.boxes},
           {"evaluations", c.evaluations},
           {"refinements", c.refinements},

@@ -113,6 +113,7 @@ void CertifyOptions::validate() const {
   if (!(characteristic_range_m >= 0.0 && std::isfinite(characteristic_range_m)))
     throw std::invalid_argument("--certify-range-m must be a non-negative number (0: the points' mean range)");
   if (max_boxes < 1) throw std::invalid_argument("--certify-max-boxes must be at least 1");
+  if (batch < 1 || batch > kMaxCertifyBatch) throw std::invalid_argument("--certify-batch must be 1 to 4096");
   if (!(max_seconds >= 0.0 && std::isfinite(max_seconds)))
     throw std::invalid_argument("--certify-max-seconds must be a non-negative number");
   if (!(refine_width_m >= 0.0 && std::isfinite(refine_width_m)) || !(min_width_m > 0.0 && std::isfinite(min_width_m)))
@@ -126,17 +127,20 @@ namespace {
 class BranchAndBound {
  public:
   BranchAndBound(const BranchAndBoundProblem& problem, const XiBox& box, const std::array<bool, 6>& locked,
-                 const CertifyOptions& options, const std::function<void(const GapStep&)>& progress)
-      : problem_(problem), box_(box), locked_(locked), options_(options), progress_(progress),
+                 const CertifyOptions& options, const std::function<void(const GapStep&)>& progress, const TaskFarm& farm)
+      : problem_(problem), box_(box), locked_(locked), options_(options), progress_(progress), farm_(farm),
         start_(std::chrono::steady_clock::now()) {
     out_.target_gap = options.gap;
     out_.box = box;
     out_.locked = locked;
     out_.characteristic_range_m = options.characteristic_range_m;
+    out_.batch = options.batch;
   }
 
+  // Every process runs the same search: the boxes' work is farmed and every result comes back to
+  // all, and the root alone decides when to stop (its clock), so they stay in step.
   Certificate run(const Xi& incumbent) {
-    add_box(box_.lower, box_.upper, nullptr, false);
+    add_root();
     Xi seed = incumbent;
     for (int k = 0; k < 6; ++k) seed[k] = std::clamp(seed[k], box_.lower[k], box_.upper[k]);
     found(out_.tree[0], seed, problem_.evaluate(seed));
@@ -144,10 +148,10 @@ class BranchAndBound {
     open_.push({out_.tree[0].bound, 0});
     record();
     out_.stop_reason = "no box left";
-    while (!open_.empty() && !should_stop()) {
-      const std::size_t id = open_.top().second;
-      open_.pop();
-      step(id);
+    while (!open_.empty() && !stop_agreed()) {
+      const std::vector<std::size_t> batch = take_batch();
+      refine_batch(batch);
+      if (settle_or_split(batch)) record();
     }
     finish();
     return std::move(out_);
@@ -166,26 +170,49 @@ class BranchAndBound {
     if (value > out_.best) out_.best = value, out_.optimum = xi;
   }
 
-  // `from`: the box split (a part is bounded by its whole's bound too); `inherit`: take its best
-  // point when that lies inside. A centre that cannot score within the gap of the best (its bound
-  // is below) is not evaluated: NaN in the record.
-  std::size_t add_box(const Xi& lower, const Xi& upper, const SearchBox* from, bool inherit) {
+  void add_root() {
     SearchBox b;
-    b.lower = lower, b.upper = upper;
-    b.parent = from ? from->self : -1;
-    b.depth = from ? from->depth + 1 : 0;
-    b.refined = from && from->refined;
-    b.self = static_cast<std::int64_t>(out_.tree.size());
+    b.lower = box_.lower, b.upper = box_.upper;
     b.bound = problem_.upper_bound(centre_of(b), half_width_of(b));
-    if (from) b.bound = std::min(b.bound, from->bound);
-    const bool worth = !from || b.bound >= out_.best - options_.gap * std::abs(out_.best);
-    b.centre_value = worth ? problem_.evaluate(centre_of(b)) : NAN;
-    b.best_xi = centre_of(b), b.best_value = worth ? b.centre_value : -INFINITY;
-    out_.evaluations += worth ? 1 : 0;
+    b.centre_value = problem_.evaluate(centre_of(b));
+    b.best_xi = centre_of(b), b.best_value = b.centre_value;
+    ++out_.evaluations;
     ++out_.boxes;
-    if (!from) out_.best = b.centre_value, out_.optimum = b.best_xi;
+    out_.best = b.centre_value, out_.optimum = b.best_xi;
+    out_.tree.push_back(b);
+  }
+
+  // A half of a box being split; `inherit`: it takes the whole's best point when that lies inside.
+  struct Half {
+    Xi lower{}, upper{};
+    std::size_t from = 0;
+    bool inherit = false;
+  };
+
+  // A half's bound (a part is bounded by its whole's bound too) and its centre's value: NaN when
+  // its bound is below `floor` (it cannot score within the gap of the best: not evaluated).
+  std::vector<double> bound_half(const Half& half, double floor) const {
+    const Xi centre = XiBox{half.lower, half.upper}.centre(), half_width = XiBox{half.lower, half.upper}.half_width();
+    const double bound = std::min(problem_.upper_bound(centre, half_width), out_.tree[half.from].bound);
+    return {bound, bound >= floor ? problem_.evaluate(centre) : NAN};
+  }
+
+  std::size_t add_half(const Half& half, const std::vector<double>& bound_and_value) {
+    const SearchBox& from = out_.tree[half.from];
+    SearchBox b;
+    b.lower = half.lower, b.upper = half.upper;
+    b.parent = from.self;
+    b.depth = from.depth + 1;
+    b.refined = from.refined;
+    b.self = static_cast<std::int64_t>(out_.tree.size());
+    b.bound = bound_and_value[0];
+    b.centre_value = bound_and_value[1];
+    const bool evaluated = !std::isnan(b.centre_value);
+    b.best_xi = centre_of(b), b.best_value = evaluated ? b.centre_value : -INFINITY;
+    out_.evaluations += evaluated ? 1 : 0;
+    ++out_.boxes;
     found(b, b.best_xi, b.best_value);
-    if (from && inherit && inside(from->best_xi, {lower, upper})) found(b, from->best_xi, from->best_value);
+    if (half.inherit && inside(from.best_xi, {half.lower, half.upper})) found(b, from.best_xi, from.best_value);
     out_.tree.push_back(b);
     return out_.tree.size() - 1;
   }
@@ -211,62 +238,110 @@ class BranchAndBound {
     settled_max_ = std::max(settled_max_, out_.tree[id].bound);
   }
 
-  // The box with the highest bound: refined once when small and near the best, then split (or
-  // left as a leaf when too small to split).
-  void step(std::size_t id) {
+  // The root's stop decision (the gap, the budgets, its clock), told to every process.
+  bool stop_agreed() {
+    static const char* const kReasons[] = {"", "gap reached", "box budget", "time budget"};
+    std::vector<double> decision{0.0};
+    if (farm_.is_root() && should_stop())
+      decision[0] = static_cast<double>(std::find(std::begin(kReasons), std::end(kReasons), out_.stop_reason) - std::begin(kReasons));
+    farm_.broadcast(decision);
+    if (decision[0] == 0.0) return false;
+    out_.stop_reason = kReasons[static_cast<int>(decision[0])];
+    return true;
+  }
+
+  // Up to `batch` boxes of the highest bounds: those that can still beat the best by more than
+  // the gap, within the box budget (each is split in two).
+  std::vector<std::size_t> take_batch() {
+    std::vector<std::size_t> batch;
+    do {
+      batch.push_back(open_.top().second);
+      open_.pop();
+    } while (batch.size() < static_cast<std::size_t>(options_.batch) && !open_.empty() &&
+             !within_gap(open_.top().first) && out_.boxes + 2 * (batch.size() + 1) <= options_.max_boxes);
+    return batch;
+  }
+
+  bool wants_refinement(std::size_t id) const {
     double width = 0.0;
-    const int k = widest_parameter(out_.tree[id], locked_, options_.characteristic_range_m, width);
-    if (problem_.refine && !out_.tree[id].refined && width <= options_.refine_width_m &&
-        out_.tree[id].best_value >= out_.best - kRefineShare * std::abs(out_.best)) {
-      refine(id);
-      if (within_gap(out_.tree[id].bound)) {
-        settle(id, BoxFate::kPruned);
-        record();
-        return;
+    widest_parameter(out_.tree[id], locked_, options_.characteristic_range_m, width);
+    return problem_.refine && !out_.tree[id].refined && width <= options_.refine_width_m &&
+           out_.tree[id].best_value >= out_.best - kRefineShare * std::abs(out_.best);
+  }
+
+  // One bounded local search from each small box's centre near the best, within the box
+  // widened by its own width (the searches are the farm's tasks).
+  void refine_batch(const std::vector<std::size_t>& batch) {
+    std::vector<std::size_t> refined;
+    for (std::size_t id : batch)
+      if (wants_refinement(id)) refined.push_back(id);
+    const auto results = map_tasks(farm_, refined.size(), [&](std::size_t task) {
+      const SearchBox& b = out_.tree[refined[task]];
+      Xi lower{}, upper{};
+      for (int j = 0; j < 6; ++j) {
+        const double w = b.upper[j] - b.lower[j];
+        lower[j] = std::max(box_.lower[j], b.lower[j] - w);
+        upper[j] = std::min(box_.upper[j], b.upper[j] + w);
       }
+      const LocalResult local = problem_.refine(centre_of(b), lower, upper);
+      std::vector<double> packed(local.xi.begin(), local.xi.end());
+      packed.push_back(local.objective);
+      packed.push_back(local.evaluations);
+      return packed;
+    });
+    for (std::size_t task = 0; task < refined.size(); ++task) {
+      SearchBox& b = out_.tree[refined[task]];
+      b.refined = true;
+      Xi xi{};
+      std::copy(results[task].begin(), results[task].begin() + 6, xi.begin());
+      const double objective = results[task][6];
+      out_.evaluations += static_cast<int>(results[task][7]);
+      ++out_.refinements;
+      if (inside(xi, {b.lower, b.upper}))
+        found(b, xi, objective);
+      else if (objective > out_.best)
+        out_.best = objective, out_.optimum = xi;
     }
-    if (k < 0 || width <= options_.min_width_m) {
-      settle(id, BoxFate::kLeaf);
-      return;
-    }
-    split(id, k);
-    record();
   }
 
-  // One bounded local search from the box's centre, within the box widened by its own width.
-  void refine(std::size_t id) {
-    SearchBox& b = out_.tree[id];
-    b.refined = true;
-    Xi lower{}, upper{};
-    for (int j = 0; j < 6; ++j) {
-      const double w = b.upper[j] - b.lower[j];
-      lower[j] = std::max(box_.lower[j], b.lower[j] - w);
-      upper[j] = std::min(box_.upper[j], b.upper[j] + w);
+  // Each box of the batch: pruned when the refinements brought the best within the gap of its
+  // bound, a leaf when too small to split, or split in two along its widest parameter (the
+  // halves' bounds and centres are the farm's tasks). True when the tree changed but by leaves.
+  bool settle_or_split(const std::vector<std::size_t>& batch) {
+    bool changed = false;
+    std::vector<Half> halves;
+    for (std::size_t id : batch) {
+      if (within_gap(out_.tree[id].bound)) {  // the batch's refinements raised the best
+        settle(id, BoxFate::kPruned);
+        changed = true;
+        continue;
+      }
+      double width = 0.0;
+      const int k = widest_parameter(out_.tree[id], locked_, options_.characteristic_range_m, width);
+      if (k < 0 || width <= options_.min_width_m) {
+        settle(id, BoxFate::kLeaf);
+        continue;
+      }
+      SearchBox& whole = out_.tree[id];
+      whole.fate = BoxFate::kSplit;
+      const double middle = 0.5 * (whole.lower[k] + whole.upper[k]);
+      Half low{whole.lower, whole.upper, id, true}, high{whole.lower, whole.upper, id, true};
+      low.upper[k] = middle, high.lower[k] = middle;
+      high.inherit = !inside(whole.best_xi, {low.lower, low.upper});
+      halves.push_back(low);
+      halves.push_back(high);
+      changed = true;
     }
-    const LocalResult local = problem_.refine(centre_of(b), lower, upper);
-    out_.evaluations += local.evaluations;
-    ++out_.refinements;
-    if (inside(local.xi, {b.lower, b.upper}))
-      found(b, local.xi, local.objective);
-    else if (local.objective > out_.best)
-      out_.best = local.objective, out_.optimum = local.xi;
-  }
-
-  void split(std::size_t id, int k) {
-    out_.tree[id].fate = BoxFate::kSplit;
-    const SearchBox whole = out_.tree[id];  // a copy: adding boxes moves the tree
-    const double middle = 0.5 * (whole.lower[k] + whole.upper[k]);
-    Xi upper_of_low = whole.upper, lower_of_high = whole.lower;
-    upper_of_low[k] = middle, lower_of_high[k] = middle;
-    const bool in_low = inside(whole.best_xi, {whole.lower, upper_of_low});
-    const std::size_t parts[2] = {add_box(whole.lower, upper_of_low, &whole, true),
-                                  add_box(lower_of_high, whole.upper, &whole, !in_low)};
-    for (std::size_t part : parts) {
+    const double floor = out_.best - options_.gap * std::abs(out_.best);
+    const auto results = map_tasks(farm_, halves.size(), [&](std::size_t task) { return bound_half(halves[task], floor); });
+    for (std::size_t task = 0; task < halves.size(); ++task) {
+      const std::size_t part = add_half(halves[task], results[task]);
       if (within_gap(out_.tree[part].bound))
         settle(part, BoxFate::kPruned);
       else
         open_.push({out_.tree[part].bound, part});
     }
+    return changed;
   }
 
   void record() {
@@ -299,6 +374,7 @@ class BranchAndBound {
   const std::array<bool, 6> locked_;
   const CertifyOptions options_;
   const std::function<void(const GapStep&)>& progress_;
+  const TaskFarm& farm_;
   const std::chrono::steady_clock::time_point start_;
   Certificate out_;
   std::priority_queue<std::pair<double, std::size_t>> open_;  // (bound, box)
@@ -309,15 +385,16 @@ class BranchAndBound {
 
 Certificate branch_and_bound(const BranchAndBoundProblem& problem, const XiBox& box, const std::array<bool, 6>& locked,
                              const Xi& incumbent, const CertifyOptions& options,
-                             const std::function<void(const GapStep&)>& progress) {
+                             const std::function<void(const GapStep&)>& progress, const TaskFarm& farm) {
   options.validate();
   if (options.characteristic_range_m <= 0.0) throw std::invalid_argument("the characteristic range must be positive");
-  return BranchAndBound(problem, box, locked, options, progress).run(incumbent);
+  return BranchAndBound(problem, box, locked, options, progress, farm).run(incumbent);
 }
 
 Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, const XiBox& box,
                         const std::array<bool, 6>& locked, const Xi& incumbent, const CalibrationOptions& refinement,
-                        const CertifyOptions& options, const std::function<void(const GapStep&)>& progress) {
+                        const CertifyOptions& options, const std::function<void(const GapStep&)>& progress,
+                        const TaskFarm& farm) {
   PhiUpperBound bound(cost);
   bound.restrict_to(box.centre(), box.half_width(), mount);
   CertifyOptions used = options;
@@ -341,7 +418,7 @@ Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, co
     step.initial_step_m = std::max(widest_m, 10.0 * step.xtol_m);
     return refine_locally(cost, mount, start, lower, upper, step);
   };
-  return branch_and_bound(problem, box, locked, incumbent, used, progress);
+  return branch_and_bound(problem, box, locked, incumbent, used, progress, farm);
 }
 
 }  // namespace liraco

@@ -1,8 +1,9 @@
 #pragma once
 // Best-first branch-and-bound over an axis-aligned box of xi (docs/design.md, "Certified
-// optimum"): the box with the highest upper bound is split in two along its widest free
-// parameter (angles compared with translations as arcs at a characteristic range), each half's
-// bound and centre value computed; halves whose bound cannot beat the best found by more than the
+// optimum"): the boxes with the highest upper bounds (`batch` of them a step) are split in two
+// along their widest free parameter (angles compared with translations as arcs at a
+// characteristic range), each half's bound and centre value computed (a centre is evaluated when
+// its half's bound reaches the best known before the step, less the gap); halves whose bound cannot beat the best found by more than the
 // gap are pruned; small boxes are refined once with a bounded local search. It stops when no box
 // left can beat the best by more than the gap (certified), or at a box or time budget (the gap
 // reached is then what is certified).
@@ -12,8 +13,11 @@
 #include <vector>
 
 #include "liraco/search/calibration.hpp"
+#include "liraco/util/task_farm.hpp"
 
 namespace liraco {
+
+constexpr int kMaxCertifyBatch = 4096;
 
 struct CertifyOptions {
   double gap = 0.005;                     // certified when (upper bound - best) <= gap * best
@@ -24,6 +28,9 @@ struct CertifyOptions {
   double max_seconds = 0.0;               // 0: no time limit
   double refine_width_m = 0.05;           // boxes no wider (scaled half-width) get one local search
   double min_width_m = 1e-4;              // boxes no wider are leaves: bounded, never split
+  // Boxes of the highest bounds taken a step, their halves bounded as one farm's worth of tasks
+  // (across MPI ranks). The search depends on it, never on the number of processes.
+  int batch = 1;
   void validate() const;                  // throws std::invalid_argument naming the option
 };
 
@@ -75,6 +82,7 @@ struct Certificate {
   XiBox box;                 // the box certified over
   std::array<bool, 6> locked{};
   double characteristic_range_m = 0.0;
+  int batch = 1;                // boxes split a step (CertifyOptions::batch)
   std::vector<SearchBox> tree;  // every box in order of creation (the root first)
   std::vector<CertifiedRegion> regions;  // best first
   std::vector<GapStep> trace;            // after the root and each split
@@ -88,16 +96,19 @@ struct BranchAndBoundProblem {
 };
 
 // `incumbent` (inside the box) seeds the best; `progress(best, upper_bound, boxes)` is called
-// after each split.
+// after each step that split or pruned. Every process of `farm` calls it and gets the same
+// certificate (its seconds aside).
 Certificate branch_and_bound(const BranchAndBoundProblem& problem, const XiBox& box, const std::array<bool, 6>& locked,
                              const Xi& incumbent, const CertifyOptions& options,
-                             const std::function<void(const GapStep&)>& progress = {});
+                             const std::function<void(const GapStep&)>& progress = {},
+                             const TaskFarm& farm = serial_task_farm());
 
 // phi's branch-and-bound on a cost (PhiUpperBound; the refinement is refine_locally with
 // `refinement`'s algorithm and tolerances). Throws std::invalid_argument when the cost cannot be
 // bounded (another objective, posed frusta).
 Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, const XiBox& box,
                         const std::array<bool, 6>& locked, const Xi& incumbent, const CalibrationOptions& refinement,
-                        const CertifyOptions& options, const std::function<void(const GapStep&)>& progress = {});
+                        const CertifyOptions& options, const std::function<void(const GapStep&)>& progress = {},
+                        const TaskFarm& farm = serial_task_farm());
 
 }  // namespace liraco
