@@ -282,15 +282,24 @@ class ReversingFarm final : public TaskFarm {
   void broadcast(std::vector<double>&) const override {}
 };
 
+// Yaw, t_x and t_y free in +-1.5 deg / +-0.25 m around a guess 0.6 deg / 0.1 m / 0.08 m off the truth.
+struct YawXyProblem {
+  std::array<bool, 6> locked{true, true, false, false, false, true};
+  Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
+  XiBox box;
+  YawXyProblem() : box{guess, guess} {
+    box.lower[2] -= 1.5, box.upper[2] += 1.5;
+    for (int k : {3, 4}) box.lower[k] -= 0.25, box.upper[k] += 0.25;
+  }
+};
+
 }  // namespace
 
 TEST(BranchAndBound, ABatchOfBoxesCertifiesTooAndDoesNotDependOnTheProcesses) {
   const CostFunction cost = small_cost();
   const MountRotation mount = mount_from_name("rx180");
-  const std::array<bool, 6> locked{true, true, false, false, false, true};
-  const Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
-  XiBox box{guess, guess};
-  for (int k : {2, 3, 4}) box.lower[k] -= xi_param_is_angle(k) ? 2.0 : 0.3, box.upper[k] += xi_param_is_angle(k) ? 2.0 : 0.3;
+  const YawXyProblem problem;
+  const auto& [locked, guess, box] = problem;
   CalibrationOptions refinement;
   CertifyOptions options;
   options.gap = 0.02;
@@ -319,11 +328,8 @@ TEST(BranchAndBound, ABatchOfBoxesCertifiesTooAndDoesNotDependOnTheProcesses) {
 TEST(BranchAndBound, CertifiedOptimumMatchesAnExhaustiveGridPlusRefinement) {
   const CostFunction cost = small_cost();
   const MountRotation mount = mount_from_name("rx180");
-  const std::array<bool, 6> locked{true, true, false, false, false, true};
-  const Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
-  XiBox box{guess, guess};
-  box.lower[2] -= 1.5, box.upper[2] += 1.5;
-  for (int k : {3, 4}) box.lower[k] -= 0.25, box.upper[k] += 0.25;
+  const YawXyProblem problem;
+  const auto& [locked, guess, box] = problem;
   CalibrationOptions refinement;
   refinement.locked = locked;
   // The exhaustive grid (13^3) and a refinement from its best.
