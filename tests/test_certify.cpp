@@ -115,15 +115,7 @@ TEST(PhiUpperBound, NeverBelowPhiInsideRandomBoxes) {
 
 TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
   const std::string dir = test::scratch_dir("certify-driving");
-  SyntheticDatasetOptions sim;
-  sim.layout = DatasetLayout::kBoreas;
-  sim.frames = 2;
-  sim.lidar_beams = 32;
-  sim.lidar_azimuth_step_deg = 0.4;
-  sim.driving = true;
-  sim.speed_mps = 10.0;
-  sim.yaw_rate_degps = 8.0;
-  sim.truth_xi = {0.3, -0.2, 1.5, 0.1, -0.05, 0.25};
+  const SyntheticDatasetOptions sim = test::small_drive(2, 8.0);
   write_synthetic_dataset(dir, sim);
   DatasetOptions reading;
   reading.pairing = Pairing::kOverlap;

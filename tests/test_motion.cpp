@@ -298,15 +298,7 @@ TEST(SpinTimes, RecoversTheFiringTimesOfARingOrderedScan) {
 
 TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
   const std::string dir = test::scratch_dir("driving");
-  SyntheticDatasetOptions sim;
-  sim.layout = DatasetLayout::kBoreas;
-  sim.frames = 3;
-  sim.lidar_beams = 32;
-  sim.lidar_azimuth_step_deg = 0.4;
-  sim.driving = true;
-  sim.speed_mps = 10.0;
-  sim.yaw_rate_degps = 5.0;
-  sim.truth_xi = {0.3, -0.2, 1.5, 0.1, -0.05, 0.25};
+  const SyntheticDatasetOptions sim = test::small_drive(3, 5.0);
   const Eigen::Isometry3d truth = write_synthetic_dataset(dir, sim);
   DatasetOptions dataset_options;
   dataset_options.pairing = Pairing::kOverlap;

@@ -50,6 +50,19 @@ std::string small_synthetic_dataset(DatasetLayout layout, int frames, int lidar_
   return dir;
 }
 
+SyntheticDatasetOptions small_drive(int frames, double yaw_rate_degps) {
+  SyntheticDatasetOptions sim;
+  sim.layout = DatasetLayout::kBoreas;
+  sim.frames = frames;
+  sim.lidar_beams = 32;
+  sim.lidar_azimuth_step_deg = 0.4;
+  sim.driving = true;
+  sim.speed_mps = 10.0;
+  sim.yaw_rate_degps = yaw_rate_degps;
+  sim.truth_xi = {0.3, -0.2, 1.5, 0.1, -0.05, 0.25};
+  return sim;
+}
+
 Containment reference_locate(const OccupancyGrid& grid, double x, double y, double z) {
   constexpr long double kTwoPi = 2.0L * 3.141592653589793238462643383279502884L;
   Containment best;

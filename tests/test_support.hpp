@@ -25,6 +25,10 @@ std::string scratch_dir(const std::string& label);
 std::string small_synthetic_dataset(DatasetLayout layout, int frames, int lidar_beams, std::uint64_t seed,
                                     const Xi& truth_xi);
 
+// A small simulated drive: Boreas layout, 32 LiDAR beams 0.4 deg apart in azimuth, 10 m/s,
+// turning at `yaw_rate_degps`, the truth xi (0.3, -0.2, 1.5 deg, 0.1, -0.05, 0.25 m).
+SyntheticDatasetOptions small_drive(int frames, double yaw_rate_degps);
+
 // A frame over a 400 x 400 sweep (0.1 m bins, rows 0.9 deg apart), with the polar index and
 // no LiDAR points: each row's cell is set to 200 at every range `ranges_hit(azimuth_rad)` gives
 // for five rays across the row's 0.9 deg.
