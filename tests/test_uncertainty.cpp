@@ -13,6 +13,7 @@
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
 #include "liraco/search/reported_uncertainty.hpp"
+#include "liraco/search/ring_spacing.hpp"
 #include "liraco/search/uncertainty.hpp"
 #include "test_support.hpp"
 
@@ -261,4 +262,32 @@ TEST(ModelSpread, VariantsAreRefinedFromTheEstimateAndTheirSpreadIsTheLargestMov
   EXPECT_NEAR(spread.scoring_range_m, sum / weight, 1e-9 * sum / weight);
   EXPECT_NEAR(spread.tilt_tz_sigma, spread.scoring_range_m * std::tan(kAntennaTiltSigmaDeg * M_PI / 180.0), 1e-12);
   EXPECT_DOUBLE_EQ(spread.sigma[5], 0.0);  // t_z locked: no tilt term either
+  EXPECT_DOUBLE_EQ(spread.ring_spacing_deg, lidar_ring_spacing_deg(cost, T));
+  EXPECT_NEAR(spread.ring_tz_sigma, spread.scoring_range_m * std::tan(spread.ring_sigma_deg * M_PI / 180.0), 1e-12);
+  for (int k : {0, 1}) EXPECT_DOUBLE_EQ(spread.sigma[k], 0.0);  // roll and pitch locked: no ring term
+}
+
+TEST(RingSpacing, IsTheLidarsBeamSpacingWhereItScoresAndZeroWhenDense) {
+  const Xi truth{0.3, -0.2, -2.0, 0.05, -0.04, 0.2};
+  const auto spacing_of = [&](int beams, bool uniform) {
+    SyntheticDatasetOptions sim;
+    sim.layout = DatasetLayout::kBoreas;
+    sim.frames = 2;
+    sim.lidar_beams = beams;
+    sim.lidar_uniform_beams = uniform;
+    sim.seed = 7;
+    sim.truth_xi = truth;
+    const std::string dir = test::scratch_dir("rings");
+    write_synthetic_dataset(dir, sim);
+    const Dataset dataset = load_dataset(dir, DatasetOptions{});
+    EngineSettings engine;
+    const CostFunction cost = build_cost_function(dataset, engine);
+    return lidar_ring_spacing_deg(cost, T_from_xi(truth, dataset.mount));
+  };
+  // The Alpha Prime's span, -25..+15 deg, in 128 even beams 0.3125 deg apart; every fourth of
+  // them kept: 32 beams 1.25 deg apart.
+  EXPECT_NEAR(spacing_of(32, true), 1.25, 0.03);
+  // 128 beams twice as dense near the horizon: a tenth of a degree or so where the band cuts.
+  EXPECT_LT(spacing_of(128, false), 0.2);
+  EXPECT_NEAR(ring_sampling_sigma_deg(1.2), 1.2 / std::sqrt(12.0), 1e-12);
 }

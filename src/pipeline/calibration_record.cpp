@@ -36,7 +36,10 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                   "curvature_sigma when it cannot be formed; fewer than 10 sweeps are cut into 16 sectors each, the units then. model_sigma: the largest |variant optimum - "
                   "estimate| over model_variants (each climbed from the estimate, climbed_xi, then polished, xi; both count); for tz_m combined in quadrature with "
                   "antenna_tilt_tz_sigma = scoring_range_m * tan(0.29 deg), an antenna tilt of up to +-0.5 deg that t_z "
-                  "absorbs at the range of the scoring points. start_spread: half the range of the multi-start "
+                  "absorbs at the range of the scoring points, and with ring_sampling_tz_sigma; for roll_deg and pitch_deg "
+                  "in quadrature with ring_sampling_sigma_deg = lidar_ring_spacing_deg / sqrt(12), the LiDAR's rings "
+                  "where it scores being that far apart (0: dense sampling), and ring_sampling_tz_sigma = scoring_range_m "
+                  "* tan(ring_sampling_sigma_deg). start_spread: half the range of the multi-start "
                   "optima whose objective is within near_optimal_tolerance of the best. Reported beside it: "
                   "curvature_sigma (quadratic fit on a central composite design, sqrt(2 roughness [(-H)^-1]_ii), "
                   "roughness = the fit's residual RMS) and profile_half_width (half the interval over which the "
@@ -48,6 +51,9 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
     out["model_variants"] = model_spread_json(*spread);
     out["scoring_range_m"] = spread->scoring_range_m;
     out["antenna_tilt_tz_sigma"] = spread->tilt_tz_sigma;
+    out["lidar_ring_spacing_deg"] = spread->ring_spacing_deg;
+    out["ring_sampling_sigma_deg"] = spread->ring_sigma_deg;
+    out["ring_sampling_tz_sigma"] = spread->ring_tz_sigma;
   }
   out["roughness"] = u.roughness;
   out["fitted_peak"] = u.peak;

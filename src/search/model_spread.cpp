@@ -1,5 +1,8 @@
 #include "liraco/search/model_spread.hpp"
 
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/search/ring_spacing.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -69,8 +72,14 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
   }
   for (int k = 0; k < 6; ++k) spread.sigma[k] = calibration.locked[k] ? 0.0 : largest[k];
   spread.scoring_range_m = scoring_range_m(cost, T_from_xi(xi, mount));
-  spread.tilt_tz_sigma = spread.scoring_range_m * std::tan(tilt_sigma_deg * 3.14159265358979323846 / 180.0);
-  if (!calibration.locked[5]) spread.sigma[5] = std::hypot(spread.sigma[5], spread.tilt_tz_sigma);
+  spread.tilt_tz_sigma = spread.scoring_range_m * std::tan(deg_to_rad(tilt_sigma_deg));
+  spread.ring_spacing_deg = lidar_ring_spacing_deg(cost, T_from_xi(xi, mount));
+  spread.ring_sigma_deg = ring_sampling_sigma_deg(spread.ring_spacing_deg);
+  spread.ring_tz_sigma = spread.scoring_range_m * std::tan(deg_to_rad(spread.ring_sigma_deg));
+  for (int k : {0, 1})
+    if (!calibration.locked[k]) spread.sigma[k] = std::hypot(spread.sigma[k], spread.ring_sigma_deg);
+  if (!calibration.locked[5])
+    spread.sigma[5] = std::hypot(spread.sigma[5], spread.tilt_tz_sigma, spread.ring_tz_sigma);
   return spread;
 }
 

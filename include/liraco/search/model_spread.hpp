@@ -43,6 +43,12 @@ struct ModelSpread {
   std::vector<ModelVariantFit> fits;
   double scoring_range_m = 0.0;  // the mean range of the contained points, weighted by their cell weight
   double tilt_tz_sigma = 0.0;    // scoring_range_m * tan(tilt sigma), folded into sigma[5]
+  // The LiDAR's ring spacing where it scores (ring_spacing.hpp) and the sigma of a bias uniform
+  // over half of it each way: folded into roll's and pitch's sigma, and at the scoring range
+  // into t_z's.
+  double ring_spacing_deg = 0.0;
+  double ring_sigma_deg = 0.0;
+  double ring_tz_sigma = 0.0;
   // The largest |variant optimum - estimate| per parameter over every climbed and polished end
   // (0 locked): the variants span the
   // plausible models, so the answer under any of them lies within this; an RMS would let the
