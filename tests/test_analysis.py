@@ -84,14 +84,18 @@ try:
     run(python, os.path.join(analysis, "thresholds.py"), os.path.join(result, "trials-thresholds.h5"), "--out",
         os.path.join(figures, "thresholds.png"))
     check_image(os.path.join(figures, "thresholds.png"), 800, 1500)
-    run(liraco, "study", "--scenes", "urban", "--variants", "2", "--frames", "2", "--lidar-beams", "16", "--trials", "1",
-        "--starts", "0", "--max-evals", "60", "--no-profile", "--out", os.path.join(result, "study.h5"))
+    # A scene given as a file (here the urban preset's own) runs under its stem, numbered beside the preset's.
+    scene_file = os.path.join(tmp, "urban.json")
+    shutil.copy(os.path.join(os.path.dirname(analysis), "data", "scenes", "urban.json"), scene_file)
+    run(liraco, "study", "--scenes", "urban," + scene_file, "--variants", "2", "--frames", "2", "--lidar-beams", "16",
+        "--trials", "1", "--starts", "0", "--max-evals", "60", "--no-profile", "--out", os.path.join(result, "study.h5"))
     run(python, os.path.join(analysis, "study.py"), os.path.join(result, "study.h5"), "--out",
         os.path.join(figures, "study.png"), "--table", os.path.join(figures, "study.md"))
     check_image(os.path.join(figures, "study.png"), 800, 1500)
     with open(os.path.join(figures, "study.md")) as handle:
         rows = handle.read().splitlines()
-    ok = len(rows) == 5 and rows[2].startswith("| urban_v1 |") and "within 2 sigma" in rows[-1]
+    ok = len(rows) == 7 and all(any(r.startswith(f"| {run} |") for r in rows) for run in ["urban_v1", "urban-2_v2"]) \
+        and "within 2 sigma" in rows[-1]
     failures += 0 if ok else 1
     print(f"{'ok' if ok else 'FAIL'}: study.md has a row per world x variant and the family's total")
     run(liraco, "compare", data, "--trials", "2", "--starts", "0", "--max-evals", "60", "--lock", "roll,pitch,z",

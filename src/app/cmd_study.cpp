@@ -15,6 +15,7 @@
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
 #include "liraco/io/hdf5_file.hpp"
+#include "liraco/io/file_bytes.hpp"
 #include "liraco/io/pending_output.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
@@ -119,7 +120,36 @@ void write_run_attributes(Hdf5File& file, const std::string& group, const std::s
   file.set_attribute(group, "within_bars", std::vector<double>(s.within_bars.begin(), s.within_bars.end()));
 }
 
+// A name for each scene's runs: the preset's, or a scene file's stem (HDF5 group names hold no
+// '/'), numbered when two would be the same.
+std::vector<std::string> labels_of(const std::vector<std::string>& scenes) {
+  std::vector<std::string> labels;
+  for (const std::string& scene : scenes) {
+    std::string label = std::filesystem::is_regular_file(scene) ? std::filesystem::path(scene).stem().string() : scene;
+    std::replace(label.begin(), label.end(), '/', '_');
+    if (label.empty()) label = "scene";
+    const std::string base = label;
+    for (int n = 2; std::find(labels.begin(), labels.end(), label) != labels.end(); ++n) label = base + "-" + std::to_string(n);
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+// The worlds are simulated from the scenes: one given as a file keys the resume checkpoint by
+// its bytes too (an edited scene is another study).
+std::string scenes_fingerprint(const std::vector<std::string>& scenes) {
+  std::ostringstream out;
+  out << "simulated";
+  for (const std::string& scene : scenes)
+    if (std::filesystem::is_regular_file(scene)) {
+      const std::vector<std::uint8_t> bytes = read_file_bytes(scene);
+      out << '|' << checkpoint_checksum(bytes.data(), bytes.size());
+    }
+  return out.str();
+}
+
 }  // namespace
+
 
 CommandRunner add_study_command(CLI::App& app) {
   auto cli = std::make_shared<StudyCli>();
@@ -181,13 +211,15 @@ CommandRunner add_study_command(CLI::App& app) {
       file->create_group("/runs");
     }
     // Finished trials go to OUT.partial (on the root), section = the run; a rerun of the same
-    // command resumes them (its worlds are simulated again: seeded, the same data).
+    // command resumes them (its worlds are simulated again: seeded, the same data; a scene file edited
+    // in between starts afresh).
     std::optional<TaskCheckpoint> checkpoint;
     if (root) {
-      checkpoint.emplace(cli->out + ".partial", run_digest(*command, "simulated"));
+      checkpoint.emplace(cli->out + ".partial", run_digest(*command, scenes_fingerprint(scenes)));
       if (checkpoint->resumed_count() > 0)
         std::cout << "study: " << checkpoint->resumed_count() << " finished trials resumed from " << checkpoint->path() << '\n';
     }
+    const std::vector<std::string> scene_labels = labels_of(scenes);
     const int runs = static_cast<int>(scenes.size()) * cli->variants;
     int run = 0;
     // Every trial of every run is one step.
@@ -219,7 +251,7 @@ CommandRunner add_study_command(CLI::App& app) {
             [&](int done, int) { progress.update(trials_before + static_cast<std::size_t>(done)); }, process_farm(),
             {checkpoint ? &*checkpoint : nullptr, static_cast<std::size_t>(run)});
         if (!root) continue;
-        const std::string name = scenes[s] + "_v" + std::to_string(v);
+        const std::string name = scene_labels[s] + "_v" + std::to_string(v);
         const std::string group = "/runs/" + name;
         file->create_group(group);
         write_trials_result(*file, group, result);
