@@ -23,12 +23,6 @@ struct ConvexityCli {
   bool json = false;
 };
 
-int parameter_index(const std::string& name) {
-  for (int i = 0; i < 6; ++i)
-    if (name == kXiNames[i]) return i;
-  return -1;
-}
-
 // A sweep's values must match its axes (and not be empty) before any is read by index.
 void check_sizes(const std::string& file, const std::string& sweep, std::size_t values, std::size_t expected) {
   if (values == 0 || values != expected)
@@ -40,7 +34,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
                      std::vector<Eigen::VectorXd>& offsets, std::vector<double>& values) {
   auto inside = [&](int p, double offset) { return std::abs(offset) <= (xi_param_is_angle(p) ? cli.window_deg : cli.window_m) + 1e-9; };
   for (const std::string& name : file.children("/curves")) {
-    const int p = parameter_index(name);
+    const int p = xi_param_from_name(name);
     if (p < 0) continue;  // the time offset: curve metrics only, not in the extrinsic's Hessian
     const auto axis = file.read_doubles("/curves/" + name + "/axis0"), v = file.read_doubles("/curves/" + name + "/" + cli.objective);
     check_sizes(cli.file, "/curves/" + name, v.size(), axis.size());
@@ -56,7 +50,7 @@ void collect_samples(const Hdf5File& file, const ConvexityCli& cli, const std::v
   for (const std::string& name : file.children("/slices")) {
     const std::string path = "/slices/" + name;
     const auto split = name.find("__");
-    const int a = parameter_index(name.substr(0, split)), b = parameter_index(name.substr(split + 2));
+    const int a = xi_param_from_name(name.substr(0, split)), b = xi_param_from_name(name.substr(split + 2));
     if (a < 0 || b < 0) continue;
     const auto axis0 = file.read_doubles(path + "/axis0"), axis1 = file.read_doubles(path + "/axis1");
     const auto v = file.read_doubles(path + "/" + cli.objective);
@@ -115,7 +109,7 @@ nlohmann::json analyse_file(const ConvexityCli& cli) {
   collect_samples(file, cli, centre, offsets, values);
   std::vector<int> parameters;
   for (const std::string& name : file.children("/curves"))
-    if (parameter_index(name) >= 0) parameters.push_back(parameter_index(name));
+    if (xi_param_from_name(name) >= 0) parameters.push_back(xi_param_from_name(name));
   std::sort(parameters.begin(), parameters.end());
   if (!parameters.empty()) {
     std::vector<Eigen::VectorXd> reduced;

@@ -21,6 +21,19 @@ int xi_param_from_name(const std::string& name) {
   return -1;
 }
 
+std::vector<int> free_parameters(const std::array<bool, 6>& locked) {
+  std::vector<int> free;
+  for (int k = 0; k < 6; ++k)
+    if (!locked[static_cast<std::size_t>(k)]) free.push_back(k);
+  return free;
+}
+
+std::vector<std::string> free_parameter_names(const std::array<bool, 6>& locked) {
+  std::vector<std::string> names;
+  for (int k : free_parameters(locked)) names.emplace_back(kXiNames[static_cast<std::size_t>(k)]);
+  return names;
+}
+
 bool xi_param_is_angle(int index) { return index < 3; }
 
 MountRotation mount_from_name(const std::string& name) {

@@ -107,11 +107,9 @@ void apply_prior(const CostFunction& cost, const MountRotation& mount, const Pip
 // The curvature, the profile intervals (adopting a better point on them) and the reported sigma.
 void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
                            const ModelVariants* variants, CalibrationReport& report) {
-  std::vector<int> free_parameters;
-  for (int i = 0; i < 6; ++i)
-    if (!settings.calibration.locked[i]) free_parameters.push_back(i);
+  const std::vector<int> free = free_parameters(settings.calibration.locked);
   CalibrationResult& result = report.result;
-  report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+  report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free);
   if (settings.profile) {
     report.profile = profile_intervals(cost, mount, result.xi, result.objective, settings.calibration,
                                        profile_options_for(report.uncertainty, result.objective), farm_of(settings));
@@ -120,7 +118,7 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
       result.xi = report.profile->better_xi;
       result.objective = report.profile->better_objective;
       report.profile_point_adopted = true;
-      report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free_parameters);
+      report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free);
     }
   }
   if (settings.model_spread && variants && !variants->empty()) {

@@ -8,12 +8,6 @@ namespace {
 
 std::vector<double> as_vector(const Xi& xi) { return std::vector<double>(xi.begin(), xi.end()); }
 
-std::vector<std::string> free_names(const std::array<bool, 6>& locked) {
-  std::vector<std::string> names;
-  for (int k = 0; k < 6; ++k)
-    if (!locked[k]) names.emplace_back(kXiNames[k]);
-  return names;
-}
 
 void write_rows(Hdf5File& file, const std::string& name, const std::vector<std::vector<double>>& rows, hsize_t width) {
   file.create_double_dataset(name, {static_cast<hsize_t>(rows.size()), width});
@@ -50,7 +44,7 @@ void write_certificate_file(const std::string& path, const Certificate& c) {
     file.set_attribute("/certificate", "box_upper_xi", as_vector(c.box.upper));
     file.set_attribute("/certificate", "characteristic_range_m", c.characteristic_range_m);
     file.set_attribute("/certificate", "batch", static_cast<std::int64_t>(c.batch));
-    file.set_attribute("/certificate", "free_parameters", free_names(c.locked));
+    file.set_attribute("/certificate", "free_parameters", free_parameter_names(c.locked));
     file.set_attribute("/certificate", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
     std::vector<std::string> fates;
     for (int f = 0; f < 4; ++f) fates.emplace_back(box_fate_name(static_cast<BoxFate>(f)));
@@ -124,7 +118,7 @@ nlohmann::json certificate_json(const Certificate& c) {
           {"upper_bound", c.upper_bound},
           {"optimum", xi_to_json(c.optimum)},
           {"box", {{"lower", xi_to_json(c.box.lower)}, {"upper", xi_to_json(c.box.upper)}}},
-          {"free_parameters", free_names(c.locked)},
+          {"free_parameters", free_parameter_names(c.locked)},
           {"characteristic_range_m", c.characteristic_range_m},
           {"batch", c.batch},
           {"boxes", c.boxes},

@@ -150,9 +150,7 @@ std::string run_nlopt(NloptObjective& objective, std::vector<double>& x, const X
 
 LocalResult refine_objective(const CostFunction& cost, Objective maximised, const MountRotation& mount, const Xi& start,
                              const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
-  NloptObjective objective{&cost, maximised, &mount, {start, {}}, 0, -1e300, {}};
-  for (int i = 0; i < 6; ++i)
-    if (!options.locked[i]) objective.parameters.free.push_back(i);
+  NloptObjective objective{&cost, maximised, &mount, {start, free_parameters(options.locked)}, 0, -1e300, {}};
   LocalResult result;
   result.start = start;
   std::vector<double> dummy;

@@ -15,13 +15,6 @@ struct GridSample {
   std::vector<int> index;  // lattice index per free parameter
 };
 
-std::vector<int> free_parameters(const std::array<bool, 6>& locked) {
-  std::vector<int> free;
-  for (int i = 0; i < 6; ++i)
-    if (!locked[i]) free.push_back(i);
-  return free;
-}
-
 double half_box(int parameter, const GlobalSearchOptions& o) {
   return xi_param_is_angle(parameter) ? o.refinement.bound_deg : o.refinement.bound_m;
 }

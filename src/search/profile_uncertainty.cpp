@@ -84,9 +84,7 @@ ProfileOptions profile_options_for(const Uncertainty& curvature, double peak) {
 ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
                                 double peak, const CalibrationOptions& calibration,
                                 const ProfileOptions& options, const TaskFarm& farm) {
-  std::vector<int> free;
-  for (int k = 0; k < 6; ++k)
-    if (!calibration.locked[static_cast<std::size_t>(k)]) free.push_back(k);
+  const std::vector<int> free = free_parameters(calibration.locked);
   const double floor = peak - options.tolerance * std::abs(peak);
   // One parameter's profile as a task: its interval (offsets, open ends), evaluations and the
   // best point it passed (beginning at the peak, so only a better one counts).

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <string>
+#include <vector>
 
 namespace liraco {
 
@@ -17,6 +18,10 @@ bool xi_param_is_angle(int index);
 // The xi index of a parameter named roll, pitch, yaw, x, y, z (or rx ry rz tx ty tz, or the
 // kXiNames); -1 for any other name.
 int xi_param_from_name(const std::string& name);
+// The parameters a search moves, given the ones it holds (locked[k]: parameter k stays): their
+// xi indices in order, and their kXiNames.
+std::vector<int> free_parameters(const std::array<bool, 6>& locked);
+std::vector<std::string> free_parameter_names(const std::array<bool, 6>& locked);
 
 // The nominal mount rotation a rig has before xi applies (an axis flip).
 struct MountRotation {
