@@ -202,6 +202,13 @@ TEST(Landscape, AnInterruptedSweepResumesToTheSameFile) {
   other.centre[2] += 0.5;
   run_landscape(cost, other, kMetadata, dir + "/other.h5", {}, 2);
   EXPECT_EQ(run_landscape(cost, spec, kMetadata, dir + "/other.h5").rows_resumed, 0u);
+  // Nor does the same spec and metadata over data that changed (here one frame fewer, which
+  // the caller's metadata does not say): the cost at the centre keys the checkpoint too.
+  run_landscape(cost, spec, kMetadata, dir + "/changed.h5", {}, 2);
+  std::vector<PreparedFrame> fewer = cost.frames();
+  fewer.pop_back();
+  const CostFunction changed(std::move(fewer), cost.options());
+  EXPECT_EQ(run_landscape(changed, spec, kMetadata, dir + "/changed.h5").rows_resumed, 0u);
 }
 
 TEST(Landscape, ACheckpointIsTrustedOnlyForTheRowsItReallyHolds) {

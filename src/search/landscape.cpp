@@ -1,6 +1,7 @@
 #include "liraco/search/landscape.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -264,9 +265,19 @@ void check_size(const LandscapeSpec& spec) {
     throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
 }
 
-CheckpointShape checkpoint_shape(const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
+// The exact cost at the centre: a dataset whose files changed between a kill and the rerun (the
+// same frame and point counts) is another run.
+std::string cost_at_centre(const CostFunction& cost, const LandscapeSpec& spec) {
+  const CostValue value = cost.evaluate_at(T_from_xi(spec.centre, spec.mount), spec.centre_time_offset_ms * 1e-3);
+  std::ostringstream out;
+  out << std::hex << std::bit_cast<std::uint64_t>(value.phi) << ',' << std::bit_cast<std::uint64_t>(value.band_weight) << ','
+      << std::bit_cast<std::uint64_t>(value.objective(cost.options())) << ',' << value.contained_points;
+  return out.str();
+}
+
+CheckpointShape checkpoint_shape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   CheckpointShape shape;
-  shape.digest = checkpoint_digest(describe(spec, metadata));
+  shape.digest = checkpoint_digest(describe(spec, metadata) + "|cost=" + cost_at_centre(cost, spec));
   for (const LandscapeSweep& sweep : spec.sweeps) {
     shape.rows_per_sweep.push_back(rows_of(sweep));
     shape.row_length.push_back(sweep.axes.back().offsets.size());
@@ -458,7 +469,7 @@ LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& sp
                                const std::string& out_path, const LandscapeProgress& progress_callback,
                                std::size_t stop_after_rows, const TaskFarm& farm) {
   check_size(spec);
-  const CheckpointShape shape = checkpoint_shape(spec, metadata);
+  const CheckpointShape shape = checkpoint_shape(cost, spec, metadata);
   const RowNumbering numbering = number_rows(shape);
   const TaskBody evaluate = [&](std::size_t task) {
     const auto [s, row] = numbering.sweep_and_row(task);
