@@ -12,7 +12,7 @@
 namespace liraco::app {
 
 // Every option of `command` as parsed, defaults included, but those that cannot change a result
-// (--threads, --out), the liraco version, and `data_fingerprint`.
+// (--threads, --out, --force), the liraco version, and `data_fingerprint`.
 std::uint64_t run_digest(const CLI::App& command, const std::string& data_fingerprint);
 
 // The data and cost settings as one evaluation sees them: frames, points and the exact cost at
