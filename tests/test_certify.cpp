@@ -274,8 +274,11 @@ class ReversingFarm final : public TaskFarm {
   void broadcast(std::vector<double>&) const override {}
 };
 
-// Yaw, t_x and t_y free in +-1.5 deg / +-0.25 m around a guess 0.6 deg / 0.1 m / 0.08 m off the truth.
+// Yaw, t_x and t_y free in +-1.5 deg / +-0.25 m around a guess 0.6 deg / 0.1 m / 0.08 m off the
+// truth, on the small simulated set.
 struct YawXyProblem {
+  CostFunction cost = small_cost();
+  MountRotation mount = mount_from_name("rx180");
   std::array<bool, 6> locked{true, true, false, false, false, true};
   Xi guess{kTruth[0], kTruth[1], kTruth[2] + 0.6, kTruth[3] - 0.1, kTruth[4] + 0.08, kTruth[5]};
   XiBox box;
@@ -288,10 +291,8 @@ struct YawXyProblem {
 }  // namespace
 
 TEST(BranchAndBound, ABatchOfBoxesCertifiesTooAndDoesNotDependOnTheProcesses) {
-  const CostFunction cost = small_cost();
-  const MountRotation mount = mount_from_name("rx180");
   const YawXyProblem problem;
-  const auto& [locked, guess, box] = problem;
+  const auto& [cost, mount, locked, guess, box] = problem;
   CalibrationOptions refinement;
   CertifyOptions options;
   options.gap = 0.02;
@@ -318,10 +319,8 @@ TEST(BranchAndBound, ABatchOfBoxesCertifiesTooAndDoesNotDependOnTheProcesses) {
 }
 
 TEST(BranchAndBound, CertifiedOptimumMatchesAnExhaustiveGridPlusRefinement) {
-  const CostFunction cost = small_cost();
-  const MountRotation mount = mount_from_name("rx180");
   const YawXyProblem problem;
-  const auto& [locked, guess, box] = problem;
+  const auto& [cost, mount, locked, guess, box] = problem;
   CalibrationOptions refinement;
   refinement.locked = locked;
   // The exhaustive grid (13^3) and a refinement from its best.

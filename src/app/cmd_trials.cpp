@@ -19,6 +19,7 @@
 #include "processes.hpp"
 #include "progress.hpp"
 #include "report_format.hpp"
+#include "liraco/cost/cost_fingerprint.hpp"
 #include "run_digest.hpp"
 #include "trials_output.hpp"
 #include "work_budget.hpp"

@@ -1,9 +1,8 @@
 #include "run_digest.hpp"
 
-#include <bit>
 #include <sstream>
 
-#include "liraco/io/task_checkpoint.hpp"
+#include "liraco/io/checkpoint_file.hpp"
 
 namespace liraco::app {
 
@@ -26,15 +25,6 @@ std::uint64_t run_digest(const CLI::App& command, const std::string& data_finger
   for (std::string line; std::getline(options, line);)
     if (!changes_no_result(line)) description << '|' << line;
   return checkpoint_digest(description.str());
-}
-
-std::string cost_fingerprint(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
-  const CostValue value = cost.evaluate(T_radar_lidar);
-  std::ostringstream out;
-  out << cost.frames().size() << ',' << cost.point_count() << ',' << std::hex << std::bit_cast<std::uint64_t>(value.phi)
-      << ',' << std::bit_cast<std::uint64_t>(value.band_weight) << ','
-      << std::bit_cast<std::uint64_t>(value.objective(cost.options())) << ',' << value.contained_points;
-  return out.str();
 }
 
 }  // namespace liraco::app

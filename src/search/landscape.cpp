@@ -1,7 +1,6 @@
 #include "liraco/search/landscape.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include "liraco/search/grid_reductions.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/util/input_error.hpp"
+#include "liraco/cost/cost_fingerprint.hpp"
 #include "liraco/io/landscape_checkpoint.hpp"
 #include "liraco/io/pending_output.hpp"
 
@@ -265,19 +265,12 @@ void check_size(const LandscapeSpec& spec) {
     throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
 }
 
-// The exact cost at the centre: a dataset whose files changed between a kill and the rerun (the
-// same frame and point counts) is another run.
-std::string cost_at_centre(const CostFunction& cost, const LandscapeSpec& spec) {
-  const CostValue value = cost.evaluate_at(T_from_xi(spec.centre, spec.mount), spec.centre_time_offset_ms * 1e-3);
-  std::ostringstream out;
-  out << std::hex << std::bit_cast<std::uint64_t>(value.phi) << ',' << std::bit_cast<std::uint64_t>(value.band_weight) << ','
-      << std::bit_cast<std::uint64_t>(value.objective(cost.options())) << ',' << value.contained_points;
-  return out.str();
-}
-
 CheckpointShape checkpoint_shape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   CheckpointShape shape;
-  shape.digest = checkpoint_digest(describe(spec, metadata) + "|cost=" + cost_at_centre(cost, spec));
+  // The cost at the centre too: a dataset whose files changed between a kill and the rerun (the
+  // same frame and point counts) is another run.
+  shape.digest = checkpoint_digest(describe(spec, metadata) + "|cost=" +
+                                   cost_fingerprint(cost, T_from_xi(spec.centre, spec.mount), spec.centre_time_offset_ms * 1e-3));
   for (const LandscapeSweep& sweep : spec.sweeps) {
     shape.rows_per_sweep.push_back(rows_of(sweep));
     shape.row_length.push_back(sweep.axes.back().offsets.size());
