@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "liraco/util/input_error.hpp"
+#include "liraco/pipeline/frame_selection.hpp"
 #include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/calibration_record.hpp"
@@ -38,13 +39,19 @@ DatasetOptions dataset_options(const py::kwargs& options) {
     else if (name == "frames") out.max_frames = value.cast<int>();
     else if (name == "first_frame") out.first_frame = value.cast<int>();
     else if (name == "stationary_only") out.stationary_only = value.cast<bool>();
+    else if (name == "frame_stride") out.frame_stride = value.cast<int>();
+    else if (name == "select_frames") out.select_frames = value.cast<int>();
     else if (name == "drop_unpaired") out.drop_unpaired = value.cast<bool>();
     else if (name == "lidar_stamp") out.lidar_stamp = spin_stamp_from_name(value.cast<std::string>());
     else if (name == "layout") out.layout_file = value.cast<std::string>();
     else if (name == "calib") out.calib_file = value.cast<std::string>();
     else throw std::invalid_argument("load_dataset: unknown option '" + name + "'");
   }
-  if (out.first_frame < 0 || out.max_frames < 0) throw std::invalid_argument("load_dataset: frames must not be negative");
+  if (out.first_frame < 0 || out.max_frames < 0 || out.select_frames < 0)
+    throw std::invalid_argument("load_dataset: frames must not be negative");
+  if (out.frame_stride < 1) throw std::invalid_argument("load_dataset: frame_stride must be at least 1");
+  // Scored under the default thresholds (the cost's own are not known when the data is read).
+  if (out.select_frames > 0) out.frame_score = structure_frame_score(OccupancyOptions{});
   return out;
 }
 
@@ -194,7 +201,8 @@ PYBIND11_MODULE(liraco, m) {
         return std::make_shared<PyDataset>(PyDataset{load_dataset(path, dataset_options(options))});
       },
       py::arg("path"),
-      "load_dataset(path, pairing='nearest', frames=0, first_frame=0, stationary_only=False, drop_unpaired=False,\n"
+      "load_dataset(path, pairing='nearest', frames=0, first_frame=0, stationary_only=False, frame_stride=1,\n"
+      "             select_frames=0 (this many chosen by radar structure, one per equal stretch), drop_unpaired=False,\n"
       "             lidar_stamp='middle', layout='radiate' or 'rig.yaml', calib='default-calib.yaml') -> Dataset. Raises liraco.InputError naming the file on bad input.");
 
   py::class_<PyObjective>(m, "Objective",

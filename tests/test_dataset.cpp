@@ -3,9 +3,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/io/dataset.hpp"
+#include "liraco/occupancy/sweep_structure.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/synth/sensor_models.hpp"
 #include "liraco/synth/synthetic_dataset.hpp"
@@ -108,6 +110,69 @@ TEST(Dataset, SimulatedBoreasLayoutReadsBack) {
   thinned.max_frames = 0;
   thinned.frame_stride = 4;
   EXPECT_EQ(load_dataset(dir, thinned).frames.size(), 2u);  // frames 1 and 5
+}
+
+TEST(Dataset, ChosenFramesAreTheBestOfEachStretchAndOnlyTheyAreRead) {
+  const std::string source = test::small_synthetic_dataset(DatasetLayout::kBoreas, 6, 16, 3, kBoreasTruth);
+  const std::string dir = copy_dataset(source, "chosen");
+  const Dataset all = load_dataset(dir, DatasetOptions{});
+  ASSERT_EQ(all.frames.size(), 6u);
+  EXPECT_EQ(all.frame_log_index, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
+  const std::vector<double> scores{1.0, 5.0, 2.0, 3.0, 0.0, 9.0};
+  DatasetOptions chosen;
+  chosen.select_frames = 2;
+  int scored_with_pixels = 0;
+  chosen.frame_score = [&](const RadarSweep& sweep, double) {
+    scored_with_pixels += sweep.power.empty() ? 0 : 1;
+    for (std::size_t k = 0; k < all.frames.size(); ++k)
+      if (all.frames[k].radar.file_time_us == sweep.file_time_us) return scores[k];
+    return -1.0;
+  };
+  // Stretches {0, 1, 2} and {3, 4, 5}: frames 1 and 5.
+  std::vector<fs::path> lidar;
+  for (const auto& entry : fs::directory_iterator(dir + "/lidar")) lidar.push_back(entry.path());
+  std::sort(lidar.begin(), lidar.end());
+  fs::resize_file(lidar[0], fs::file_size(lidar[0]) - 5);  // frame 0's scan: never read when not chosen
+  const Dataset best = load_dataset(dir, chosen);
+  EXPECT_EQ(scored_with_pixels, 6);
+  ASSERT_EQ(best.frames.size(), 2u);
+  EXPECT_EQ(best.frames[0].radar.source_path, all.frames[1].radar.source_path);
+  EXPECT_EQ(best.frames[1].radar.source_path, all.frames[5].radar.source_path);
+  EXPECT_EQ(best.frame_log_index, (std::vector<std::size_t>{1, 5}));
+  EXPECT_EQ(best.frame_score, (std::vector<double>{5.0, 9.0}));
+  EXPECT_EQ(best.frames[0].radar.power.size(), all.frames[1].radar.power.size());
+  EXPECT_EQ(best.frames[1].lidar_scans[0].x_m, all.frames[5].lidar_scans[0].x_m);
+  // Chosen among the first four only (--frames 4): stretches {0, 1} and {2, 3}.
+  chosen.max_frames = 4;
+  EXPECT_EQ(load_dataset(dir, chosen).frame_log_index, (std::vector<std::size_t>{1, 3}));
+  // The truncated scan is a fault once its frame is chosen.
+  DatasetOptions first;
+  first.max_frames = 1;
+  try {
+    load_dataset(dir, first);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), lidar[0].string());
+  }
+  DatasetOptions unscored;
+  unscored.select_frames = 2;
+  EXPECT_THROW(load_dataset(dir, unscored), std::invalid_argument);
+}
+
+TEST(FrameSelection, StructureAllAroundOutscoresOneWallOfTheSameWeight) {
+  OccupancyGrid grid;
+  grid.num_rows = 64;
+  for (int row = 0; row < 64; ++row) grid.row_centre_rad.push_back((row + 0.5) * 2.0 * std::numbers::pi / 64 - std::numbers::pi);
+  OccupancyGrid spread = grid, wall = grid;
+  for (int sector = 0; sector < kStructureSectors; ++sector) spread.cells.push_back({sector * 4, 10, 1.0f});
+  for (int k = 0; k < kStructureSectors; ++k) wall.cells.push_back({0, 10 + k, 1.0f});
+  EXPECT_NEAR(sweep_structure_score(spread), kStructureSectors * std::log(2.0), 1e-12);
+  EXPECT_NEAR(sweep_structure_score(wall), std::log(1.0 + kStructureSectors), 1e-12);
+  EXPECT_EQ(sweep_structure_score(grid), 0.0);
+  // Azimuths wrap: -pi + 0.5 step and pi - 0.5 step fall in the two sectors beside the seam.
+  OccupancyGrid seam = grid;
+  seam.cells = {{0, 1, 1.0f}, {63, 1, 1.0f}};
+  EXPECT_NEAR(sweep_structure_score(seam), 2.0 * std::log(2.0), 1e-12);
 }
 
 TEST(SimulatedSensors, AlphaPrimeBeamsAreDenseNearTheHorizonOrEvenWhenAsked) {

@@ -250,7 +250,7 @@ int run_calibrate(CalibrateCli& cli) {
     // Under mpirun the ranks share the global search; the root alone writes (docs/scale-out.md).
     const bool root = is_root_process();
     if (root) probe_output_folder(cli.out_dir, !cli.no_curves, cli.certify.certify);
-    const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options());
+    const Dataset dataset = load_dataset(cli.dataset.root, cli.dataset.options(cli.engine.prepare.occupancy));
     if (static_cast<std::size_t>(cli.overlay_frame) >= dataset.frames.size())
       throw std::invalid_argument("--overlay-frame " + std::to_string(cli.overlay_frame) + ": the dataset has " +
                                   std::to_string(dataset.frames.size()) + " frames (0 to " +

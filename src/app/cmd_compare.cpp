@@ -128,7 +128,7 @@ CommandRunner add_compare_command(CLI::App& app) {
     const std::string md = (std::filesystem::path(cli->out) / "compare.md").string();
     check_output_writable(h5);
     check_output_writable(md);
-    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options(cli->engine.prepare.occupancy));
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     const Xi reference = resolve_xi(cli->reference, dataset, mount);
     Progress progress("compare", 0);

@@ -29,7 +29,7 @@ CommandRunner add_cost_command(CLI::App& app) {
   command->add_option("--mount", cli->mount, "nominal mount rotation (default: the dataset's)");
   command->add_flag("--json", cli->json, "print JSON");
   return [cli]() {
-    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options(cli->engine.prepare.occupancy));
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     Xi xi{};
     if (!cli->xi_text.empty()) {

@@ -90,9 +90,12 @@ nlohmann::json inspect_report(const Dataset& dataset, const DatasetOptions& opti
   report["lidar"] = lidar;
   nlohmann::json frames = nlohmann::json::array();
   int stationary = 0;
-  for (const Frame& frame : dataset.frames) {
-    frames.push_back(frame_summary(frame));
-    stationary += frame.stationary ? 1 : 0;
+  for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
+    nlohmann::json summary = frame_summary(dataset.frames[k]);
+    summary["log_index"] = dataset.frame_log_index[k];
+    if (options.select_frames > 0) summary["structure_score"] = dataset.frame_score[k];
+    frames.push_back(summary);
+    stationary += dataset.frames[k].stationary ? 1 : 0;
   }
   report["frames"] = frames;
   report["frame_count"] = dataset.frames.size();
@@ -126,7 +129,10 @@ void print_frames(const nlohmann::json& report) {
                 << scan["gap_to_sweep_middle_ms"].get<double>() << " ms]";
     if (!frame["speed_mps"].is_null())
       std::cout << "  speed " << std::setprecision(2) << frame["speed_mps"].get<double>() << " m/s";
-    std::cout << (frame["stationary"].get<bool>() ? "  stationary" : "") << '\n';
+    std::cout << (frame["stationary"].get<bool>() ? "  stationary" : "");
+    if (frame.contains("structure_score"))
+      std::cout << "  structure " << std::setprecision(1) << frame["structure_score"].get<double>();
+    std::cout << '\n';
   }
 }
 

@@ -70,7 +70,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
   return [cli]() {
     cli->engine.resolve();
     if (is_root_process()) check_output_writable(cli->out);
-    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options(cli->engine.prepare.occupancy));
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     LandscapeSpec spec;
     spec.centre = resolve_xi(cli->centre, dataset, mount);

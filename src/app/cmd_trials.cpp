@@ -217,7 +217,7 @@ CommandRunner add_trials_command(CLI::App& app) {
     cli->trials.calibration.bound_m = std::max(cli->trials.calibration.bound_m, 2.0 * cli->trials.spread_m);
     cli->trials.calibration.validate();
     cli->engine.resolve();
-    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options());
+    const Dataset dataset = load_dataset(cli->dataset.root, cli->dataset.options(cli->engine.prepare.occupancy));
     const MountRotation mount = cli->mount.empty() ? dataset.mount : mount_from_name(cli->mount);
     const Xi reference = resolve_xi(cli->reference, dataset, mount);
     Progress progress("trials", 0);

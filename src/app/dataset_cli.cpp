@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "liraco/pipeline/frame_selection.hpp"
+
 namespace liraco::app {
 
 void DatasetCli::add_to(CLI::App& command) {
@@ -23,6 +25,11 @@ void DatasetCli::add_to(CLI::App& command) {
                      "of the frames from --first-frame (stationary ones with --stationary-only), keep every this many")
       ->capture_default_str();
   command.add_flag("--stationary-only", stationary_only, "keep only stationary frames");
+  command.add_option("--select-frames", select_frames,
+                     "of the frames the options above leave, this many chosen automatically: the one with the most "
+                     "radar structure around it (occupied cells' weight, log-summed over 16 azimuth sectors) in each of "
+                     "as many equal stretches of the log; only those are read (0: off)")
+      ->capture_default_str();
   command.add_flag("--drop-unpaired", drop_unpaired, "skip radar sweeps with no LiDAR scan in time");
   command.add_option("--orr-lidar", orr_lidar, "ORR LiDAR folder")->capture_default_str();
   command.add_option("--lidar-stamp", lidar_stamp,
@@ -32,7 +39,7 @@ void DatasetCli::add_to(CLI::App& command) {
                                         "spin rate for files without per-point times [Hz] (default: the layout's; ORR 20)");
 }
 
-DatasetOptions DatasetCli::options() const {
+DatasetOptions DatasetCli::options(const OccupancyOptions& occupancy) const {
   DatasetOptions options;
   options.pairing = pairing_from_name(pairing);
   if (!azimuth_reading.empty()) options.azimuth_reading = azimuth_reading_from_name(azimuth_reading);
@@ -52,6 +59,9 @@ DatasetOptions DatasetCli::options() const {
   options.first_frame = first_frame;
   options.max_frames = max_frames;
   options.stationary_only = stationary_only;
+  if (select_frames < 0 || select_frames > 1000000) throw std::invalid_argument("--select-frames must be 0 to 1000000");
+  options.select_frames = select_frames;
+  if (select_frames > 0) options.frame_score = structure_frame_score(occupancy);
   options.drop_unpaired = drop_unpaired;
   options.orr_lidar = orr_lidar;
   if (!lidar_stamp.empty()) options.lidar_stamp = spin_stamp_from_name(lidar_stamp);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "liraco/io/dataset.hpp"
+#include "liraco/occupancy/occupancy_options.hpp"
 
 namespace liraco::app {
 
@@ -19,6 +20,7 @@ struct DatasetCli {
   int max_frames = 0;
   int frame_stride = 1;
   bool stationary_only = false;
+  int select_frames = 0;
   bool drop_unpaired = false;
   std::string orr_lidar = "velodyne_left";
   std::string lidar_stamp;  // empty: the layout's
@@ -28,7 +30,9 @@ struct DatasetCli {
   std::string calib_file;
 
   void add_to(CLI::App& command);
-  DatasetOptions options() const;  // throws std::invalid_argument on bad names
+  // Throws std::invalid_argument on bad names. --select-frames scores sweeps under `occupancy`
+  // (the command's thresholds).
+  DatasetOptions options(const OccupancyOptions& occupancy = OccupancyOptions{}) const;
 };
 
 }  // namespace liraco::app

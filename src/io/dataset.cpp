@@ -319,18 +319,45 @@ std::vector<std::size_t> pair_scans(const RadarSweep& sweep, const std::vector<T
   return paired;
 }
 
-void select_frames(Dataset& dataset, const DatasetOptions& options) {
-  std::vector<Frame> selected;
+// One paired sweep before its pixels and scans are read: what selection needs.
+struct PlannedFrame {
+  TimedFile radar_file;
+  std::vector<std::size_t> scans;  // into the LiDAR listing
+  double score = 0.0;              // options.frame_score's, when frames are chosen by it
+};
+
+// Of the candidates (log order), `wanted` chosen by score: the best of each of `wanted` equal
+// stretches of the log, so the choice spans the log (earliest on a tie).
+std::vector<std::size_t> best_per_stretch(const std::vector<std::size_t>& candidates, const std::vector<double>& score,
+                                          std::size_t wanted) {
+  if (candidates.size() <= wanted) return candidates;
+  std::vector<std::size_t> chosen;
+  for (std::size_t s = 0; s < wanted; ++s) {
+    const std::size_t begin = s * candidates.size() / wanted, end = (s + 1) * candidates.size() / wanted;
+    std::size_t best = candidates[begin];
+    for (std::size_t i = begin + 1; i < end; ++i)
+      if (score[candidates[i]] > score[best]) best = candidates[i];
+    chosen.push_back(best);
+  }
+  return chosen;
+}
+
+std::vector<std::size_t> selected_frames(const Dataset& dataset, const std::vector<PlannedFrame>& planned,
+                                         const DatasetOptions& options) {
+  std::vector<std::size_t> candidates;
   const int stride = std::max(1, options.frame_stride);
-  int candidates = 0;
+  int seen = 0;
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
     if (static_cast<int>(k) < options.first_frame) continue;
     if (options.stationary_only && !dataset.frames[k].stationary) continue;
-    if (candidates++ % stride != 0) continue;
-    if (options.max_frames > 0 && static_cast<int>(selected.size()) >= options.max_frames) break;
-    selected.push_back(std::move(dataset.frames[k]));
+    if (seen++ % stride != 0) continue;
+    if (options.max_frames > 0 && static_cast<int>(candidates.size()) >= options.max_frames) break;
+    candidates.push_back(k);
   }
-  dataset.frames = std::move(selected);
+  if (options.select_frames <= 0) return candidates;
+  std::vector<double> score;
+  for (const PlannedFrame& frame : planned) score.push_back(frame.score);
+  return best_per_stretch(candidates, score, static_cast<std::size_t>(options.select_frames));
 }
 
 // A sweep that contributes nothing, or is shaped unlike the dataset's first, is a fault.
@@ -345,13 +372,25 @@ void check_sweep(const RadarSweep& sweep, const RadarSweep* first) {
                          std::to_string(first->num_rows) + " x " + std::to_string(first->num_bins));
 }
 
-std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFile>& files) {
-  std::vector<RadarSweep> sweeps;
+struct SweepHeader {
+  RadarSweep sweep;  // without its pixels
+  TimedFile file;
+  double score = 0.0;
+};
+
+// Every sweep read and checked once, kept without its pixels (a long log's sweeps would not fit;
+// the selected ones are read again). Scored on the way when frames are chosen by score.
+std::vector<SweepHeader> read_sweep_headers(Dataset& dataset, const std::vector<TimedFile>& files,
+                                            const DatasetOptions& options) {
+  std::vector<SweepHeader> sweeps;
   for (const TimedFile& file : files) {
     try {
       RadarSweep sweep = read_sweep(file, dataset.layout.radar);
-      check_sweep(sweep, sweeps.empty() ? nullptr : &sweeps.front());
-      sweeps.push_back(std::move(sweep));
+      check_sweep(sweep, sweeps.empty() ? nullptr : &sweeps.front().sweep);
+      const double score =
+          options.select_frames > 0 ? options.frame_score(sweep, dataset.layout.radar.min_range_m) : 0.0;
+      std::vector<std::uint8_t>().swap(sweep.power);
+      sweeps.push_back({std::move(sweep), file, score});
     } catch (const InputError& error) {
       dataset.problems.push_back({error.path(), error.problem(), true});
     }
@@ -359,12 +398,12 @@ std::vector<RadarSweep> read_sweeps(Dataset& dataset, const std::vector<TimedFil
   return sweeps;
 }
 
-void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps, const std::vector<TimedFile>& scans,
-                  const DatasetOptions& options) {
-  const LidarLayoutDescription& lidar = dataset.layout.lidar;
+// One frame per sweep with a scan in time; the scans are listed, not read.
+std::vector<PlannedFrame> pair_sweeps(Dataset& dataset, std::vector<SweepHeader>& sweeps,
+                                      const std::vector<TimedFile>& scans, const DatasetOptions& options) {
+  std::vector<PlannedFrame> planned;
   std::vector<bool> used(scans.size(), false);
-  for (RadarSweep& sweep : sweeps) {
-    Frame frame;
+  for (auto& [sweep, file, score] : sweeps) {
     const std::vector<std::size_t> paired = pair_scans(sweep, scans, options);
     if (paired.empty()) {
       dataset.problems.push_back({sweep.source_path,
@@ -373,8 +412,31 @@ void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps, const std::
                                   !options.drop_unpaired});
       continue;
     }
-    for (std::size_t index : paired) {
-      used[index] = true;
+    for (std::size_t index : paired) used[index] = true;
+    planned.push_back({file, paired, score});
+    Frame frame;
+    frame.radar = std::move(sweep);
+    dataset.frames.push_back(std::move(frame));
+  }
+  dataset.lidar_scans_unpaired = static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  return planned;
+}
+
+// The selected frames with their pixels and scans; a frame whose every scan fails is dropped
+// (its faults are the dataset's problems).
+void load_selected(Dataset& dataset, const std::vector<PlannedFrame>& planned, const std::vector<std::size_t>& selected,
+                   const std::vector<TimedFile>& scans) {
+  const LidarLayoutDescription& lidar = dataset.layout.lidar;
+  std::vector<Frame> loaded;
+  for (std::size_t k : selected) {
+    Frame& frame = dataset.frames[k];
+    try {
+      frame.radar = read_sweep(planned[k].radar_file, dataset.layout.radar);
+    } catch (const InputError& error) {
+      dataset.problems.push_back({error.path(), error.problem(), true});
+      continue;
+    }
+    for (std::size_t index : planned[k].scans) {
       try {
         LidarScan scan = load_lidar_file(scans[index].path, lidar.format, scans[index].time_us);
         if (scan.point_time_s.empty())
@@ -385,10 +447,11 @@ void attach_scans(Dataset& dataset, std::vector<RadarSweep>& sweeps, const std::
       }
     }
     if (frame.lidar_scans.empty()) continue;
-    frame.radar = std::move(sweep);
-    dataset.frames.push_back(std::move(frame));
+    dataset.frame_log_index.push_back(k);
+    dataset.frame_score.push_back(planned[k].score);
+    loaded.push_back(std::move(frame));
   }
-  dataset.lidar_scans_unpaired = static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  dataset.frames = std::move(loaded);
 }
 
 void attach_ego_motion(Dataset& dataset, const EgoMotionByRadarTime& motions) {
@@ -519,11 +582,13 @@ Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
       list(lidar_dir, layout.lidar.extension, layout.lidar.time, layout.lidar.stamp_file, "LiDAR");
   dataset.radar_files_found = radar_files.size();
   dataset.lidar_files_found = lidar_files.size();
-  std::vector<RadarSweep> sweeps = read_sweeps(dataset, radar_files);
-  attach_scans(dataset, sweeps, lidar_files, options);
+  if (options.select_frames > 0 && !options.frame_score)
+    throw std::invalid_argument("choosing frames by score needs a frame score");
+  std::vector<SweepHeader> sweeps = read_sweep_headers(dataset, radar_files, options);
+  const std::vector<PlannedFrame> planned = pair_sweeps(dataset, sweeps, lidar_files, options);
   attach_ego_motion(dataset, read_ego_motion(dataset));
   read_ground_truth(dataset, options);
-  select_frames(dataset, options);
+  load_selected(dataset, planned, selected_frames(dataset, planned, options), lidar_files);
   if (dataset.frames.empty() && !dataset.has_fatal_problem())
     dataset.problems.push_back({root, "no frames selected", true});
   return dataset;

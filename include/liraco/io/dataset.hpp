@@ -2,6 +2,7 @@
 // Reads a dataset folder into frames by its layout description (io/layout_description.hpp):
 // layout detection, radar/LiDAR pairing, ego-motion, ground truth and stationary selection.
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,8 +44,12 @@ struct DatasetOptions {
   int max_frames = 0;  // 0: all
   int frame_stride = 1;  // of the frames from first_frame (and stationary, when asked), every this many
   bool stationary_only = false;
+  // > 0: of the frames the options above leave, this many chosen by frame_score -- the best of
+  // each of as many equal stretches of the log, so the choice spans it. Only the chosen frames'
+  // pixels and scans are read (every sweep is read once, unkept, to pair and score it).
+  int select_frames = 0;
+  std::function<double(const RadarSweep& sweep, double radar_min_range_m)> frame_score;
   bool drop_unpaired = false;  // otherwise a sweep with no LiDAR scan is a fatal problem
-  bool load_points = true;     // false: only headers and sizes (fast inspect is not needed yet)
 };
 
 struct DatasetProblem {
@@ -60,6 +65,9 @@ struct Dataset {
   std::string layout_source;  // "detected", "liraco.yaml", or the --layout file
   MountRotation mount;  // the rig's nominal axis flip
   std::vector<Frame> frames;
+  // Per frame: its place among the log's paired sweeps, and its frame_score (0 unless chosen by it).
+  std::vector<std::size_t> frame_log_index;
+  std::vector<double> frame_score;
   std::size_t radar_files_found = 0;
   std::size_t lidar_files_found = 0;
   std::size_t lidar_scans_unpaired = 0;
