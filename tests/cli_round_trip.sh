@@ -53,8 +53,12 @@ PY
 done
 # Driving data through liraco simulate: the loaders read the motion back.
 "$liraco" simulate --rig boreas --frames 3 --drive 10,5 --lidar-beams 8 --seed 3 --out "$tmp/drive-boreas" >/dev/null
-# 16 beams: with 8 the refined time offset sits one 10 ms grid step off (it trades against t_x).
+# The calibration below: 16 beams and a turn of 15 deg/s (drive-orr-turn). On a straight drive
+# the time offset trades against t_x (each 10 ms is 8 cm along the drive, which t_x absorbs):
+# with 3 deg/s the refined optimum sat at +20 ms once the refinement converged. The turn moves
+# points by an amount that grows with their range, which no translation absorbs.
 "$liraco" simulate --rig orr --frames 3 --drive 8,-3 --lidar-beams 16 --seed 3 --out "$tmp/drive-orr" >/dev/null
+"$liraco" simulate --rig orr --frames 3 --drive 8,-15 --lidar-beams 16 --seed 3 --out "$tmp/drive-orr-turn" >/dev/null
 # A thinned log: one sweep per 12 m (5 sweep periods at 10 m/s, 6 at 8 m/s), still read at its speed.
 "$liraco" simulate --rig boreas --frames 3 --drive 10,5 --sweep-spacing 12 --lidar-beams 8 --seed 3 --out "$tmp/drive-thin-boreas" >/dev/null
 "$liraco" simulate --rig orr --frames 3 --drive 8,-3 --sweep-spacing 12 --lidar-beams 8 --seed 3 --out "$tmp/drive-thin-orr" >/dev/null
@@ -81,7 +85,7 @@ if "$liraco" simulate --rig boreas --frames 2 --drive 10 --out "$tmp/bad" 2>"$tm
 grep -q "SPEED,YAWRATE" "$tmp/err"
 # Driving calibration: motion compensation on by default, the time and range offsets searched;
 # the simulator's truth is a zero time offset and the layout's own range offset.
-"$liraco" calibrate "$tmp/drive-orr" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
+"$liraco" calibrate "$tmp/drive-orr-turn" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
   --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --out "$tmp/drive-cal" >"$tmp/drive-cal.log"
 python3 - "$tmp/drive-cal/calibration.json" <<'PY'
 import json, sys

@@ -32,12 +32,10 @@ PreparedFrame test_frame(std::uint64_t seed, bool deskewed) {
     frame.z_m.push_back(static_cast<float>(z));
     frame.weight.push_back(static_cast<float>(random.uniform(0.5, 1.5)));
     if (!deskewed) return;
-    const double angle = random.uniform(-0.05, 0.05);
-    frame.deskew_cos.push_back(static_cast<float>(std::cos(angle)));
-    frame.deskew_sin.push_back(static_cast<float>(std::sin(angle)));
-    frame.deskew_tx_m.push_back(static_cast<float>(random.uniform(-0.8, 0.8)));
-    frame.deskew_ty_m.push_back(static_cast<float>(random.uniform(-0.3, 0.3)));
+    // Turns of up to 0.05 rad, shifts of up to 0.8 m along x and 0.3 m across.
+    frame.deskew_dt_s.push_back(static_cast<float>(random.uniform(-0.1, 0.1)));
   };
+  if (deskewed) frame.deskew_twist = {8.0, 3.0, 0.5};
   for (int step = 0; step < 600; ++step) {  // in firing order: a column of rings at a time
     const double azimuth = step * 2.0 * kPi / 600.0;
     for (int ring = 0; ring < 48; ++ring) {
@@ -76,12 +74,10 @@ TEST(DirectionGroups, SortingKeepsEveryPointWithItsWeightAndDeskew) {
   const PreparedFrame original = test_frame(1, true);
   PreparedFrame sorted = original;
   sort_points_by_direction(sorted);
-  using Row = std::tuple<float, float, float, float, float, float, float, float>;
+  using Row = std::tuple<float, float, float, float, float>;
   const auto rows = [](const PreparedFrame& f) {
     std::multiset<Row> out;
-    for (std::size_t i = 0; i < f.size(); ++i)
-      out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_cos[i], f.deskew_sin[i],
-                  f.deskew_tx_m[i], f.deskew_ty_m[i]});
+    for (std::size_t i = 0; i < f.size(); ++i) out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_dt_s[i]});
     return out;
   };
   EXPECT_EQ(rows(sorted), rows(original));
@@ -137,8 +133,7 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
           probe.z_m.push_back(static_cast<float>(p.z()));
           probe.weight.push_back(1.0f);
           if (!deskewed) continue;
-          probe.deskew_cos.push_back(1.0f), probe.deskew_sin.push_back(0.0f);
-          probe.deskew_tx_m.push_back(0.0f), probe.deskew_ty_m.push_back(0.0f);
+          probe.deskew_dt_s.push_back(0.0f);
         }
         const DirectionGroups probe_groups = build_direction_groups(probe, 1024);
         const BandReach reach = band_reach(T.linear(), T.translation(), kTanHalf, shift_m);

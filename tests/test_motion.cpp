@@ -106,6 +106,20 @@ TEST(PlanarMotion, EqualsTheIntegratedTwist) {
             std::hypot(m.vx_mps, m.vy_mps) * 0.2 + 1e-12);  // chord <= arc
 }
 
+TEST(PlanarMotion, TheDeskewSeriesIsTheExactExponential) {
+  // Up to the series' limit (91.7 deg of turn) and at zero turn, against sin / cos in double.
+  for (const EgoMotion& m : {twist(9.0, -0.4, 25.0), twist(8.0, 0.0, 0.0), twist(-3.0, 1.0, -360.0), twist(0.0, 0.0, 900.0)})
+    for (double dt : {-0.11, -0.05, 0.0, 1e-7, 0.0371, 0.1, 0.2}) {
+      if (std::abs(m.yaw_rate_radps * dt) > kMaxSeriesTurnRad) continue;
+      const Eigen::Isometry3d exact = radar_pose_after(m, dt);
+      const PlanarStep step = planar_step({m.vx_mps, m.vy_mps, m.yaw_rate_radps}, dt);
+      EXPECT_NEAR(step.c, exact.linear()(0, 0), 1e-12);
+      EXPECT_NEAR(step.s, exact.linear()(1, 0), 1e-12);
+      EXPECT_NEAR(step.tx_m, exact.translation().x(), 1e-12);
+      EXPECT_NEAR(step.ty_m, exact.translation().y(), 1e-12);
+    }
+}
+
 TEST(PlanarMotion, TheTwistFromARelativePoseReproducesIt) {
   for (const EgoMotion& m : {twist(9.0, -0.4, 25.0), twist(8.0, 0.0, 0.0), twist(-3.0, 1.0, -90.0)}) {
     const Eigen::Isometry3d T = radar_pose_after(m, 0.25);
@@ -257,10 +271,7 @@ TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
       f->y_m.push_back(static_cast<float>(p.y));
       f->z_m.push_back(static_cast<float>(p.z));
     }
-    posed.deskew_cos.push_back(1.0f);
-    posed.deskew_sin.push_back(0.0f);
-    posed.deskew_tx_m.push_back(0.0f);
-    posed.deskew_ty_m.push_back(0.0f);
+    posed.deskew_dt_s.push_back(0.0f);
   }
   const CostFunction a({plain}, {}), b({posed}, {});
   const Eigen::Isometry3d T = T_from_xi({0.3, -0.2, 4.0, 0.5, -0.4, 0.1}, mount_from_name("identity"));

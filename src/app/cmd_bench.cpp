@@ -90,6 +90,7 @@ nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads
           {"ns_per_point", ns_per_point},
           {"ns_per_point_per_core", ns_per_point * threads},
           {"index_build_s", build_s},
+          {"bytes_per_point", static_cast<double>(cost.point_bytes()) / static_cast<double>(cost.point_count())},
           {"checksum", checksum}};
 }
 
@@ -144,7 +145,10 @@ void print_row(const nlohmann::json& row) {
             << row["points"].get<std::size_t>() << std::fixed << std::setprecision(1) << std::setw(12)
             << row["evaluations_per_s"].get<double>() << std::setprecision(2) << std::setw(10)
             << row["ns_per_point"].get<double>() << std::setw(12) << row["ns_per_point_per_core"].get<double>()
-            << std::setw(10) << row["index_build_s"].get<double>() << '\n';
+            << std::setw(10) << row["index_build_s"].get<double>() << std::setw(8) << std::setprecision(1)
+            << row["bytes_per_point"].get<double>();
+  if (row.contains("vs_polar")) std::cout << std::setw(9) << std::setprecision(2) << row["vs_polar"].get<double>() << 'x';
+  std::cout << '\n';
 }
 
 }  // namespace
@@ -164,19 +168,35 @@ CommandRunner add_bench_command(CLI::App& app) {
       ->capture_default_str();
   return [cli]() {
     std::vector<Workload> workloads;
-    for (const std::string& root : cli->datasets) workloads.push_back({root, load_dataset(root, DatasetOptions{})});
+    nlohmann::json loads = nlohmann::json::array();
+    for (const std::string& root : cli->datasets) {
+      const auto start = std::chrono::steady_clock::now();
+      workloads.push_back({root, load_dataset(root, DatasetOptions{})});
+      loads.push_back({{"workload", root},
+                       {"frames", workloads.back().dataset.frames.size()},
+                       {"load_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}});
+      if (!cli->json)
+        std::cout << "read " << root << ": " << loads.back()["frames"].get<std::size_t>() << " frames in " << std::fixed
+                  << std::setprecision(1) << loads.back()["load_s"].get<double>() << " s\n";
+    }
     if (cli->boreas_sized) workloads.push_back(boreas_sized_workload(*cli));
     nlohmann::json rows = nlohmann::json::array();
     if (!cli->json)
       std::cout << std::left << std::setw(40) << "workload" << std::setw(14) << "index" << std::right << std::setw(4) << "thr"
                 << std::setw(10) << "points" << std::setw(12) << "evals/s" << std::setw(10) << "ns/pt" << std::setw(12)
-                << "ns/pt/core" << std::setw(10) << "build s" << '\n';
+                << "ns/pt/core" << std::setw(10) << "build s" << std::setw(8) << "B/pt" << std::setw(10) << "vs polar"
+                << '\n';
     for (const Workload& workload : workloads)
       for (BenchIndex which : {BenchIndex::kPolar, BenchIndex::kEmbree, BenchIndex::kPosed}) {
         if (which == BenchIndex::kPosed && !dataset_moves(workload.dataset)) continue;
         if (!wanted(*cli, which)) continue;
         for (int threads : {1, 2}) {
           rows.push_back(bench_one(workload, which, threads, cli->seconds));
+          // The same workload's polar row at the same thread count, when it was measured.
+          for (const nlohmann::json& row : rows)
+            if (which != BenchIndex::kPolar && row["workload"] == workload.name && row["threads"] == threads &&
+                row["index"] == "polar")
+              rows.back()["vs_polar"] = rows.back()["ns_per_point"].get<double>() / row["ns_per_point"].get<double>();
           if (!cli->json) print_row(rows.back());
         }
       }
@@ -196,7 +216,8 @@ CommandRunner add_bench_command(CLI::App& app) {
     }
     const double peak = peak_rss_mib();
     if (cli->json)
-      std::cout << nlohmann::json{{"rows", rows}, {"posed_lookups", posed}, {"peak_rss_mib", peak}}.dump(2) << '\n';
+      std::cout << nlohmann::json{{"rows", rows}, {"loads", loads}, {"posed_lookups", posed}, {"peak_rss_mib", peak}}.dump(2)
+                << '\n';
     else
       std::cout << "peak resident memory: " << std::setprecision(0) << peak << " MiB\n";
     return 0;

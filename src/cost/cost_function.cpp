@@ -115,9 +115,10 @@ ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
   return T;
 }
 
-// The per-point deskew motion of the compensated path (PreparedFrame::deskew_*).
+// The per-point deskew motion of the compensated path (PreparedFrame::deskew_step).
 struct DeskewArrays {
-  const float *c = nullptr, *s = nullptr, *tx = nullptr, *ty = nullptr;
+  const float* dt_s = nullptr;
+  PlanarTwist twist;
 };
 
 // Runs of consecutive points of a block (offsets from its first point) near the band.
@@ -127,7 +128,8 @@ struct PointRuns {
 };
 
 // The runs' points into the batch, transformed exactly and, for motion-compensated frames, then
-// moved by their own planar deskew: contiguous loads, so the loops vectorise without gathers.
+// moved by their own planar deskew (a branch-free series in their firing time): contiguous loads,
+// so the loops vectorise without gathers.
 template <bool kDeskewed>
 __attribute__((always_inline)) inline std::size_t runs_into_batch(
     const float* x, const float* y, const float* z, const float* weight, const DeskewArrays& d,
@@ -143,10 +145,9 @@ __attribute__((always_inline)) inline std::size_t runs_into_batch(
       const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
       bz[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
       if constexpr (kDeskewed) {
-        const std::size_t i = first + k;
-        const double c = d.c[i], s = d.s[i];
-        bx[k] = c * rx - s * ry + double(d.tx[i]);
-        by[k] = s * rx + c * ry + double(d.ty[i]);
+        const PlanarStep step = planar_step(d.twist, d.dt_s[first + k]);
+        bx[k] = step.c * rx - step.s * ry + step.tx_m;
+        by[k] = step.s * rx + step.c * ry + step.ty_m;
       } else {
         bx[k] = rx;
         by[k] = ry;
@@ -197,8 +198,7 @@ std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& 
   const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
   const float* weight = frame.weight.empty() ? nullptr : &frame.weight[block_start];
   if (!frame.posed) return transform_into_batch(x, y, z, weight, runs, T, batch);
-  const DeskewArrays d{&frame.deskew_cos[block_start], &frame.deskew_sin[block_start],
-                       &frame.deskew_tx_m[block_start], &frame.deskew_ty_m[block_start]};
+  const DeskewArrays d{&frame.deskew_dt_s[block_start], frame.deskew_twist};
   return transform_deskewed_into_batch(x, y, z, weight, d, runs, T, batch);
 }
 
@@ -416,6 +416,17 @@ std::size_t CostFunction::point_count() const {
   std::size_t n = 0;
   for (const auto& frame : frames_) n += frame.size();
   return n;
+}
+
+std::size_t CostFunction::point_bytes() const {
+  std::size_t bytes = 0;
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    const PreparedFrame& frame = frames_[f];
+    bytes += sizeof(float) * (frame.x_m.size() + frame.y_m.size() + frame.z_m.size() + frame.weight.size() +
+                              frame.deskew_dt_s.size());
+    bytes += groups_[f].bytes();
+  }
+  return bytes;
 }
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R,

@@ -97,10 +97,12 @@ void append_bounds(const PreparedFrame& frame, std::size_t first, std::size_t en
   // A point at the origin gives an infinite inverse range; the test stays exact with it.
   bounds.inverse_range_min.push_back(round_down((1.0 / range_hi) * (1.0 - 1e-9)));
   bounds.inverse_range_max.push_back(round_up((1.0 / range_lo) * (1.0 + 1e-9)));
-  if (frame.deskew_tx_m.empty()) return;
+  if (!frame.deskewed()) return;
   double shift = 0.0;
-  for (std::size_t i = first; i < end; ++i)
-    shift = std::max(shift, std::hypot(double(frame.deskew_tx_m[i]), double(frame.deskew_ty_m[i])));
+  for (std::size_t i = first; i < end; ++i) {
+    const PlanarStep d = frame.deskew_step(i);
+    shift = std::max(shift, std::hypot(d.tx_m, d.ty_m));
+  }
   bounds.deskew_shift_m.push_back(round_up(shift * (1.0 + 1e-6) + 1e-6));
 }
 
@@ -145,8 +147,7 @@ void sort_points_by_direction(PreparedFrame& frame) {
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
-  for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight, &frame.deskew_cos,
-                                     &frame.deskew_sin, &frame.deskew_tx_m, &frame.deskew_ty_m})
+  for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight, &frame.deskew_dt_s})
     permute(*values, order);
 }
 

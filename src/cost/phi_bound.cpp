@@ -304,8 +304,8 @@ double PhiUpperBound::block_bound(const Block& block, const Eigen::Matrix3d& R, 
     const std::uint32_t i = active[a];
     Eigen::Vector3d p = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]) + t;
     if (posed) {  // the deskew is a planar rigid motion: the ball stays a ball, heights stay
-      const double c = frame.deskew_cos[i], sn = frame.deskew_sin[i];
-      p = Eigen::Vector3d(c * p.x() - sn * p.y() + frame.deskew_tx_m[i], sn * p.x() + c * p.y() + frame.deskew_ty_m[i], p.z());
+      const PlanarStep d = frame.deskew_step(i);
+      p = Eigen::Vector3d(d.c * p.x() - d.s * p.y() + d.tx_m, d.s * p.x() + d.c * p.y() + d.ty_m, p.z());
     }
     const double norm = (1.0 + 1e-6) * norms[i];  // |p| was rounded to float
     PointReach point;

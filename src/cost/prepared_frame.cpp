@@ -10,14 +10,18 @@
 namespace liraco {
 namespace {
 
-// Each point's firing time turned into the radar's motion from then to the scan's stamp.
+// Each point's firing time, from which deskew_step gives the radar's motion from then to the
+// scan's stamp (the series it uses holds for turns up to kMaxSeriesTurnRad).
 void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame& out) {
+  out.deskew_twist = {motion.vx_mps, motion.vy_mps, motion.yaw_rate_radps};
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    const Eigen::Isometry3d T = radar_pose_after(motion, scan.point_time_s[i]);
-    out.deskew_cos.push_back(static_cast<float>(T.linear()(0, 0)));
-    out.deskew_sin.push_back(static_cast<float>(T.linear()(1, 0)));
-    out.deskew_tx_m.push_back(static_cast<float>(T.translation().x()));
-    out.deskew_ty_m.push_back(static_cast<float>(T.translation().y()));
+    const double turn_rad = std::abs(motion.yaw_rate_radps * double(scan.point_time_s[i]));
+    if (!(turn_rad <= kMaxSeriesTurnRad))
+      throw InputError(scan.source_path, "a point fired " + std::to_string(scan.point_time_s[i]) +
+                                             " s from the scan's stamp, while the radar turns " +
+                                             std::to_string(turn_rad * 180.0 / 3.14159265358979) +
+                                             " deg: more than 91 deg within a scan is not a motion to deskew");
+    out.deskew_dt_s.push_back(scan.point_time_s[i]);
   }
 }
 
@@ -60,9 +64,9 @@ void require_points(const PreparedFrame& prepared, const Frame& frame) {
 
 Eigen::Vector3d PreparedFrame::radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const {
   const Eigen::Vector3d p = T_radar_lidar * Eigen::Vector3d(x_m[i], y_m[i], z_m[i]);
-  if (deskew_cos.empty()) return p;
-  const double c = deskew_cos[i], s = deskew_sin[i];
-  return {c * p.x() - s * p.y() + double(deskew_tx_m[i]), s * p.x() + c * p.y() + double(deskew_ty_m[i]), p.z()};
+  if (!deskewed()) return p;
+  const PlanarStep d = deskew_step(i);
+  return {d.c * p.x() - d.s * p.y() + d.tx_m, d.s * p.x() + d.c * p.y() + d.ty_m, p.z()};
 }
 
 std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m) {

@@ -42,7 +42,7 @@ void write_overlay_file(const std::string& path, const RadarSweep& sweep, const 
     points.reserve(3 * frame.size());
     // A motion-compensated frame's deskew acts after the extrinsic; carried back into the LiDAR
     // frame through the estimate, it is exact for the estimate's panel and close for the others.
-    const bool deskewed = !frame.deskew_cos.empty();
+    const bool deskewed = frame.deskewed();
     const Eigen::Isometry3d T_lidar_radar = extrinsics.estimate.inverse();
     for (std::size_t i = 0; i < frame.size(); ++i) {
       const Eigen::Vector3d p = deskewed ? Eigen::Vector3d(T_lidar_radar * frame.radar_point(i, extrinsics.estimate))

@@ -73,6 +73,9 @@ class CostFunction {
                                     double lidar_time_offset_s) const;
   const std::vector<PreparedFrame>& frames() const { return frames_; }
   std::size_t point_count() const;
+  // What evaluation holds for the LiDAR points: coordinates, weights, deskew times and the
+  // direction groups (not the occupancy grids and indexes, which scale with the sweeps).
+  std::size_t point_bytes() const;
 
  private:
   struct Block {

@@ -39,6 +39,7 @@ struct DirectionBounds {
   std::vector<float> inverse_range_min, inverse_range_max;  // 1/m
   std::vector<float> deskew_shift_m;  // motion-compensated frames: the largest |deskew translation|
   std::size_t size() const { return half_span_rad.size(); }
+  std::size_t bytes() const { return sizeof(float) * (8 * size() + deskew_shift_m.size() - size()); }
 };
 
 struct DirectionGroups {
@@ -52,6 +53,9 @@ struct DirectionGroups {
   // give the same test, and a block far from the band is dropped before its groups are tried.
   DirectionBounds block;
   std::size_t size() const { return group.size(); }
+  std::size_t bytes() const {
+    return sizeof(std::uint32_t) * (block_first_group.size() + first_point.size()) + group.bytes() + block.bytes();
+  }
 };
 
 // Groups of consecutive points of a frame already in direction order (any order is correct,
