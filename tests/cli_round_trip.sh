@@ -115,8 +115,14 @@ echo "ok: the time offset maps as a landscape curve peaking at the truth"
 # wrong answer -- every parameter off by more than the simulator issue's bar is flagged.
 "$liraco" simulate --rig boreas --scene open-road --frames 6 --lidar-beams 32 --truth-xi 0.6,-0.4,-1.8,0.05,-0.08,0.25 --seed 5 \
   --out "$tmp/open" >/dev/null
-"$liraco" calibrate "$tmp/open" --init-xi 2.6,-2.4,0.2,0.55,0.32,0.45 --no-figures --out "$tmp/open-cal" >"$tmp/open-cal.log"
+"$liraco" calibrate "$tmp/open" --init-xi 2.6,-2.4,0.2,0.55,0.32,0.45 --no-figures --out "$tmp/open-cal" >"$tmp/open-cal.log" \
+  2>"$tmp/open-cal.err"
 grep -q "POORLY CONSTRAINED" "$tmp/open-cal.log"
+# A line a stage on stderr, in order, so a long calibration shows it is alive.
+grep "^calibrate: " "$tmp/open-cal.err" | sed 's/ (.*//' >"$tmp/open-stages"
+printf '%s\n' "calibrate: preparing 6 frames" "calibrate: local search from the guess and 4 random starts" \
+  "calibrate: curvature at the estimate" "calibrate: profile intervals" "calibrate: fits under 5 sensor-model variants" \
+  | diff - "$tmp/open-stages"
 python3 - "$tmp/open-cal/calibration.json" <<'PY'
 import json, sys
 result = json.load(open(sys.argv[1]))

@@ -1,6 +1,7 @@
 // liraco calibrate DATASET: estimate T_radar_lidar from an initial guess.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <iomanip>
@@ -193,6 +194,12 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
   settings.progress = progress.callback();
+  // One line a stage on stderr (the root's alone under mpirun), so a long calibration shows it is alive.
+  settings.stage = [start = std::chrono::steady_clock::now(), root = is_root_process()](const std::string& stage) {
+    if (!root) return;
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "calibrate: %s (%s elapsed)\n", stage.c_str(), Progress::duration(elapsed_s).c_str());
+  };
   settings.certify = cli.certify.resolve();
   if (settings.certify) settings.certify_progress = certify_progress();
   return settings;

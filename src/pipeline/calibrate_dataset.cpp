@@ -13,6 +13,14 @@ namespace {
 
 const TaskFarm& farm_of(const PipelineSettings& settings) { return settings.farm ? *settings.farm : serial_task_farm(); }
 
+void announce(const PipelineSettings& settings, const std::string& stage) {
+  if (settings.stage) settings.stage(stage);
+}
+
+std::string multi_start_stage(const CalibrationOptions& options, const char* around) {
+  return "local search from " + std::string(around) + " and " + std::to_string(options.random_starts) + " random starts";
+}
+
 // The global search in the shape of a multi-start result: one start per distinct optimum (from
 // its coarse grid candidate), the best kept.
 CalibrationResult global_calibration(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
@@ -41,7 +49,11 @@ CalibrationResult global_calibration(const CostFunction& cost, const MountRotati
 
 CalibrationResult search(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
                          const PipelineSettings& settings, CalibrationReport& report) {
-  if (!settings.global) return calibrate(cost, mount, initial, settings.calibration);
+  if (!settings.global) {
+    announce(settings, multi_start_stage(settings.calibration, "the guess"));
+    return calibrate(cost, mount, initial, settings.calibration);
+  }
+  announce(settings, "global search");
   GlobalSearchResult global;
   CalibrationResult result = global_calibration(cost, mount, initial, settings, global);
   report.global = std::move(global);
@@ -53,6 +65,7 @@ CalibrationResult search(const CostFunction& cost, const MountRotation& mount, c
 void certify_estimate(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
                       const PipelineSettings& settings, CalibrationReport& report) {
   if (!settings.certify) return;
+  announce(settings, "branch-and-bound certificate");
   XiBox box = bounds_around(initial, settings.calibration);
   for (int k = 0; k < 6; ++k)
     if (settings.calibration.locked[k]) box.lower[k] = box.upper[k] = initial[k];
@@ -109,8 +122,10 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
                            const ModelVariants* variants, CalibrationReport& report) {
   const std::vector<int> free = free_parameters(settings.calibration.locked);
   CalibrationResult& result = report.result;
+  announce(settings, "curvature at the estimate");
   report.uncertainty = estimate_uncertainty(cost, mount, result.xi, free);
   if (settings.profile) {
+    announce(settings, "profile intervals");
     report.profile = profile_intervals(cost, mount, result.xi, result.objective, settings.calibration,
                                        profile_options_for(report.uncertainty, result.objective), farm_of(settings));
     result.evaluations += report.profile->evaluations;
@@ -122,6 +137,7 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
     }
   }
   if (settings.model_spread && variants && !variants->empty()) {
+    announce(settings, "fits under " + std::to_string(variants->names.size()) + " sensor-model variants");
     report.model_spread = fit_model_variants(cost, *variants, mount, result.xi, settings.calibration,
                                              settings.antenna_tilt_sigma_deg, kModelFitEvaluations,
                                              farm_of(settings));
@@ -177,6 +193,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   const auto start = std::chrono::steady_clock::now();
   settings.validate_with(engine);
   EngineSettings used = engine;
+  announce(settings, "preparing " + std::to_string(dataset.frames.size()) + " frames");
   DatasetCalibration out{CalibrationReport{}, build_cost_function(dataset, used), used};
 
   CalibrationReport& report = out.report;
@@ -186,6 +203,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     const std::vector<double> grid = secondary_grid(settings.range_offset_grid, dataset.frames.front().radar.range.offset_m);
     std::unique_ptr<CostFunction> current;
     const auto cost_at = [&](double offset_m) -> const CostFunction& {
+      announce(settings, "range offset " + std::to_string(offset_m) + " m");
       EngineSettings at = engine;
       current = std::make_unique<CostFunction>(build_cost_function(with_range_offset(dataset, offset_m), at));
       return *current;
@@ -198,6 +216,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   if (!settings.time_offset_grid.empty()) {
     const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
     const auto cost_at = [&](double offset_ms) -> const CostFunction& {
+      announce(settings, "time offset " + std::to_string(offset_ms) + " ms");
       out.cost.set_lidar_time_offset_s(offset_ms * 1e-3);
       return out.cost;
     };
@@ -209,6 +228,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   if (report.range_offset_m || report.time_offset_ms) {
     // The multi-start again, around the incumbent: its starts are then comparable with each other
     // under the final cost (the reported uncertainty uses their spread).
+    announce(settings, multi_start_stage(settings.calibration, "the incumbent"));
     CalibrationResult final_result = calibrate(out.cost, mount, xi, settings.calibration);
     final_result.initial_xi = initial;
     final_result.objective_initial = out.cost.objective(T_from_xi(initial, mount));

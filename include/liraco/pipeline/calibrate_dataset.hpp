@@ -45,6 +45,7 @@ struct PipelineSettings {
   std::optional<CertifyOptions> certify;  // given: certify the optimum over the search box (phi only)
   std::function<void(std::size_t done, std::size_t total)> progress;  // the global search's steps
   std::function<void(const GapStep&)> certify_progress;               // the branch-and-bound's steps
+  std::function<void(const std::string& stage)> stage;                // each stage as it starts
   void validate() const;  // throws std::invalid_argument naming the setting
   // Also what needs the engine: --certify with an objective it cannot bound.
   void validate_with(const EngineSettings& engine) const;
