@@ -1,0 +1,94 @@
+#pragma once
+// The sums of phi and the normalised cost over a block of points, for frusta as recorded and for
+// motion-compensated (posed) frusta; `Cells` hears each in-band point's cell (the coverage
+// objective's sink, or NoCells, compiled away). Private to src/cost.
+#include <type_traits>
+#include <vector>
+
+#include "liraco/cost/cost_function.hpp"
+#include "near_band_batch.hpp"
+
+namespace liraco::kernel {
+
+// Where the accumulations report each point's cell: nowhere for phi and the normalised cost
+// (compiled away); CoverageSink for the coverage objective.
+struct NoCells {
+  void contained(const NearBandBatch&, std::size_t, double) {}
+  void contained_in(int, int, double) {}
+  void empty(const NearBandBatch&, std::size_t, double) {}
+};
+
+// Frusta as recorded: the index answers the in-band points of each batch at once.
+template <typename Cells>
+CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
+                     std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                     Restrainer restrainer, Cells& cells) {
+  const ContainmentIndex& index = *frame.index;
+  CostValue sum;
+  float weight[kBlockPoints];
+  for_each_batch(frame, groups, begin, end, R, t, restrainer,
+                 [&](const NearBandBatch& batch, std::size_t points) {
+                   index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
+                   if constexpr (std::is_same_v<Cells, NoCells>) {
+                     // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
+                     for (std::size_t k = 0; k < points; ++k) {
+                       const bool in_band = batch.bin[k] >= 0;
+                       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+                       sum.band_weight += h;
+                       sum.band_points += in_band;
+                       sum.phi += h * weight[k];
+                       sum.contained_points += weight[k] != 0.0f;
+                     }
+                     return;
+                   }
+                   for (std::size_t k = 0; k < points; ++k) {
+                     if (batch.bin[k] < 0) continue;
+                     const double h = batch.restrainer[k] * batch.weight[k];
+                     sum.band_weight += h;
+                     ++sum.band_points;
+                     if (weight[k] == 0.0f) {
+                       cells.empty(batch, k, h);
+                       continue;
+                     }
+                     sum.phi += h * weight[k];
+                     ++sum.contained_points;
+                     cells.contained(batch, k, h);
+                   }
+                 });
+  return sum;
+}
+
+// Motion-compensated: the band weight (the normalised cost's denominator) is counted in the
+// reference frame; containment and the restrainer come from the posed frustum's own frame.
+template <typename Cells>
+CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
+                           std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                           Restrainer restrainer, Cells& cells) {
+  const PosedFrustaIndex& posed = *frame.posed;
+  CostValue sum;
+  std::vector<PosedContainment> containing;
+  for_each_batch(frame, groups, begin, end, R, t, restrainer,
+                 [&](const NearBandBatch& batch, std::size_t points) {
+                   containing.resize(points);
+                   posed.locate_all(batch.x, batch.y, batch.z, points, containing.data());
+                   for (std::size_t k = 0; k < points; ++k) {
+                     const bool in_band = batch.bin[k] >= 0;
+                     const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+                     if (in_band) {
+                       sum.band_weight += h;
+                       ++sum.band_points;
+                     }
+                     const PosedContainment& found = containing[k];
+                     if (found.value == 0.0) {
+                       if (in_band) cells.empty(batch, k, h);
+                       continue;
+                     }
+                     sum.phi += found.value * batch.weight[k];
+                     ++sum.contained_points;
+                     cells.contained_in(found.row, found.bin, found.value / found.weight * batch.weight[k]);
+                   }
+                 });
+  return sum;
+}
+
+}  // namespace liraco::kernel
