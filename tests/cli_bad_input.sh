@@ -58,6 +58,8 @@ expect_one_line_error "unknown objective" "unknown objective" "$liraco" cost "$d
 expect_one_line_error "zero coverage saturation" "must be a positive number" "$liraco" cost "$data" --objective coverage --coverage-saturation 0
 expect_one_line_error "normalised and coverage at once" "contradicts" "$liraco" cost "$data" --normalised --objective coverage
 expect_one_line_error "zero frame stride" "--frame-stride must be 1" "$liraco" cost "$data" --frame-stride 0
+expect_one_line_error "negative frame selection" "--select-frames must be 0" "$liraco" cost "$data" --select-frames -2
+expect_one_line_error "frame selection under bad thresholds" "threshold" "$liraco" cost "$data" --select-frames 2 --v-th 300
 expect_one_line_error "negative polish rounds" "polish" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --polish-rounds -1 --out "$tmp/r"
 expect_one_line_error "unknown algorithm" "unknown algorithm" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --algorithm newton --out "$tmp/r"
 expect_one_line_error "bounds exclude the random starts" "inside the bounds" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --bound-m 0.5 --out "$tmp/r"

@@ -10,6 +10,7 @@
 #include "liraco/lidar/spin_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
 #include "liraco/util/seeded_random.hpp"
+#include "liraco/util/input_error.hpp"
 #include "test_support.hpp"
 
 using namespace liraco;
@@ -325,5 +326,16 @@ TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
   for (double offset_s : {-0.02, 0.02}) {
     on.set_lidar_time_offset_s(offset_s);
     EXPECT_LT(on.evaluate(truth).phi, at_truth_on) << "offset " << offset_s;
+  }
+  // Ego-motion that turns the radar by more than the deskew series holds within one scan is
+  // refused naming the scan.
+  std::vector<Frame> spinning{dataset.frames.front()};
+  spinning.front().ego_motion->yaw_rate_radps = 40.0;
+  try {
+    prepare_frames(spinning, compensated, dataset.radar_min_range_m);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), spinning.front().lidar_scans.front().source_path);
+    EXPECT_NE(std::string(error.what()).find("91 deg"), std::string::npos) << error.what();
   }
 }
