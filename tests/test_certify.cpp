@@ -122,24 +122,25 @@ TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
   const Dataset dataset = load_dataset(dir, reading);
   PrepareOptions compensated;
   compensated.motion.compensate = true;
-  CostFunction cost(prepare_frames(dataset.frames, compensated, dataset.radar_min_range_m), {});
+  const CostFunction cost(prepare_frames(dataset.frames, compensated, dataset.radar_min_range_m), {});
   ASSERT_TRUE(cost.frames().front().posed);
   const MountRotation mount = mount_from_name("rx180");
-  PhiUpperBound bound(cost);
+  const CostFunction shifted = cost.with_lidar_time_offset_s(0.02);  // the frames move rigidly by the offset's motion
+  PhiUpperBound bound(cost), shifted_bound(shifted);
   SeededRandom random(41);
   for (int trial = 0; trial < 8; ++trial) {
-    if (trial == 4) cost.set_lidar_time_offset_s(0.02);  // the frames move rigidly by the offset's motion
+    const CostFunction& at = trial < 4 ? cost : shifted;
+    PhiUpperBound& bound_at = trial < 4 ? bound : shifted_bound;
     Xi centre = sim.truth_xi, half{};
     for (int k = 0; k < 6; ++k) {
       const bool angle = xi_param_is_angle(k);
       centre[k] += random.uniform(-1.0, 1.0) * (angle ? 0.5 : 0.1);
       half[k] = random.uniform01() < 0.3 ? 0.0 : random.uniform(0.0, 1.0) * (angle ? 0.3 : 0.05) * (trial % 2 ? 0.05 : 1.0);
     }
-    const double upper = bound.over_box(centre, half, mount);
-    EXPECT_GE(upper, sampled_max(cost, mount, centre, half, 30, 200 + trial) * (1.0 - 1e-12)) << "trial " << trial;
+    const double upper = bound_at.over_box(centre, half, mount);
+    EXPECT_GE(upper, sampled_max(at, mount, centre, half, 30, 200 + trial) * (1.0 - 1e-12)) << "trial " << trial;
   }
   // At a point the bound is phi, row by row as the posed index scores it.
-  cost.set_lidar_time_offset_s(0.0);
   const double phi = cost.objective(T_from_xi(sim.truth_xi, mount));
   const double at_point = bound.over_box(sim.truth_xi, Xi{}, mount);
   EXPECT_GE(at_point, phi * (1.0 - 1e-12));

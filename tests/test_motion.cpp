@@ -324,8 +324,8 @@ TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
   const double at_truth_on = on.evaluate(truth).phi, at_truth_off = off.evaluate(truth).phi;
   EXPECT_GT(at_truth_on, 1.05 * at_truth_off);
   for (double offset_s : {-0.02, 0.02}) {
-    on.set_lidar_time_offset_s(offset_s);
-    EXPECT_LT(on.evaluate(truth).phi, at_truth_on) << "offset " << offset_s;
+    EXPECT_LT(on.with_lidar_time_offset_s(offset_s).evaluate(truth).phi, at_truth_on) << "offset " << offset_s;
+    EXPECT_EQ(on.evaluate_at(truth, offset_s).phi, on.with_lidar_time_offset_s(offset_s).evaluate(truth).phi);
   }
   // Ego-motion that turns the radar by more than the deskew series holds within one scan is
   // refused naming the scan.

@@ -36,45 +36,54 @@ double CostValue::objective(const CostOptions& options) const {
   return phi;
 }
 
-CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options)
-    : frames_(std::move(frames)), options_(options) {
+CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options) : options_(options) {
   if (options_.num_threads < 0 || options_.num_threads > kMaxThreads)
     throw std::invalid_argument("the thread count must be 0 (all cores) to " + std::to_string(kMaxThreads));
-  for (const PreparedFrame& frame : frames_)
+  for (const PreparedFrame& frame : frames)
     if (frame.posed && frame.posed->restrainer() != options_.restrainer)
       throw std::invalid_argument("posed frusta were prepared for another restrainer");
-  groups_.resize(frames_.size());
-  parallel_for_each(frames_.size(), options_.num_threads, [&](std::size_t f) {
-    sort_points_by_direction(frames_[f]);
-    groups_[f] = build_direction_groups(frames_[f], kBlockPoints);
+  auto prepared = std::make_shared<Prepared>();
+  prepared->frames = std::move(frames);
+  std::vector<PreparedFrame>& all = prepared->frames;
+  prepared->groups.resize(all.size());
+  parallel_for_each(all.size(), options_.num_threads, [&](std::size_t f) {
+    sort_points_by_direction(all[f]);
+    prepared->groups[f] = build_direction_groups(all[f], kBlockPoints);
   });
-  for (std::size_t f = 0; f < frames_.size(); ++f)
-    for (std::size_t begin = 0; begin < frames_[f].size(); begin += kBlockPoints)
-      blocks_.push_back({f, begin, std::min(frames_[f].size(), begin + kBlockPoints)});
+  for (std::size_t f = 0; f < all.size(); ++f)
+    for (std::size_t begin = 0; begin < all[f].size(); begin += kBlockPoints)
+      prepared->blocks.push_back({f, begin, std::min(all[f].size(), begin + kBlockPoints)});
+  prepared_ = std::move(prepared);
+}
+
+CostFunction CostFunction::with_lidar_time_offset_s(double offset_s) const {
+  CostFunction shifted = *this;
+  shifted.options_.lidar_time_offset_s = offset_s;
+  return shifted;
 }
 
 std::size_t CostFunction::point_count() const {
   std::size_t n = 0;
-  for (const auto& frame : frames_) n += frame.size();
+  for (const auto& frame : prepared_->frames) n += frame.size();
   return n;
 }
 
 std::size_t CostFunction::point_bytes() const {
   std::size_t bytes = 0;
-  for (std::size_t f = 0; f < frames_.size(); ++f) {
-    const PreparedFrame& frame = frames_[f];
+  for (std::size_t f = 0; f < prepared_->frames.size(); ++f) {
+    const PreparedFrame& frame = prepared_->frames[f];
     bytes += sizeof(float) * (frame.x_m.size() + frame.y_m.size() + frame.z_m.size() + frame.weight.size() +
                               frame.deskew_dt_s.size());
-    bytes += groups_[f].bytes();
+    bytes += prepared_->groups[f].bytes();
   }
   return bytes;
 }
 
 CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d& R,
                                        const Eigen::Vector3d& t) const {
-  const PreparedFrame& frame = frames_[block.frame];
+  const PreparedFrame& frame = prepared_->frames[block.frame];
   kernel::NoCells cells;
-  const DirectionGroups& groups = groups_[block.frame];
+  const DirectionGroups& groups = prepared_->groups[block.frame];
   if (frame.posed)
     return kernel::accumulate_posed(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
   return kernel::accumulate(frame, groups, block.begin, block.end, R, t, options_.restrainer, cells);
@@ -82,7 +91,7 @@ CostValue CostFunction::evaluate_block(const Block& block, const Eigen::Matrix3d
 
 Eigen::Isometry3d CostFunction::frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
                                                 double lidar_time_offset_s) const {
-  const std::optional<EgoMotion>& motion = frames_[frame].motion;
+  const std::optional<EgoMotion>& motion = prepared_->frames[frame].motion;
   if (lidar_time_offset_s == 0.0 || !motion) return T_radar_lidar;
   return radar_pose_after(*motion, lidar_time_offset_s) * T_radar_lidar;
 }
@@ -108,27 +117,27 @@ CostValue CostFunction::evaluate_with(const Eigen::Isometry3d& T_radar_lidar, do
 // Per block (per frame for coverage), in order: the total is their sum in this order.
 std::vector<CostValue> CostFunction::evaluate_parts(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s,
                                                     Objective objective) const {
-  std::vector<Eigen::Matrix3d> R(frames_.size());
-  std::vector<Eigen::Vector3d> t(frames_.size());
-  for (std::size_t f = 0; f < frames_.size(); ++f) {
+  std::vector<Eigen::Matrix3d> R(prepared_->frames.size());
+  std::vector<Eigen::Vector3d> t(prepared_->frames.size());
+  for (std::size_t f = 0; f < prepared_->frames.size(); ++f) {
     const Eigen::Isometry3d T = frame_transform(f, T_radar_lidar, lidar_time_offset_s);
     R[f] = T.linear();
     t[f] = T.translation();
   }
   const int threads = options_.num_threads > 0 ? options_.num_threads : omp_get_max_threads();
   if (objective == Objective::kCoverage) return evaluate_coverage(R, t, threads);
-  std::vector<CostValue> partial(blocks_.size());
+  std::vector<CostValue> partial(prepared_->blocks.size());
 #pragma omp parallel for schedule(guided) num_threads(threads)
-  for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
-    partial[b] = evaluate_block(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame]);
+  for (std::int64_t b = 0; b < static_cast<std::int64_t>(prepared_->blocks.size()); ++b)
+    partial[b] = evaluate_block(prepared_->blocks[b], R[prepared_->blocks[b].frame], t[prepared_->blocks[b].frame]);
   return partial;
 }
 
 std::vector<CostValue> CostFunction::evaluate_frames(const Eigen::Isometry3d& T_radar_lidar) const {
   std::vector<CostValue> parts = evaluate_parts(T_radar_lidar, options_.lidar_time_offset_s, options_.objective);
   if (options_.objective == Objective::kCoverage) return parts;
-  std::vector<CostValue> per_frame(frames_.size());
-  for (std::size_t b = 0; b < blocks_.size(); ++b) per_frame[blocks_[b].frame].add(parts[b]);
+  std::vector<CostValue> per_frame(prepared_->frames.size());
+  for (std::size_t b = 0; b < prepared_->blocks.size(); ++b) per_frame[prepared_->blocks[b].frame].add(parts[b]);
   return per_frame;
 }
 
@@ -138,12 +147,12 @@ std::vector<CostValue> CostFunction::evaluate_sectors(const Eigen::Isometry3d& T
     return evaluate_frames(T_radar_lidar);
   }
   const std::vector<CostValue> parts = evaluate_parts(T_radar_lidar, options_.lidar_time_offset_s, options_.objective);
-  std::vector<std::size_t> first_block(frames_.size() + 1, blocks_.size());
-  for (std::size_t b = blocks_.size(); b-- > 0;) first_block[blocks_[b].frame] = b;
-  for (std::size_t f = frames_.size(); f-- > 0;) first_block[f] = std::min(first_block[f], first_block[f + 1]);
-  std::vector<CostValue> values(frames_.size() * static_cast<std::size_t>(sectors));
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const std::size_t f = blocks_[b].frame;
+  std::vector<std::size_t> first_block(prepared_->frames.size() + 1, prepared_->blocks.size());
+  for (std::size_t b = prepared_->blocks.size(); b-- > 0;) first_block[prepared_->blocks[b].frame] = b;
+  for (std::size_t f = prepared_->frames.size(); f-- > 0;) first_block[f] = std::min(first_block[f], first_block[f + 1]);
+  std::vector<CostValue> values(prepared_->frames.size() * static_cast<std::size_t>(sectors));
+  for (std::size_t b = 0; b < prepared_->blocks.size(); ++b) {
+    const std::size_t f = prepared_->blocks[b].frame;
     const std::size_t count = first_block[f + 1] - first_block[f];
     const std::size_t sector = (b - first_block[f]) * static_cast<std::size_t>(sectors) / std::max<std::size_t>(count, 1);
     values[f * static_cast<std::size_t>(sectors) + sector].add(parts[b]);
@@ -152,12 +161,12 @@ std::vector<CostValue> CostFunction::evaluate_sectors(const Eigen::Isometry3d& T
 }
 
 std::vector<std::size_t> CostFunction::sweep_of_frame() const {
-  std::vector<std::size_t> sweep(frames_.size());
+  std::vector<std::size_t> sweep(prepared_->frames.size());
   std::vector<const OccupancyGrid*> seen;
-  for (std::size_t f = 0; f < frames_.size(); ++f) {
-    const auto found = std::find(seen.begin(), seen.end(), frames_[f].grid.get());
+  for (std::size_t f = 0; f < prepared_->frames.size(); ++f) {
+    const auto found = std::find(seen.begin(), seen.end(), prepared_->frames[f].grid.get());
     sweep[f] = static_cast<std::size_t>(found - seen.begin());
-    if (found == seen.end()) seen.push_back(frames_[f].grid.get());
+    if (found == seen.end()) seen.push_back(prepared_->frames[f].grid.get());
   }
   return sweep;
 }
@@ -176,11 +185,11 @@ std::vector<double> frame_shares(const std::vector<CostValue>& per_frame, const 
 // Coverage needs each frame's cells whole: one frame per task.
 std::vector<CostValue> CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
                                                        const std::vector<Eigen::Vector3d>& t, int threads) const {
-  std::vector<CostValue> per_frame(frames_.size());
+  std::vector<CostValue> per_frame(prepared_->frames.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t f = 0; f < static_cast<std::int64_t>(frames_.size()); ++f) {
+  for (std::int64_t f = 0; f < static_cast<std::int64_t>(prepared_->frames.size()); ++f) {
     thread_local CellCoverage coverage;
-    per_frame[f] = kernel::accumulate_coverage(frames_[f], groups_[f], R[f], t[f], options_, coverage);
+    per_frame[f] = kernel::accumulate_coverage(prepared_->frames[f], prepared_->groups[f], R[f], t[f], options_, coverage);
   }
   return per_frame;
 }

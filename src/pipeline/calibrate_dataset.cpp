@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace liraco {
@@ -215,13 +216,14 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   }
   if (!settings.time_offset_grid.empty()) {
     const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
+    std::optional<CostFunction> shifted;
     const auto cost_at = [&](double offset_ms) -> const CostFunction& {
       announce(settings, "time offset " + std::to_string(offset_ms) + " ms");
-      out.cost.set_lidar_time_offset_s(offset_ms * 1e-3);
-      return out.cost;
+      shifted = out.cost.with_lidar_time_offset_s(offset_ms * 1e-3);
+      return *shifted;
     };
     report.time_offset_ms = search_secondary("time_offset_ms", grid, cost_at, mount, xi, settings.calibration);
-    out.cost.set_lidar_time_offset_s(report.time_offset_ms->estimate * 1e-3);
+    out.cost = out.cost.with_lidar_time_offset_s(report.time_offset_ms->estimate * 1e-3);
     out.engine.cost.lidar_time_offset_s = report.time_offset_ms->estimate * 1e-3;
     xi = report.time_offset_ms->xi;
   }

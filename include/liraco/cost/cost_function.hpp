@@ -1,9 +1,10 @@
 #pragma once
 // phi(T) = sum over frames and LiDAR points p of 1[T p in G] * H * I (DESIGN.md), a pure
-// function of (frames, options, T). Points are evaluated in parallel in fixed blocks whose
+// function of (frames, options, T); immutable once built. Points are evaluated in parallel in fixed blocks whose
 // partial sums are added in block order, so the value does not depend on the thread count.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "liraco/cost/cell_coverage.hpp"
@@ -67,11 +68,12 @@ class CostFunction {
   // The value of another objective than the configured one (the staged search's first stage).
   double objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const;
   const CostOptions& options() const { return options_; }
-  void set_lidar_time_offset_s(double offset_s) { options_.lidar_time_offset_s = offset_s; }
+  // The same prepared frames (shared, not copied: O(1)) with another configured LiDAR time offset.
+  CostFunction with_lidar_time_offset_s(double offset_s) const;
   // T_radar_lidar as applied to one frame's points (with the time offset's motion).
   Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
                                     double lidar_time_offset_s) const;
-  const std::vector<PreparedFrame>& frames() const { return frames_; }
+  const std::vector<PreparedFrame>& frames() const { return prepared_->frames; }
   std::size_t point_count() const;
   // What evaluation holds for the LiDAR points: coordinates, weights, deskew times and the
   // direction groups (not the occupancy grids and indexes, which scale with the sweeps).
@@ -88,10 +90,14 @@ class CostFunction {
   std::vector<CostValue> evaluate_coverage(const std::vector<Eigen::Matrix3d>& R, const std::vector<Eigen::Vector3d>& t,
                                            int threads) const;
 
-  std::vector<PreparedFrame> frames_;  // points in direction order (direction_groups.hpp)
-  std::vector<DirectionGroups> groups_;  // per frame
+  // Built once by the constructor and never changed: copies share it.
+  struct Prepared {
+    std::vector<PreparedFrame> frames;  // points in direction order (direction_groups.hpp)
+    std::vector<DirectionGroups> groups;  // per frame
+    std::vector<Block> blocks;
+  };
+  std::shared_ptr<const Prepared> prepared_;
   CostOptions options_;
-  std::vector<Block> blocks_;
 };
 
 // Each frame's linearised share of the total objective around `total` (the value at a reference
