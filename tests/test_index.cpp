@@ -8,6 +8,8 @@
 #include "liraco/index/embree_index.hpp"
 #include "liraco/index/frustum_tiles.hpp"
 #include "liraco/index/polar_index.hpp"
+#include "liraco/util/embree_scene_owner.hpp"
+#include "liraco/util/parallel_for_each.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
 
@@ -321,4 +323,13 @@ TEST(PolarPoint, FastRowLookupEqualsTheExactOne) {
       ASSERT_EQ(regular_row_of(grid, x, y), regular_row_from_angle(grid, std::atan2(y, x))) << "azimuth " << a;
     }
   }
+}
+
+// A 1000-sweep drive's posed frusta and a model variant's are ~2000 Embree scenes alive at once;
+// a device per scene ran out (Embree gives each device a thread-local-storage key).
+TEST(EmbreeScenes, ThousandsLiveAtOnceBuiltFromSeveralThreads) {
+  constexpr std::size_t kScenes = 2500;
+  std::vector<std::unique_ptr<EmbreeSceneOwner>> owners(kScenes);
+  parallel_for_each(kScenes, 2, [&](std::size_t i) { owners[i] = std::make_unique<EmbreeSceneOwner>(); });
+  for (const auto& owner : owners) EXPECT_NE(owner->scene(), nullptr);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// One Embree device with one scene: created silenced (errors are checked after the build, so
+// One Embree scene on its building thread's device (shared by that thread's scenes): created silenced (errors are checked after the build, so
 // Embree never prints on its own), committed with one check, released together. The indexes'
 // user geometry and the simulator's triangles both live in one of these. Not copyable.
 #include <embree3/rtcore.h>
@@ -10,7 +10,7 @@ namespace liraco {
 
 class EmbreeSceneOwner {
  public:
-  EmbreeSceneOwner();  // throws std::runtime_error when Embree cannot create a device
+  EmbreeSceneOwner();  // throws std::runtime_error when Embree cannot create a device or scene
   ~EmbreeSceneOwner();
   EmbreeSceneOwner(const EmbreeSceneOwner&) = delete;
   EmbreeSceneOwner& operator=(const EmbreeSceneOwner&) = delete;
