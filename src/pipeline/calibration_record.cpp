@@ -2,6 +2,7 @@
 
 #include "liraco/pipeline/certificate_file.hpp"
 
+#include <filesystem>
 #include <cmath>
 
 #include "liraco/io/extrinsic_file.hpp"
@@ -132,6 +133,19 @@ nlohmann::json global_json(const GlobalSearchResult& search, const GlobalSearchO
           {"middle_point_stride", options.middle_point_stride}};
 }
 
+// Which of the log's sweeps the calibration read (after --frames / --frame-stride /
+// --select-frames), with the structure score that chose them when one did.
+nlohmann::json sweeps_used(const Dataset& dataset) {
+  nlohmann::json used = nlohmann::json::array();
+  for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
+    nlohmann::json sweep = {{"radar_file", std::filesystem::path(dataset.frames[k].radar.source_path).filename().string()},
+                            {"log_index", k < dataset.frame_log_index.size() ? dataset.frame_log_index[k] : k}};
+    if (k < dataset.frame_score.size() && dataset.frame_score[k] != 0.0) sweep["structure_score"] = dataset.frame_score[k];
+    used.push_back(sweep);
+  }
+  return used;
+}
+
 }  // namespace
 
 nlohmann::json curve_json(const SecondaryCurve& curve) {
@@ -159,6 +173,7 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
   out["frames"] = cost.frames().size();
   out["lidar_points"] = cost.point_count();
   out["index"] = cost.frames().front().index_name();
+  out["sweeps_used"] = sweeps_used(dataset);
   out["estimate"] = extrinsic_to_json(T_from_xi(result.xi, mount), mount);
   out["initial_guess"] = extrinsic_to_json(T_from_xi(result.initial_xi, mount), mount);
   out["initial_guess"]["source"] = init_source;
