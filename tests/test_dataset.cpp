@@ -118,6 +118,7 @@ TEST(Dataset, ChosenFramesAreTheBestOfEachStretchAndOnlyTheyAreRead) {
   const Dataset all = load_dataset(dir, DatasetOptions{});
   ASSERT_EQ(all.frames.size(), 6u);
   EXPECT_EQ(all.frame_log_index, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
+  EXPECT_TRUE(all.frame_score.empty());  // scores only when frames were chosen by them
   const std::vector<double> scores{1.0, 5.0, 2.0, 3.0, 0.0, 9.0};
   DatasetOptions chosen;
   chosen.select_frames = 2;

@@ -93,7 +93,7 @@ nlohmann::json inspect_report(const Dataset& dataset, const DatasetOptions& opti
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
     nlohmann::json summary = frame_summary(dataset.frames[k]);
     summary["log_index"] = dataset.frame_log_index[k];
-    if (options.select_frames > 0) summary["structure_score"] = dataset.frame_score[k];
+    if (k < dataset.frame_score.size()) summary["structure_score"] = dataset.frame_score[k];
     frames.push_back(summary);
     stationary += dataset.frames[k].stationary ? 1 : 0;
   }

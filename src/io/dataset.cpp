@@ -328,15 +328,15 @@ struct PlannedFrame {
 
 // Of the candidates (log order), `wanted` chosen by score: the best of each of `wanted` equal
 // stretches of the log, so the choice spans the log (earliest on a tie).
-std::vector<std::size_t> best_per_stretch(const std::vector<std::size_t>& candidates, const std::vector<double>& score,
-                                          std::size_t wanted) {
+std::vector<std::size_t> best_per_stretch(const std::vector<std::size_t>& candidates,
+                                          const std::vector<PlannedFrame>& planned, std::size_t wanted) {
   if (candidates.size() <= wanted) return candidates;
   std::vector<std::size_t> chosen;
   for (std::size_t s = 0; s < wanted; ++s) {
     const std::size_t begin = s * candidates.size() / wanted, end = (s + 1) * candidates.size() / wanted;
     std::size_t best = candidates[begin];
     for (std::size_t i = begin + 1; i < end; ++i)
-      if (score[candidates[i]] > score[best]) best = candidates[i];
+      if (planned[candidates[i]].score > planned[best].score) best = candidates[i];
     chosen.push_back(best);
   }
   return chosen;
@@ -355,9 +355,7 @@ std::vector<std::size_t> selected_frames(const Dataset& dataset, const std::vect
     candidates.push_back(k);
   }
   if (options.select_frames <= 0) return candidates;
-  std::vector<double> score;
-  for (const PlannedFrame& frame : planned) score.push_back(frame.score);
-  return best_per_stretch(candidates, score, static_cast<std::size_t>(options.select_frames));
+  return best_per_stretch(candidates, planned, static_cast<std::size_t>(options.select_frames));
 }
 
 // A sweep that contributes nothing, or is shaped unlike the dataset's first, is a fault.
@@ -425,7 +423,7 @@ std::vector<PlannedFrame> pair_sweeps(Dataset& dataset, std::vector<SweepHeader>
 // The selected frames with their pixels and scans; a frame whose every scan fails is dropped
 // (its faults are the dataset's problems).
 void load_selected(Dataset& dataset, const std::vector<PlannedFrame>& planned, const std::vector<std::size_t>& selected,
-                   const std::vector<TimedFile>& scans) {
+                   const std::vector<TimedFile>& scans, bool scored) {
   const LidarLayoutDescription& lidar = dataset.layout.lidar;
   std::vector<Frame> loaded;
   for (std::size_t k : selected) {
@@ -448,7 +446,7 @@ void load_selected(Dataset& dataset, const std::vector<PlannedFrame>& planned, c
     }
     if (frame.lidar_scans.empty()) continue;
     dataset.frame_log_index.push_back(k);
-    dataset.frame_score.push_back(planned[k].score);
+    if (scored) dataset.frame_score.push_back(planned[k].score);
     loaded.push_back(std::move(frame));
   }
   dataset.frames = std::move(loaded);
@@ -588,7 +586,7 @@ Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
   const std::vector<PlannedFrame> planned = pair_sweeps(dataset, sweeps, lidar_files, options);
   attach_ego_motion(dataset, read_ego_motion(dataset));
   read_ground_truth(dataset, options);
-  load_selected(dataset, planned, selected_frames(dataset, planned, options), lidar_files);
+  load_selected(dataset, planned, selected_frames(dataset, planned, options), lidar_files, options.select_frames > 0);
   if (dataset.frames.empty() && !dataset.has_fatal_problem())
     dataset.problems.push_back({root, "no frames selected", true});
   return dataset;

@@ -140,7 +140,7 @@ nlohmann::json sweeps_used(const Dataset& dataset) {
   for (std::size_t k = 0; k < dataset.frames.size(); ++k) {
     nlohmann::json sweep = {{"radar_file", std::filesystem::path(dataset.frames[k].radar.source_path).filename().string()},
                             {"log_index", k < dataset.frame_log_index.size() ? dataset.frame_log_index[k] : k}};
-    if (k < dataset.frame_score.size() && dataset.frame_score[k] != 0.0) sweep["structure_score"] = dataset.frame_score[k];
+    if (k < dataset.frame_score.size()) sweep["structure_score"] = dataset.frame_score[k];
     used.push_back(sweep);
   }
   return used;

@@ -39,7 +39,7 @@ struct DirectionBounds {
   std::vector<float> inverse_range_min, inverse_range_max;  // 1/m
   std::vector<float> deskew_shift_m;  // motion-compensated frames: the largest |deskew translation|
   std::size_t size() const { return half_span_rad.size(); }
-  std::size_t bytes() const { return sizeof(float) * (8 * size() + deskew_shift_m.size() - size()); }
+  std::size_t bytes() const { return sizeof(float) * (7 * size() + deskew_shift_m.size()); }
 };
 
 struct DirectionGroups {

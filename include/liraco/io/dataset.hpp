@@ -65,7 +65,7 @@ struct Dataset {
   std::string layout_source;  // "detected", "liraco.yaml", or the --layout file
   MountRotation mount;  // the rig's nominal axis flip
   std::vector<Frame> frames;
-  // Per frame: its place among the log's paired sweeps, and its frame_score (0 unless chosen by it).
+  // Per frame: its place among the log's paired sweeps, and (only when chosen by it) its frame_score.
   std::vector<std::size_t> frame_log_index;
   std::vector<double> frame_score;
   std::size_t radar_files_found = 0;
