@@ -35,6 +35,7 @@ liraco_test(test_layouts)
 liraco_test(test_baselines)
 liraco_test(test_certify)
 liraco_test(test_grid_reductions)
+liraco_test(test_objective_interface)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:liraco>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

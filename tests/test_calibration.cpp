@@ -2,6 +2,7 @@
 // improvement on the real ORR sample.
 #include <gtest/gtest.h>
 
+#include "liraco/cost/cost_function.hpp"
 #include "liraco/search/calibration.hpp"
 #include "test_support.hpp"
 

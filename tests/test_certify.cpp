@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "liraco/cost/cost_function.hpp"
 #include "liraco/cost/phi_bound.hpp"
 #include "liraco/occupancy/weight_pyramid.hpp"
 #include "liraco/search/branch_and_bound.hpp"
@@ -24,11 +25,9 @@ const Xi kTruth{0.3, -0.2, -2.0, 0.05, -0.04, 0.2};
 CostFunction small_cost(Restrainer restrainer = Restrainer::kParabolic) {
   const std::string dir = test::small_synthetic_dataset(DatasetLayout::kBoreas, 3, 32, 12, kTruth);
   const Dataset dataset = load_dataset(dir, DatasetOptions{});
-  PrepareOptions prepare;
-  prepare.restrainer = restrainer;
   CostOptions options;
   options.restrainer = restrainer;
-  return CostFunction(prepare_frames(dataset.frames, prepare, dataset.radar_min_range_m), options);
+  return CostFunction(prepare_frames(dataset.frames, PrepareOptions{}, dataset.radar_min_range_m), options);
 }
 
 OccupancyGrid random_grid(int rows, int bins, std::array<float, 3> weights, std::uint64_t seed) {

@@ -8,6 +8,7 @@
 #include "liraco/index/embree_index.hpp"
 #include "liraco/index/frustum_tiles.hpp"
 #include "liraco/index/polar_index.hpp"
+#include "liraco/index/posed_frusta_index.hpp"
 #include "liraco/util/embree_scene_owner.hpp"
 #include "liraco/util/parallel_for_each.hpp"
 #include "liraco/util/seeded_random.hpp"
@@ -120,6 +121,8 @@ TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
     std::vector<std::unique_ptr<ContainmentIndex>> indexes;
     indexes.push_back(std::make_unique<EmbreeIndex>(grid));
     if (polar_index_applies(grid)) indexes.push_back(std::make_unique<PolarIndex>(grid));
+    // The motion-compensated frusta with every row at the identity: the sweep as recorded.
+    indexes.push_back(std::make_unique<PosedFrustaIndex>(grid, std::vector<RowPose>(static_cast<std::size_t>(grid.num_rows))));
     EXPECT_EQ(polar_index_applies(grid), !c.irregular && c.beamwidth_deg <= 360.0 / c.rows + 1e-9);
     int contained = 0;
     for (const Point& p : random_points(seed * 7, grid, 20000)) {
@@ -167,7 +170,7 @@ TEST_P(IndexAgreement, MatchesTheBruteForceReferenceOnRandomPoints) {
   }
 }
 
-TEST_P(IndexAgreement, PolarAndEmbreeAgreeOnEdges) {
+TEST_P(IndexAgreement, EveryIndexAgreesOnEdges) {
   const SweepCase c = GetParam();
   OccupancyOptions options;
   options.horizontal_beamwidth_deg = c.beamwidth_deg;
@@ -176,12 +179,17 @@ TEST_P(IndexAgreement, PolarAndEmbreeAgreeOnEdges) {
   if (!polar_index_applies(grid)) GTEST_SKIP() << "the polar index does not apply to this sweep";
   const PolarIndex polar(grid);
   const EmbreeIndex embree(grid);
+  const PosedFrustaIndex unmoved(grid, std::vector<RowPose>(static_cast<std::size_t>(grid.num_rows)));
   int inside = 0;
   for (const Point& p : edge_points(grid)) {
-    const Containment a = locate(polar, grid, p.x, p.y, p.z), b = locate(embree, grid, p.x, p.y, p.z);
+    const Containment a = locate(polar, grid, p.x, p.y, p.z), b = locate(embree, grid, p.x, p.y, p.z),
+                      posed = locate(unmoved, grid, p.x, p.y, p.z);
     ASSERT_EQ(a.weight, b.weight);
     ASSERT_EQ(a.row, b.row);
     ASSERT_EQ(a.bin, b.bin);
+    ASSERT_EQ(a.weight, posed.weight);
+    ASSERT_EQ(a.row, posed.row);
+    ASSERT_EQ(a.bin, posed.bin);
     inside += a.weight > 0 ? 1 : 0;
   }
   EXPECT_GT(inside, 100);
@@ -195,10 +203,12 @@ TEST_P(IndexAgreement, PolarAndEmbreeAgreeOnEdges) {
     bins.push_back(sample.in_band ? sample.bin : -1);
     rows.push_back(sample.in_band ? sample.regular_row : BandSample::kRowUnknown);
   }
-  std::vector<float> polar_weight(xs.size()), embree_weight(xs.size());
+  std::vector<float> polar_weight(xs.size()), embree_weight(xs.size()), posed_weight(xs.size());
   polar.locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows.data(), xs.size(), polar_weight.data());
   embree.locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows.data(), xs.size(), embree_weight.data());
+  unmoved.locate_weights(xs.data(), ys.data(), zs.data(), bins.data(), rows.data(), xs.size(), posed_weight.data());
   ASSERT_EQ(polar_weight, embree_weight);
+  ASSERT_EQ(polar_weight, posed_weight);
 }
 
 TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
@@ -208,33 +218,46 @@ TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
   options.max_range_m = c.bins * c.resolution_m * 0.9;
   auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(random_sweep(21, c.rows, c.bins, c.resolution_m, c.irregular), options, 0.0));
   if (!polar_index_applies(*grid)) GTEST_SKIP() << "the polar index does not apply to this sweep";
-  PreparedFrame polar_frame, embree_frame;
-  polar_frame.grid = embree_frame.grid = grid;
+  PreparedFrame polar_frame, embree_frame, posed_frame;
+  polar_frame.grid = embree_frame.grid = posed_frame.grid = grid;
   polar_frame.index = std::make_shared<PolarIndex>(*grid);
   embree_frame.index = std::make_shared<EmbreeIndex>(*grid);
+  // Motion-compensated frusta of a sweep that did not move, scans without motion to deskew.
+  posed_frame.posed = std::make_shared<PosedFrustaIndex>(*grid, std::vector<RowPose>(static_cast<std::size_t>(grid->num_rows)));
+  posed_frame.index = posed_frame.posed;
   for (const Point& p : random_points(5, *grid, 30000)) {
-    for (PreparedFrame* f : {&polar_frame, &embree_frame}) {
+    for (PreparedFrame* f : {&polar_frame, &embree_frame, &posed_frame}) {
       f->x_m.push_back(static_cast<float>(p.x));
       f->y_m.push_back(static_cast<float>(p.y));
       f->z_m.push_back(static_cast<float>(p.z));
     }
+    posed_frame.deskew_dt_s.push_back(0.0f);
   }
   SeededRandom random(9);
   for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox, Restrainer::kAuthors}) {
     const CostFunction polar_cost({polar_frame}, {restrainer, Objective::kPhi, {}, 2});
     const CostFunction embree_cost({embree_frame}, {restrainer, Objective::kPhi, {}, 2});
+    const CostFunction posed_cost({posed_frame}, {restrainer, Objective::kPhi, {}, 2});
     for (int trial = 0; trial < 5; ++trial) {
       const Xi xi{random.uniform(-2, 2), random.uniform(-2, 2), random.uniform(-5, 5),
                   random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-0.3, 0.3)};
       const Eigen::Isometry3d T = T_from_xi(xi, mount_from_name("identity"));
-      const CostValue a = polar_cost.evaluate(T), b = embree_cost.evaluate(T);
+      const CostValue a = polar_cost.evaluate(T), b = embree_cost.evaluate(T), on_posed = posed_cost.evaluate(T);
       EXPECT_EQ(a.phi, b.phi);
       EXPECT_EQ(a.contained_points, b.contained_points);
       EXPECT_GT(a.contained_points, 0);
-      const auto set_a = locate_points(polar_frame, T), set_b = locate_points(embree_frame, T);
+      // The posed sums multiply H * I by the point's weight in another order: equal to rounding.
+      EXPECT_NEAR(on_posed.phi, a.phi, 1e-12 * a.phi) << restrainer_name(restrainer);
+      EXPECT_EQ(on_posed.band_weight, a.band_weight);
+      EXPECT_EQ(on_posed.contained_points, a.contained_points);
+      const auto set_a = locate_points(polar_frame, T), set_b = locate_points(embree_frame, T),
+                 set_c = locate_points(posed_frame, T);
       for (std::size_t i = 0; i < set_a.size(); ++i) {
         ASSERT_EQ(set_a[i].row, set_b[i].row);
         ASSERT_EQ(set_a[i].bin, set_b[i].bin);
+        ASSERT_EQ(set_a[i].row, set_c[i].row);
+        ASSERT_EQ(set_a[i].bin, set_c[i].bin);
+        ASSERT_EQ(set_a[i].weight, set_c[i].weight);
       }
     }
   }

@@ -154,14 +154,14 @@ std::vector<Point> cell_edge_points(const OccupancyGrid& grid) {
 TEST(PosedFrusta, UnmovedRowsEqualThePolarIndex) {
   const OccupancyGrid grid = blob_grid(3);
   const PolarIndex polar(grid);
-  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400), Restrainer::kParabolic);
+  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400));
   int contained = 0;
   std::vector<Point> points = random_points(5, 40000, 60.0, grid.tan_half_vertical);
   for (const Point& p : cell_edge_points(grid)) points.push_back(p);
   for (const Point& p : points) {
     const BandSample sample = band_sample(grid, p.x, p.y, p.z);
     const Containment expected = sample.in_band ? polar.locate(p.x, p.y, p.z, sample) : Containment{};
-    const PosedContainment got = posed.locate(p.x, p.y, p.z);
+    const PosedContainment got = posed.locate(p.x, p.y, p.z, Restrainer::kParabolic);
     ASSERT_EQ(got.weight, expected.weight) << p.x << "," << p.y << "," << p.z;
     if (expected.weight > 0) {
       ASSERT_EQ(got.row, expected.row);
@@ -178,14 +178,14 @@ TEST(PosedFrusta, ARigidlyMovedSweepEqualsTheIndependentReferenceInItsOwnFrame) 
   const OccupancyGrid grid = blob_grid(4);
   const double theta = deg_to_rad(7.0), tx = 1.3, ty = -0.6;
   const RowPose pose{std::cos(theta), std::sin(theta), tx, ty};
-  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400, pose), Restrainer::kBox);
+  const PosedFrustaIndex posed(grid, std::vector<RowPose>(400, pose));
   int contained = 0;
   for (const Point& p : random_points(6, 40000, 60.0, grid.tan_half_vertical)) {
     const double dx = p.x - tx, dy = p.y - ty;
     const double qx = pose.cos_theta * dx + pose.sin_theta * dy,
                  qy = -pose.sin_theta * dx + pose.cos_theta * dy;
     const Containment expected = test::reference_locate(grid, qx, qy, p.z);
-    const PosedContainment got = posed.locate(p.x, p.y, p.z);
+    const PosedContainment got = posed.locate(p.x, p.y, p.z, Restrainer::kBox);
     ASSERT_EQ(got.weight, expected.weight) << p.x << "," << p.y << "," << p.z;
     contained += expected.weight > 0;
   }
@@ -205,7 +205,7 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
   EXPECT_EQ(polar_index_applies(grid), GetParam() <= 0.9);
   for (const EgoMotion& m : {twist(10.0, 0.0, 5.0), twist(20.0, 1.0, -40.0)}) {
     const std::vector<RowPose> poses = twist_row_poses(sweep, m, sweep.row_time_us[130]);
-    const PosedFrustaIndex posed(grid, poses, Restrainer::kPaper);
+    const PosedFrustaIndex posed(grid, poses);
     EXPECT_GT(posed.max_shift_m(), 0.5);
     int contained = 0, seam = 0;
     std::vector<Point> points = random_points(7, 20000, 60.0, grid.tan_half_vertical);
@@ -222,7 +222,7 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
     for (const Point& p : points) {
       const PosedContainment expected =
           locate_posed_brute_force(grid, poses, Restrainer::kPaper, p.x, p.y, p.z);
-      const PosedContainment got = posed.locate(p.x, p.y, p.z);
+      const PosedContainment got = posed.locate(p.x, p.y, p.z, Restrainer::kPaper);
       ASSERT_EQ(got.value, expected.value);
       ASSERT_EQ(got.row, expected.row);
       ASSERT_EQ(got.bin, expected.bin);
@@ -241,7 +241,7 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
     std::vector<double> xs, ys, zs;
     for (const Point& p : points) xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z);
     std::vector<PosedContainment> batch(points.size());
-    posed.locate_all(xs.data(), ys.data(), zs.data(), points.size(), batch.data());
+    posed.locate_all(xs.data(), ys.data(), zs.data(), points.size(), Restrainer::kPaper, batch.data());
     int batch_contained = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
       const PosedContainment expected =
@@ -265,7 +265,8 @@ TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
   PreparedFrame plain, posed;
   plain.grid = posed.grid = grid;
   plain.index = std::make_shared<PolarIndex>(*grid);
-  posed.posed = std::make_shared<PosedFrustaIndex>(*grid, std::vector<RowPose>(400), Restrainer::kParabolic);
+  posed.posed = std::make_shared<PosedFrustaIndex>(*grid, std::vector<RowPose>(400));
+  posed.index = posed.posed;
   for (const Point& p : random_points(9, 50000, 60.0, grid->tan_half_vertical)) {
     for (PreparedFrame* f : {&plain, &posed}) {
       f->x_m.push_back(static_cast<float>(p.x));

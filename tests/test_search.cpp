@@ -9,13 +9,14 @@
 #include <limits>
 #include <vector>
 
+#include "liraco/cost/cost_function.hpp"
 #include "liraco/io/file_bytes.hpp"
 #include "liraco/io/hdf5_file.hpp"
 #include "liraco/util/input_error.hpp"
 #include "liraco/search/landscape.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/landscape_analysis.hpp"
-#include "liraco/search/occupancy_pyramid.hpp"
+#include "liraco/cost/occupancy_pyramid.hpp"
 #include "liraco/search/profile_uncertainty.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/search/uncertainty.hpp"

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "liraco/cost/cost_function.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"

@@ -94,6 +94,9 @@ nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads
           {"checksum", checksum}};
 }
 
+// The restrainer the cost uses by default (what the bench's cost rows evaluate).
+constexpr Restrainer kBenchRestrainer = CostOptions{}.restrainer;
+
 // The exact posed index against the polar approximation, point by point: the in-band candidates
 // of every compensated frame at the truth, located by both; time per candidate and disagreements.
 nlohmann::json compare_posed_lookups(const Workload& workload) {
@@ -104,7 +107,7 @@ nlohmann::json compare_posed_lookups(const Workload& workload) {
   std::size_t candidates = 0, contained = 0, disagreements = 0;
   double exact_s = 0.0, approximate_s = 0.0, checksum = 0.0;
   for (const PreparedFrame& frame : frames) {
-    const PosedPolarLookup approximate(*frame.grid, frame.posed->row_poses(), frame.posed->restrainer());
+    const PosedPolarLookup approximate(*frame.grid, frame.posed->row_poses(), kBenchRestrainer);
     std::vector<Eigen::Vector3d> points;
     const double tan_half = frame.grid->tan_half_vertical, shift = frame.posed->max_shift_m() + 0.01;
     for (std::size_t i = 0; i < frame.size(); ++i) {
@@ -113,7 +116,7 @@ nlohmann::json compare_posed_lookups(const Workload& workload) {
     }
     std::vector<PosedContainment> a(points.size()), b(points.size());
     auto start = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < points.size(); ++i) a[i] = frame.posed->locate(points[i].x(), points[i].y(), points[i].z());
+    for (std::size_t i = 0; i < points.size(); ++i) a[i] = frame.posed->locate(points[i].x(), points[i].y(), points[i].z(), kBenchRestrainer);
     exact_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < points.size(); ++i) b[i] = approximate.locate(points[i].x(), points[i].y(), points[i].z());

@@ -70,7 +70,7 @@ CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& gr
   for_each_batch(frame, groups, begin, end, R, t, restrainer,
                  [&](const NearBandBatch& batch, std::size_t points) {
                    containing.resize(points);
-                   posed.locate_all(batch.x, batch.y, batch.z, points, containing.data());
+                   posed.locate_all(batch.x, batch.y, batch.z, points, restrainer, containing.data());
                    for (std::size_t k = 0; k < points; ++k) {
                      const bool in_band = batch.bin[k] >= 0;
                      const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;

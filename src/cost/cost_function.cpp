@@ -9,39 +9,16 @@
 #include "accumulate.hpp"
 #include "coverage_sink.hpp"
 #include "liraco/cost/direction_groups.hpp"
+#include "liraco/cost/occupancy_pyramid.hpp"
 #include "liraco/util/parallel_for_each.hpp"
 
 namespace liraco {
 
 using kernel::kBlockPoints;
 
-void CostValue::add(const CostValue& other) {
-  phi += other.phi;
-  band_weight += other.band_weight;
-  contained_points += other.contained_points;
-  band_points += other.band_points;
-  coverage_sums.occupied += other.coverage_sums.occupied;
-  coverage_sums.empty += other.coverage_sums.empty;
-}
-
-double CostValue::objective(const CostOptions& options) const {
-  switch (options.objective) {
-    case Objective::kPhi:
-      return phi;
-    case Objective::kNormalised:
-      return normalised();
-    case Objective::kCoverage:
-      return coverage(options.coverage);
-  }
-  return phi;
-}
-
 CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options) : options_(options) {
   if (options_.num_threads < 0 || options_.num_threads > kMaxThreads)
     throw std::invalid_argument("the thread count must be 0 (all cores) to " + std::to_string(kMaxThreads));
-  for (const PreparedFrame& frame : frames)
-    if (frame.posed && frame.posed->restrainer() != options_.restrainer)
-      throw std::invalid_argument("posed frusta were prepared for another restrainer");
   auto prepared = std::make_shared<Prepared>();
   prepared->frames = std::move(frames);
   std::vector<PreparedFrame>& all = prepared->frames;
@@ -60,6 +37,10 @@ CostFunction CostFunction::with_lidar_time_offset_s(double offset_s) const {
   CostFunction shifted = *this;
   shifted.options_.lidar_time_offset_s = offset_s;
   return shifted;
+}
+
+std::unique_ptr<ExtrinsicObjective> CostFunction::coarsened(int cell_factor, int point_stride) const {
+  return std::make_unique<CostFunction>(coarsen_frames(prepared_->frames, cell_factor, point_stride), options_);
 }
 
 std::size_t CostFunction::point_count() const {
@@ -171,17 +152,6 @@ std::vector<std::size_t> CostFunction::sweep_of_frame() const {
   return sweep;
 }
 
-std::vector<double> frame_shares(const std::vector<CostValue>& per_frame, const CostValue& total, const CostOptions& options) {
-  std::vector<double> shares;
-  shares.reserve(per_frame.size());
-  const double F = total.normalised(), D = total.band_weight;
-  for (const CostValue& value : per_frame)
-    shares.push_back(options.objective != Objective::kNormalised ? value.objective(options)
-                     : D > 0.0                                   ? (value.phi - F * value.band_weight) / D
-                                                                 : 0.0);
-  return shares;
-}
-
 // Coverage needs each frame's cells whole: one frame per task.
 std::vector<CostValue> CostFunction::evaluate_coverage(const std::vector<Eigen::Matrix3d>& R,
                                                        const std::vector<Eigen::Vector3d>& t, int threads) const {
@@ -198,13 +168,9 @@ std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::
   std::vector<Containment> out(frame.size());
   for (std::size_t i = 0; i < frame.size(); ++i) {
     const Eigen::Vector3d p = frame.radar_point(i, T_radar_lidar);
-    if (frame.posed) {
-      const PosedContainment found = frame.posed->locate(p.x(), p.y(), p.z());
-      out[i] = {found.weight, found.row, found.bin};
-      continue;
-    }
     const BandSample sample = band_sample(*frame.grid, p.x(), p.y(), p.z());
-    if (sample.in_band) out[i] = frame.index->locate(p.x(), p.y(), p.z(), sample);
+    // Posed frusta test the band in each row's own frame, not in the reference frame's.
+    if (sample.in_band || frame.posed) out[i] = frame.index->locate(p.x(), p.y(), p.z(), sample);
   }
   return out;
 }

@@ -90,8 +90,8 @@ std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOption
     prepared.grid = grid;
     prepared.motion = frame.ego_motion;
     prepared.reference_time_us = scan.time_us;
-    prepared.posed = std::make_shared<PosedFrustaIndex>(*grid, row_poses(frame.radar, *frame.ego_motion, scan.time_us),
-                                                        options.restrainer);
+    prepared.posed = std::make_shared<PosedFrustaIndex>(*grid, row_poses(frame.radar, *frame.ego_motion, scan.time_us));
+    prepared.index = prepared.posed;
     if (scan.point_time_s.size() != scan.size())
       throw InputError(scan.source_path, "no per-point times, so the scan cannot be deskewed");
     append_cropped(scan, options.lidar, &*frame.ego_motion, prepared);

@@ -97,6 +97,7 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
 // callback against every primitive the ball meets.
 struct PosedFrustaIndex::QueryPoints {
   const PosedFrustaIndex* self;
+  Restrainer restrainer;
   const double *x, *y, *z;
   std::size_t begin = 0, end = 0;
   PosedContainment* best;  // the best containing frustum of each point so far
@@ -122,11 +123,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void mark_run_candi
 
 }  // namespace
 
-PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose,
-                                   Restrainer restrainer, int max_run_bins, int max_gap_bins)
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, int max_run_bins,
+                                   int max_gap_bins)
     : grid_(grid),
       row_pose_(checked_row_poses(grid, std::move(row_pose))),
-      restrainer_(restrainer),
       runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
       run_bounds_(posed_run_bounds(grid, runs_, row_pose_)),
       exclusive_rows_(polar_index_applies(grid)),
@@ -153,29 +153,41 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
     if (!may_hold[j]) continue;
     const std::size_t k = first + j;
     const PosedContainment candidate =
-        test_in_row(self.grid_, self.exclusive_rows_, pose, self.restrainer_, run.row, run.bin_begin,
+        test_in_row(self.grid_, self.exclusive_rows_, pose, points->restrainer, run.row, run.bin_begin,
                     run.bin_end, points->x[k], points->y[k], points->z[k]);
     if (better(candidate, points->best[k])) points->best[k] = candidate;
   }
   return false;
 }
 
-PosedContainment PosedFrustaIndex::locate(double x, double y, double z) const {
+PosedContainment PosedFrustaIndex::locate(double x, double y, double z, Restrainer restrainer) const {
   PosedContainment out;
-  locate_all(&x, &y, &z, 1, &out);
+  locate_all(&x, &y, &z, 1, restrainer, &out);
   return out;
 }
 
 void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
-                                  PosedContainment* out) const {
+                                  Restrainer restrainer, PosedContainment* out) const {
   std::fill(out, out + n, PosedContainment{});
   EmbreeUserScene::Query query;
-  QueryPoints points{this, x, y, z, 0, 0, out};
+  QueryPoints points{this, restrainer, x, y, z, 0, 0, out};
   const auto every_point = [](std::size_t) { return true; };
   for_each_ball_range(x, y, z, n, kBallRanges, every_point, [&](const BallRange& range) {
     points.begin = range.begin, points.end = range.end;
     scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
   });
+}
+
+Containment PosedFrustaIndex::locate(double x, double y, double z, const BandSample&) const {
+  const PosedContainment found = locate(x, y, z, kContainmentRestrainer);
+  return {found.weight, found.row, found.bin};
+}
+
+void PosedFrustaIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                                      const std::int32_t*, std::size_t n, float* weight) const {
+  std::vector<PosedContainment> found(n);
+  locate_all(x, y, z, n, kContainmentRestrainer, found.data());
+  for (std::size_t k = 0; k < n; ++k) weight[k] = bin[k] >= 0 ? found[k].weight : 0.0f;
 }
 
 PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,

@@ -37,7 +37,6 @@ bool dataset_moves(const Dataset& dataset) {
 
 CostFunction build_cost_function(const Dataset& dataset, EngineSettings& settings) {
   settings.validate();
-  settings.prepare.restrainer = settings.cost.restrainer;
   settings.prepare.motion.compensate = settings.motion_compensation == MotionCompensation::kOn ||
                                        (settings.motion_compensation == MotionCompensation::kAuto && dataset_moves(dataset));
   return CostFunction(prepare_frames(dataset.frames, settings.prepare, dataset.radar_min_range_m), settings.cost);

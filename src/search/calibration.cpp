@@ -44,7 +44,7 @@ struct FreeParameters {
 };
 
 struct NloptObjective {
-  const CostFunction* cost;
+  const ExtrinsicObjective* cost;
   Objective maximised;
   const MountRotation* mount;
   FreeParameters parameters;
@@ -148,7 +148,7 @@ std::string run_nlopt(NloptObjective& objective, std::vector<double>& x, const X
   }
 }
 
-LocalResult refine_objective(const CostFunction& cost, Objective maximised, const MountRotation& mount, const Xi& start,
+LocalResult refine_objective(const ExtrinsicObjective& cost, Objective maximised, const MountRotation& mount, const Xi& start,
                              const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
   NloptObjective objective{&cost, maximised, &mount, {start, free_parameters(options.locked)}, 0, -1e300, {}};
   LocalResult result;
@@ -177,7 +177,7 @@ LocalResult refine_objective(const CostFunction& cost, Objective maximised, cons
 // moved one polish step down and up each free parameter in turn; the first better end becomes the
 // best and the next round starts from it. Coverage's optima near the truth lie along ridges (roll
 // against t_z on a street) with small bumps a single climb stops at.
-void polish(const CostFunction& cost, const MountRotation& mount, const Xi& lower, const Xi& upper,
+void polish(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& lower, const Xi& upper,
             const CalibrationOptions& options, CalibrationResult& result) {
   CalibrationOptions direct = options;
   direct.phi_stage = false;
@@ -208,7 +208,7 @@ void polish(const CostFunction& cost, const MountRotation& mount, const Xi& lowe
 
 }  // namespace
 
-LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+LocalResult refine_locally(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& start,
                            const Xi& lower, const Xi& upper, const CalibrationOptions& options) {
   const Objective target = cost.options().objective;
   if (!options.phi_stage || target == Objective::kPhi) return refine_objective(cost, target, mount, start, lower, upper, options);
@@ -230,7 +230,7 @@ XiBox bounds_around(const Xi& centre, const CalibrationOptions& options) {
   return box;
 }
 
-CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
+CalibrationResult calibrate(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& initial_xi,
                             const CalibrationOptions& options) {
   options.validate();
   const auto [lower, upper] = bounds_around(initial_xi, options);

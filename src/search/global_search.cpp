@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "liraco/search/occupancy_pyramid.hpp"
 
 namespace liraco {
 namespace {
@@ -36,7 +35,7 @@ GridSample grid_sample(std::size_t flat, const Xi& centre, const std::vector<int
   return s;
 }
 
-std::vector<GridSample> evaluate_grid(const CostFunction& coarse, const MountRotation& mount, const Xi& centre,
+std::vector<GridSample> evaluate_grid(const ExtrinsicObjective& coarse, const MountRotation& mount, const Xi& centre,
                                       const std::vector<int>& free, const GlobalSearchOptions& o, const TaskFarm& farm) {
   std::size_t total = 1;
   for (std::size_t k = 0; k < free.size(); ++k) total *= static_cast<std::size_t>(o.grid_steps);
@@ -103,7 +102,7 @@ bool same_optimum(const Xi& a, const Xi& b) {
   return true;
 }
 
-LocalResult refine_at(const CostFunction& cost, const MountRotation& mount, const Xi& start, double bound_deg,
+LocalResult refine_at(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& start, double bound_deg,
                       double bound_m, int evaluations, const CalibrationOptions& base) {
   CalibrationOptions o = base;
   o.max_evaluations = evaluations;
@@ -118,16 +117,16 @@ LocalResult refine_at(const CostFunction& cost, const MountRotation& mount, cons
 
 }  // namespace
 
-GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& mount, const Xi& centre,
+GlobalSearchResult global_search(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& centre,
                                  const GlobalSearchOptions& options) {
   if (options.grid_steps < 2 || options.candidates < 1) throw std::invalid_argument("global search: grid steps >= 2, candidates >= 1");
   const std::vector<int> free = free_parameters(options.refinement.locked);
   if (free.empty()) throw std::invalid_argument("global search: every parameter is locked");
-  const CostFunction coarse(coarsen_frames(cost.frames(), options.coarse_factor, options.coarse_point_stride), cost.options());
-  const CostFunction middle(coarsen_frames(cost.frames(), options.middle_factor, options.middle_point_stride), cost.options());
+  const std::unique_ptr<ExtrinsicObjective> coarse = cost.coarsened(options.coarse_factor, options.coarse_point_stride);
+  const std::unique_ptr<ExtrinsicObjective> middle = cost.coarsened(options.middle_factor, options.middle_point_stride);
   const TaskFarm& farm = options.farm ? *options.farm : serial_task_farm();
   GlobalSearchResult result;
-  const std::vector<GridSample> grid = evaluate_grid(coarse, mount, centre, free, options, farm);
+  const std::vector<GridSample> grid = evaluate_grid(*coarse, mount, centre, free, options, farm);
   result.coarse_evaluations = static_cast<int>(grid.size());
   const double step_deg = 2.0 * options.refinement.bound_deg / (options.grid_steps - 1);
   const double step_m = 2.0 * options.refinement.bound_m / (options.grid_steps - 1);
@@ -137,7 +136,7 @@ GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& 
   const auto refined = map_tasks(
       farm, candidates.size(),
       [&](std::size_t c) {
-        const LocalResult mid = refine_at(middle, mount, candidates[c].xi, step_deg, step_m, options.middle_evaluations, refinement);
+        const LocalResult mid = refine_at(*middle, mount, candidates[c].xi, step_deg, step_m, options.middle_evaluations, refinement);
         const LocalResult fine = refine_at(cost, mount, mid.xi, 0.5 * step_deg, 0.5 * step_m, refinement.max_evaluations, refinement);
         std::vector<double> out{static_cast<double>(mid.evaluations)};
         out.insert(out.end(), fine.xi.begin(), fine.xi.end());

@@ -91,7 +91,7 @@ void create_sweep(Hdf5File& file, const LandscapeSweep& sweep, const LandscapeSp
 }
 
 // Evaluates one row (the last axis) of a sweep; row is the flattened index of the other axes.
-void evaluate_row(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeSweep& sweep, std::size_t row,
+void evaluate_row(const ExtrinsicObjective& cost, const LandscapeSpec& spec, const LandscapeSweep& sweep, std::size_t row,
                   std::vector<double>& phi, std::vector<double>& normalised, std::vector<double>& objective,
                   std::vector<std::int64_t>& contained) {
   std::array<double, 7> point{};  // xi, then the time offset [ms]
@@ -265,7 +265,7 @@ void check_size(const LandscapeSpec& spec) {
     throw std::invalid_argument("a landscape of more than 2.5e8 samples does not fit in memory");
 }
 
-CheckpointShape checkpoint_shape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
+CheckpointShape checkpoint_shape(const ExtrinsicObjective& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata) {
   CheckpointShape shape;
   // The cost at the centre too: a dataset whose files changed between a kill and the rerun (the
   // same frame and point counts) is another run.
@@ -396,7 +396,7 @@ double landscape_evaluations(const LandscapeSpec& spec) {
   return total;
 }
 
-std::vector<SweepValues> sample_landscape(const CostFunction& cost, const LandscapeSpec& spec,
+std::vector<SweepValues> sample_landscape(const ExtrinsicObjective& cost, const LandscapeSpec& spec,
                                           const LandscapeProgress& progress) {
   check_size(spec);
   std::vector<SweepValues> values = empty_values(spec);
@@ -458,7 +458,7 @@ CheckpointRow unpack_row(const std::vector<double>& packed, std::size_t row_leng
 
 }  // namespace
 
-LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
+LandscapeRunInfo run_landscape(const ExtrinsicObjective& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress_callback,
                                std::size_t stop_after_rows, const TaskFarm& farm) {
   check_size(spec);

@@ -11,7 +11,7 @@ namespace {
 
 // The best objective with parameter k held at xi[k] + offset, the other free ones refined from
 // `warm` (the previous step's solution on this side: the profile follows a ridge as it bends).
-double profile_point(const CostFunction& cost, const MountRotation& mount, const Xi& xi, Xi& warm, int k,
+double profile_point(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi, Xi& warm, int k,
                      double offset, const CalibrationOptions& calibration, const ProfileOptions& options,
                      ProfileResult& result) {
   CalibrationOptions local = calibration;
@@ -81,7 +81,7 @@ ProfileOptions profile_options_for(const Uncertainty& curvature, double peak) {
   return options;
 }
 
-ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
+ProfileResult profile_intervals(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
                                 double peak, const CalibrationOptions& calibration,
                                 const ProfileOptions& options, const TaskFarm& farm) {
   const std::vector<int> free = free_parameters(calibration.locked);

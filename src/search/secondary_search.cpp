@@ -26,7 +26,7 @@ std::vector<double> secondary_grid(const std::string& range_and_step, double cen
 }
 
 SecondaryCurve search_secondary(const std::string& name, const std::vector<double>& values,
-                                const std::function<const CostFunction&(double)>& cost_at,
+                                const std::function<const ExtrinsicObjective&(double)>& cost_at,
                                 const MountRotation& mount, const Xi& start,
                                 const CalibrationOptions& options) {
   SecondaryCurve curve;

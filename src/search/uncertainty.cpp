@@ -137,7 +137,7 @@ namespace {
 
 // The smallest step (base/8 .. 4 base, doubling) at which the cost has dropped by 2% on
 // average either side: the scale at which a quadratic describes the peak.
-double adaptive_step(const CostFunction& cost, const MountRotation& mount, const Xi& xi, int parameter, double base,
+double adaptive_step(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi, int parameter, double base,
                      double peak) {
   double step = base / 8.0;
   for (; step < 4.0 * base; step *= 2.0) {
@@ -152,7 +152,7 @@ double adaptive_step(const CostFunction& cost, const MountRotation& mount, const
 
 }  // namespace
 
-Uncertainty estimate_uncertainty(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
+Uncertainty estimate_uncertainty(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
                                  const std::vector<int>& parameters, double step_deg, double step_m,
                                  const ConstraintThresholds& thresholds) {
   const int n = static_cast<int>(parameters.size());

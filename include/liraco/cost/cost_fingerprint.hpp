@@ -5,10 +5,10 @@
 
 #include <Eigen/Geometry>
 
-#include "liraco/cost/cost_function.hpp"
+#include "liraco/cost/extrinsic_objective.hpp"
 
 namespace liraco {
 
-std::string cost_fingerprint(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar, double time_offset_s = 0.0);
+std::string cost_fingerprint(const ExtrinsicObjective& cost, const Eigen::Isometry3d& T_radar_lidar, double time_offset_s = 0.0);
 
 }  // namespace liraco

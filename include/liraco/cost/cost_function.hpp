@@ -7,53 +7,16 @@
 #include <memory>
 #include <vector>
 
-#include "liraco/cost/cell_coverage.hpp"
-#include "liraco/cost/objective.hpp"
 #include "liraco/cost/direction_groups.hpp"
+#include "liraco/cost/extrinsic_objective.hpp"
 #include "liraco/cost/prepared_frame.hpp"
-#include "liraco/occupancy/restrainer.hpp"
 
 namespace liraco {
 
-// More threads than this only fail to start (each needs its own stack); no machine this runs
-// on has more cores.
-constexpr int kMaxThreads = 1024;
-
-struct CostOptions {
-  Restrainer restrainer = Restrainer::kParabolic;
-  Objective objective = Objective::kPhi;
-  CoverageOptions coverage;  // used when objective is kCoverage
-  int num_threads = 0;      // 0: OpenMP's default; at most kMaxThreads
-  // The LiDAR scans were taken this long after their stamps, in the radar's clock: each frame's
-  // points are moved by the sweep's ego-motion over it (frames without ego-motion are not).
-  double lidar_time_offset_s = 0.0;
-};
-
-struct CostValue {
-  double phi = 0.0;          // sum of H * I over contained points
-  double band_weight = 0.0;  // sum of H over points in the height band and range limits
-  std::int64_t contained_points = 0;
-  std::int64_t band_points = 0;
-  CoverageSums coverage_sums;  // filled only when the objective is kCoverage
-  double normalised() const { return band_weight > 0.0 ? phi / band_weight : 0.0; }
-  double coverage(const CoverageOptions& options) const {
-    return coverage_sums.occupied - options.false_alarm_weight * coverage_sums.empty;
-  }
-  double objective(const CostOptions& options) const;
-  void add(const CostValue& other);
-};
-
-class CostFunction {
+class CostFunction final : public ExtrinsicObjective {
  public:
   CostFunction(std::vector<PreparedFrame> frames, CostOptions options);
-  CostValue evaluate(const Eigen::Isometry3d& T_radar_lidar) const {
-    return evaluate_at(T_radar_lidar, options_.lidar_time_offset_s);
-  }
-  // As evaluate, with this LiDAR time offset instead of the configured one.
-  CostValue evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const;
-  double objective(const Eigen::Isometry3d& T_radar_lidar) const {
-    return evaluate(T_radar_lidar).objective(options_);
-  }
+  CostValue evaluate_at(const Eigen::Isometry3d& T_radar_lidar, double lidar_time_offset_s) const override;
   // The value per prepared frame (frame order; their sum is evaluate's value, summed in the same
   // block order, so it does not depend on the thread count either).
   std::vector<CostValue> evaluate_frames(const Eigen::Isometry3d& T_radar_lidar) const;
@@ -61,20 +24,21 @@ class CostFunction {
   // by direction, so a run is a sector of the sweep), frame-major: values[f * sectors + s].
   // The coverage objective needs each frame's cells whole: it always has one sector a frame, and
   // `sectors` is set to 1.
-  std::vector<CostValue> evaluate_sectors(const Eigen::Isometry3d& T_radar_lidar, int& sectors) const;
+  std::vector<CostValue> evaluate_sectors(const Eigen::Isometry3d& T_radar_lidar, int& sectors) const override;
   // Each prepared frame's sweep, numbered from 0 in order of first use: the frames of one sweep
   // (a motion-compensated sweep is paired with several LiDAR scans) share a number.
-  std::vector<std::size_t> sweep_of_frame() const;
-  // The value of another objective than the configured one (the staged search's first stage).
-  double objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const;
-  const CostOptions& options() const { return options_; }
+  std::vector<std::size_t> sweep_of_frame() const override;
+  double objective_as(const Eigen::Isometry3d& T_radar_lidar, Objective objective) const override;
+  const CostOptions& options() const override { return options_; }
+  // coarsen_frames (cost/occupancy_pyramid.hpp) of these frames, the same options.
+  std::unique_ptr<ExtrinsicObjective> coarsened(int cell_factor, int point_stride) const override;
   // The same prepared frames (shared, not copied: O(1)) with another configured LiDAR time offset.
   CostFunction with_lidar_time_offset_s(double offset_s) const;
   // T_radar_lidar as applied to one frame's points (with the time offset's motion).
   Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
                                     double lidar_time_offset_s) const;
   const std::vector<PreparedFrame>& frames() const { return prepared_->frames; }
-  std::size_t point_count() const;
+  std::size_t point_count() const override;
   // What evaluation holds for the LiDAR points: coordinates, weights, deskew times and the
   // direction groups (not the occupancy grids and indexes, which scale with the sweeps).
   std::size_t point_bytes() const;
@@ -100,13 +64,8 @@ class CostFunction {
   CostOptions options_;
 };
 
-// Each frame's linearised share of the total objective around `total` (the value at a reference
-// pose): phi and coverage are sums over frames, so a frame's share is its own objective; the
-// normalised cost N / D is not, and frame k's share is (n_k - F d_k) / D with F = N / D and D
-// taken at the reference -- the shares' gradients then sum to the objective's gradient there.
-std::vector<double> frame_shares(const std::vector<CostValue>& per_frame, const CostValue& total, const CostOptions& options);
-
-// The contained frustum of every point of one frame under T (for tests and analysis).
+// The contained frustum of every point of one frame under T (for tests and analysis): the index's
+// answer, for posed frusta the one with the largest I.
 std::vector<Containment> locate_points(const PreparedFrame& frame, const Eigen::Isometry3d& T_radar_lidar);
 
 }  // namespace liraco

@@ -35,8 +35,8 @@ struct MotionOptions {
 
 struct PreparedFrame {
   std::shared_ptr<const OccupancyGrid> grid;
-  std::shared_ptr<const ContainmentIndex> index;   // the sweep as recorded (no compensation)
-  std::shared_ptr<const PosedFrustaIndex> posed;   // set when motion-compensated: used instead
+  std::shared_ptr<const ContainmentIndex> index;   // the sweep's frusta (posed when compensated)
+  std::shared_ptr<const PosedFrustaIndex> posed;   // when motion-compensated: `index` itself, typed
   std::optional<EgoMotion> motion;                 // the sweep's, for the LiDAR time offset
   std::int64_t reference_time_us = 0;              // the stamp of the LiDAR scan(s)
   std::vector<float> x_m, y_m, z_m;
@@ -51,7 +51,7 @@ struct PreparedFrame {
   PlanarStep deskew_step(std::size_t i) const { return planar_step(deskew_twist, deskew_dt_s[i]); }
   std::size_t ground_points_removed = 0;
   std::size_t size() const { return x_m.size(); }
-  const char* index_name() const { return posed ? "embree-posed" : index->name(); }
+  const char* index_name() const { return index->name(); }
   // Point i in the radar frame under T_radar_lidar, deskewed when motion-compensated (the scalar
   // form of what the cost kernel computes).
   Eigen::Vector3d radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const;
@@ -62,7 +62,6 @@ struct PrepareOptions {
   LidarPreprocessOptions lidar;
   IndexKind index = IndexKind::kAuto;
   MotionOptions motion;
-  Restrainer restrainer = Restrainer::kParabolic;  // the posed index scores in each row's frame
 };
 
 // One prepared frame, or one per LiDAR scan when motion-compensated. Throws InputError naming

@@ -4,12 +4,15 @@
 // sweep no longer form a polar grid, so this index is Embree user geometry: one primitive per
 // run of frusta along range, bounded by its posed box; the point-query callback moves the point
 // into the row's own frame and tests it exactly there (band, range bin, azimuth interval), and
-// scores it with the restrainer of that frame. Built once per (sweep, scan) pair.
+// scores it with the restrainer asked for, in that frame. Built once per (sweep, scan) pair.
+// As a ContainmentIndex (the batch interface of the other indexes) it names the containing
+// frustum with the largest I; with every row at the identity it is the sweep's polar grid.
 #include <embree3/rtcore.h>
 
 #include <vector>
 
 #include "liraco/occupancy/restrainer.hpp"
+#include "liraco/index/containment_index.hpp"
 #include "liraco/index/embree_user_scene.hpp"
 #include "liraco/index/frustum_runs.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"
@@ -54,24 +57,34 @@ struct PosedContainment {
   int bin = -1;
 };
 
-class PosedFrustaIndex {
+class PosedFrustaIndex final : public ContainmentIndex {
  public:
   // `row_pose[i]` poses row i in the reference frame; `grid` must outlive the index.
-  PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, Restrainer restrainer,
-                   int max_run_bins = 64, int max_gap_bins = 8);
+  PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, int max_run_bins = 64,
+                   int max_gap_bins = 8);
   PosedFrustaIndex(const PosedFrustaIndex&) = delete;
   PosedFrustaIndex& operator=(const PosedFrustaIndex&) = delete;
 
-  // The containing frustum with the largest H * I (a point near the sweep's seam can lie in the
-  // first and the last rows at once); ties go to the lower row.
-  PosedContainment locate(double x, double y, double z) const;
-  // out[k] = locate(x[k], y[k], z[k]) for a batch, neighbouring points sharing one ball query.
-  void locate_all(const double* x, const double* y, const double* z, std::size_t n,
+  // The containing frustum with the largest H * I, H the restrainer in the frustum's own frame (a
+  // point near the sweep's seam can lie in the first and the last rows at once); ties go to the
+  // lower row.
+  PosedContainment locate(double x, double y, double z, Restrainer restrainer) const;
+  // out[k] = locate(x[k], y[k], z[k], restrainer) for a batch, neighbouring points sharing one
+  // ball query.
+  void locate_all(const double* x, const double* y, const double* z, std::size_t n, Restrainer restrainer,
                   PosedContainment* out) const;
+
+  // ContainmentIndex: the containing frustum with the largest I (H = 1, kContainmentRestrainer).
+  // The reference frame's band sample is not used: in band in a row's own frame is what counts.
+  Containment locate(double x, double y, double z, const BandSample& sample) const override;
+  void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
+                      const std::int32_t* regular_row, std::size_t n, float* weight) const override;
+  const char* name() const override { return "embree-posed"; }
+  static constexpr Restrainer kContainmentRestrainer = Restrainer::kBox;
+
   // The farthest any row is moved [m]: a point in band in some row's frame is within this of
   // being in band in the reference frame.
   double max_shift_m() const { return max_shift_m_; }
-  Restrainer restrainer() const { return restrainer_; }
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
@@ -81,7 +94,6 @@ class PosedFrustaIndex {
 
   const OccupancyGrid& grid_;
   std::vector<RowPose> row_pose_;
-  Restrainer restrainer_;
   std::vector<FrustumRun> runs_;
   std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a ball's far points cheaply
   bool exclusive_rows_;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "liraco/cost/cost_function.hpp"
+#include "liraco/cost/extrinsic_objective.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/util/seeded_random.hpp"
 
@@ -84,10 +84,10 @@ XiBox bounds_around(const Xi& centre, const CalibrationOptions& options);
 
 // Maximises the cost's objective from `start` within the box [lower, upper] (through phi's
 // optimum first when options.phi_stage and the objective is not phi; evaluations count both).
-LocalResult refine_locally(const CostFunction& cost, const MountRotation& mount, const Xi& start,
+LocalResult refine_locally(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& start,
                            const Xi& lower, const Xi& upper, const CalibrationOptions& options);
 
-CalibrationResult calibrate(const CostFunction& cost, const MountRotation& mount, const Xi& initial_xi,
+CalibrationResult calibrate(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& initial_xi,
                             const CalibrationOptions& options);
 
 }  // namespace liraco

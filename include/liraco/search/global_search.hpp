@@ -42,7 +42,7 @@ struct GlobalSearchResult {
   int coarse_evaluations = 0, middle_evaluations = 0, fine_evaluations = 0;
 };
 
-GlobalSearchResult global_search(const CostFunction& cost, const MountRotation& mount, const Xi& centre,
+GlobalSearchResult global_search(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& centre,
                                  const GlobalSearchOptions& options);
 
 }  // namespace liraco

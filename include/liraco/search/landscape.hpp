@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "liraco/cost/cost_function.hpp"
+#include "liraco/cost/extrinsic_objective.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 #include "liraco/util/task_farm.hpp"
 
@@ -90,7 +90,7 @@ struct SweepValues {
 };
 
 // Every sweep's values in memory, in spec order (no file; the same numbers run_landscape writes).
-std::vector<SweepValues> sample_landscape(const CostFunction& cost, const LandscapeSpec& spec,
+std::vector<SweepValues> sample_landscape(const ExtrinsicObjective& cost, const LandscapeSpec& spec,
                                           const LandscapeProgress& progress = {});
 
 // Writes OUT; throws InputError on HDF5 faults, std::invalid_argument for a spec beyond
@@ -98,7 +98,7 @@ std::vector<SweepValues> sample_landscape(const CostFunction& cost, const Landsc
 // a resumable partial file, when > 0. The rows are the farm's tasks: on several processes the
 // root alone checkpoints and writes, and the file is the one a single process writes (the
 // values of /timing aside); the others return an empty info.
-LandscapeRunInfo run_landscape(const CostFunction& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
+LandscapeRunInfo run_landscape(const ExtrinsicObjective& cost, const LandscapeSpec& spec, const LandscapeMetadata& metadata,
                                const std::string& out_path, const LandscapeProgress& progress = {},
                                std::size_t stop_after_rows = 0, const TaskFarm& farm = serial_task_farm());
 

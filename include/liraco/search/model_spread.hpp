@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "liraco/cost/cost_function.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/util/task_farm.hpp"
 

@@ -58,7 +58,7 @@ ProfileOptions profile_options_for(const Uncertainty& curvature, double peak);
 
 // `calibration` gives the algorithm, locks and bounds style; `peak` is the objective at xi.
 // The free parameters' profiles are the farm's tasks; every process gets the same result.
-ProfileResult profile_intervals(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
+ProfileResult profile_intervals(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
                                 double peak, const CalibrationOptions& calibration,
                                 const ProfileOptions& options = {}, const TaskFarm& farm = serial_task_farm());
 

@@ -27,7 +27,7 @@ std::vector<double> secondary_grid(const std::string& range_and_step, double cen
 
 // `cost_at(value)` returns the cost for that value (kept alive by the caller until the next call).
 SecondaryCurve search_secondary(const std::string& name, const std::vector<double>& values,
-                                const std::function<const CostFunction&(double)>& cost_at,
+                                const std::function<const ExtrinsicObjective&(double)>& cost_at,
                                 const MountRotation& mount, const Xi& start,
                                 const CalibrationOptions& options);
 

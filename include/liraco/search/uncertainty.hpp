@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "liraco/cost/cost_function.hpp"
+#include "liraco/cost/extrinsic_objective.hpp"
 #include "liraco/geometry/extrinsic.hpp"
 
 namespace liraco {
@@ -64,7 +64,7 @@ Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vecto
 // Samples the cost on a central composite design around xi (axial +-s, +-2s, and +-s corner
 // pairs) over the free parameters and fits it. Each parameter's s is the smallest of
 // step/8 .. 4 step (doubling; step = step_deg or step_m) at which the cost drops by 2%.
-Uncertainty estimate_uncertainty(const CostFunction& cost, const MountRotation& mount, const Xi& xi,
+Uncertainty estimate_uncertainty(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
                                  const std::vector<int>& parameters, double step_deg = 0.5, double step_m = 0.1,
                                  const ConstraintThresholds& thresholds = {});
 

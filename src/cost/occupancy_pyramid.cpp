@@ -1,4 +1,4 @@
-#include "liraco/search/occupancy_pyramid.hpp"
+#include "liraco/cost/occupancy_pyramid.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -45,14 +45,16 @@ std::vector<PreparedFrame> coarsen_frames(const std::vector<PreparedFrame>& fram
   for (const PreparedFrame& frame : frames) {
     PreparedFrame coarse;
     auto grid = std::make_shared<OccupancyGrid>(coarsen_grid(*frame.grid, factor));
-    coarse.index = make_containment_index(*grid, IndexKind::kAuto);
     coarse.motion = frame.motion;
     coarse.reference_time_us = frame.reference_time_us;
     coarse.deskew_twist = frame.deskew_twist;
     if (frame.posed) {  // a merged row takes the pose of its middle fine row
       std::vector<RowPose> poses(static_cast<std::size_t>(grid->num_rows));
       for (int row = 0; row < grid->num_rows; ++row) poses[row] = frame.posed->row_poses()[row * factor + factor / 2];
-      coarse.posed = std::make_shared<PosedFrustaIndex>(*grid, std::move(poses), frame.posed->restrainer());
+      coarse.posed = std::make_shared<PosedFrustaIndex>(*grid, std::move(poses));
+      coarse.index = coarse.posed;
+    } else {
+      coarse.index = make_containment_index(*grid, IndexKind::kAuto);
     }
     coarse.grid = std::move(grid);
     for (std::size_t i = 0; i < frame.size(); i += static_cast<std::size_t>(std::max(1, point_stride))) {
