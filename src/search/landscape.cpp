@@ -352,16 +352,13 @@ void add_grid(LandscapeSpec& spec, const std::vector<int>& parameters, double ra
 std::vector<int> parse_parameter_list(const std::string& text) {
   if (text == "all") return {0, 1, 2, 3, 4, 5};
   if (text.empty() || text == "none") return {};
-  const std::map<std::string, int> names = {{"roll", 0}, {"pitch", 1}, {"yaw", 2}, {"x", 3},  {"y", 4},  {"z", 5},
-                                            {"tx", 3},   {"ty", 4},    {"tz", 5},  {"rx", 0}, {"ry", 1}, {"rz", 2},
-                                            {"time", kTimeOffsetParameter}, {"dt", kTimeOffsetParameter}};
   std::vector<int> out;
   std::stringstream stream(text);
   std::string name;
   while (std::getline(stream, name, ',')) {
-    const auto it = names.find(name);
-    if (it == names.end()) throw std::invalid_argument("unknown parameter '" + name + "' (roll pitch yaw x y z time)");
-    out.push_back(it->second);
+    const int parameter = name == "time" || name == "dt" ? kTimeOffsetParameter : xi_param_from_name(name);
+    if (parameter < 0) throw std::invalid_argument("unknown parameter '" + name + "' (roll pitch yaw x y z time)");
+    out.push_back(parameter);
   }
   return out;
 }
