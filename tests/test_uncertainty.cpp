@@ -232,6 +232,14 @@ TEST(ModelSpread, VariantsAreRefinedFromTheEstimateAndTheirSpreadIsTheLargestMov
   CalibrationOptions calibration;
   calibration.locked = parse_locked_parameters("roll,pitch,z");
   const CostFunction cost = build_cost_function(dataset, engine);
+  // The restrainer and objective variants score the estimate's own prepared frames; the others
+  // prepare their own.
+  for (std::size_t v = 0; v < variants.names.size(); ++v) {
+    const CostFunction variant = variants.build(v, cost);
+    EXPECT_EQ(&variant.frames() == &cost.frames(), v == 2 || v == 4) << variants.names[v];
+    EXPECT_EQ(variant.options().restrainer, settings[v].second.cost.restrainer);
+    EXPECT_EQ(variant.options().objective, settings[v].second.cost.objective);
+  }
   const ModelSpread spread = fit_model_variants(cost, variants, dataset.mount, truth, calibration, kAntennaTiltSigmaDeg, 120);
   ASSERT_EQ(spread.fits.size(), 5u);
   for (int k : {0, 1, 5}) EXPECT_DOUBLE_EQ(spread.sigma[k], 0.0);  // locked

@@ -16,9 +16,17 @@ namespace liraco {
 
 using kernel::kBlockPoints;
 
-CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options) : options_(options) {
-  if (options_.num_threads < 0 || options_.num_threads > kMaxThreads)
+namespace {
+
+CostOptions checked(const CostOptions& options) {
+  if (options.num_threads < 0 || options.num_threads > kMaxThreads)
     throw std::invalid_argument("the thread count must be 0 (all cores) to " + std::to_string(kMaxThreads));
+  return options;
+}
+
+}  // namespace
+
+CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions options) : options_(checked(options)) {
   auto prepared = std::make_shared<Prepared>();
   prepared->frames = std::move(frames);
   std::vector<PreparedFrame>& all = prepared->frames;
@@ -34,9 +42,15 @@ CostFunction::CostFunction(std::vector<PreparedFrame> frames, CostOptions option
 }
 
 CostFunction CostFunction::with_lidar_time_offset_s(double offset_s) const {
-  CostFunction shifted = *this;
-  shifted.options_.lidar_time_offset_s = offset_s;
-  return shifted;
+  CostOptions options = options_;
+  options.lidar_time_offset_s = offset_s;
+  return with_options(options);
+}
+
+CostFunction CostFunction::with_options(const CostOptions& options) const {
+  CostFunction other = *this;
+  other.options_ = checked(options);
+  return other;
 }
 
 std::unique_ptr<ExtrinsicObjective> CostFunction::coarsened(int cell_factor, int point_stride) const {

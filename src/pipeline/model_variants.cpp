@@ -29,8 +29,14 @@ ModelVariants model_variants_of(const Dataset& dataset, const EngineSettings& en
   auto settings = std::make_shared<std::vector<std::pair<std::string, EngineSettings>>>(model_variant_settings(engine));
   ModelVariants variants;
   for (const auto& [name, unused] : *settings) variants.names.push_back(name);
-  variants.build = [&dataset, settings](std::size_t v) {
+  // A variant that prepares the frames as the engine does (another restrainer or objective) scores
+  // the estimate's own frames: no second preparation, no second set of indexes in memory.
+  variants.build = [&dataset, settings, prepared = engine.prepare](std::size_t v, const CostFunction& estimate) {
     EngineSettings used = (*settings)[v].second;
+    if (used.prepare == prepared) {
+      used.validate();
+      return estimate.with_options(used.cost);
+    }
     return build_cost_function(dataset, used);
   };
   return variants;

@@ -45,7 +45,7 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
   };
   // One variant's fit as a task: the climb's end, the polished end, its objective, evaluations.
   const auto fits = map_tasks(farm, variants.names.size(), [&](std::size_t v) {
-    const CostFunction variant_cost = variants.build(v);
+    const CostFunction variant_cost = variants.build(v, cost);
     // The climb from the estimate, then the polish from its end: on a rugged objective
     // (coverage's ridges) the two are distinct near-equal optima of the same model, and either
     // could be the model's answer, so both count (a simulated world had the climb 0.45 deg from

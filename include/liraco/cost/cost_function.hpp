@@ -34,6 +34,9 @@ class CostFunction final : public ExtrinsicObjective {
   std::unique_ptr<ExtrinsicObjective> coarsened(int cell_factor, int point_stride) const override;
   // The same prepared frames (shared, not copied: O(1)) with another configured LiDAR time offset.
   CostFunction with_lidar_time_offset_s(double offset_s) const;
+  // The same prepared frames (O(1)) scored with other options: another objective, restrainer,
+  // coverage options, threads or time offset.
+  CostFunction with_options(const CostOptions& options) const;
   // T_radar_lidar as applied to one frame's points (with the time offset's motion).
   Eigen::Isometry3d frame_transform(std::size_t frame, const Eigen::Isometry3d& T_radar_lidar,
                                     double lidar_time_offset_s) const;

@@ -24,6 +24,7 @@ struct LidarPreprocessOptions {
   double max_range_m = std::numeric_limits<double>::infinity();
   GroundRemovalOptions ground;
   bool beam_density_weighting = false;  // weigh points by their ring's elevation spacing
+  bool operator==(const LidarPreprocessOptions&) const = default;
 };
 
 // How the sweep's motion is handled.
@@ -31,6 +32,7 @@ struct MotionOptions {
   // Pose every frustum by its row's time in the radar frame at each LiDAR scan's stamp (one
   // prepared frame per (sweep, scan) pair) and deskew the scans. Needs ego-motion per sweep.
   bool compensate = false;
+  bool operator==(const MotionOptions&) const = default;
 };
 
 struct PreparedFrame {
@@ -62,6 +64,8 @@ struct PrepareOptions {
   LidarPreprocessOptions lidar;
   IndexKind index = IndexKind::kAuto;
   MotionOptions motion;
+  // Equal options prepare the same frames from the same dataset.
+  bool operator==(const PrepareOptions&) const = default;
 };
 
 // One prepared frame, or one per LiDAR scan when motion-compensated. Throws InputError naming

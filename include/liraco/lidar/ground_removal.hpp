@@ -28,6 +28,7 @@ struct GroundRemovalOptions {
   int iterations = 200;
   int max_fit_points = 6000;
   std::uint64_t seed = 1;
+  bool operator==(const GroundRemovalOptions&) const = default;
 };
 
 struct GroundPlane {

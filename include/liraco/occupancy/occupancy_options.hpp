@@ -17,6 +17,7 @@ struct OccupancyOptions {
 
   // Throws std::invalid_argument with one line naming the bad option.
   void validate() const;
+  bool operator==(const OccupancyOptions&) const = default;
   // 2: above W_th (strong_weight), 1: above V_th (weak_weight), 0: not occupied.
   std::uint8_t weight_code_of(unsigned intensity) const {
     if (intensity > w_threshold) return 2;

@@ -17,10 +17,11 @@
 namespace liraco {
 
 // The alternative models, built one at a time (each is a whole cost function; holding them all
-// would multiply the memory).
+// would multiply the memory). `build(v, estimate)` may share the estimate's prepared frames where
+// the variant changes only how they are scored.
 struct ModelVariants {
   std::vector<std::string> names;
-  std::function<CostFunction(std::size_t)> build;
+  std::function<CostFunction(std::size_t, const CostFunction& estimate)> build;
   bool empty() const { return names.empty(); }
 };
 
