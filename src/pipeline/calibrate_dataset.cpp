@@ -5,8 +5,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 namespace liraco {
@@ -16,6 +18,13 @@ const TaskFarm& farm_of(const PipelineSettings& settings) { return settings.farm
 
 void announce(const PipelineSettings& settings, const std::string& stage) {
   if (settings.stage) settings.stage(stage);
+}
+
+// "-0.31", "12.5": what a user typed, not std::to_string's six decimals.
+std::string short_number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(6) << value;
+  return out.str();
 }
 
 std::string multi_start_stage(const CalibrationOptions& options, const char* around) {
@@ -204,7 +213,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     const std::vector<double> grid = secondary_grid(settings.range_offset_grid, dataset.frames.front().radar.range.offset_m);
     std::unique_ptr<CostFunction> current;
     const auto cost_at = [&](double offset_m) -> const CostFunction& {
-      announce(settings, "range offset " + std::to_string(offset_m) + " m");
+      announce(settings, "range offset " + short_number(offset_m) + " m");
       EngineSettings at = engine;
       current = std::make_unique<CostFunction>(build_cost_function(with_range_offset(dataset, offset_m), at));
       return *current;
@@ -218,7 +227,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
     std::optional<CostFunction> shifted;
     const auto cost_at = [&](double offset_ms) -> const CostFunction& {
-      announce(settings, "time offset " + std::to_string(offset_ms) + " ms");
+      announce(settings, "time offset " + short_number(offset_ms) + " ms");
       shifted = out.cost.with_lidar_time_offset_s(offset_ms * 1e-3);
       return *shifted;
     };

@@ -14,17 +14,7 @@ void check_antenna_tilt_sigma(double sigma_deg) {
 }
 
 double scoring_range_m(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
-  double weighted_range = 0.0, weight = 0.0;
-  for (const PreparedFrame& frame : cost.frames()) {
-    const std::vector<Containment> found = locate_points(frame, T_radar_lidar);
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      if (!(found[i].weight > 0.0f)) continue;
-      const Eigen::Vector3d p = frame.radar_point(i, T_radar_lidar);
-      weighted_range += found[i].weight * std::hypot(p.x(), p.y());
-      weight += found[i].weight;
-    }
-  }
-  return weight > 0.0 ? weighted_range / weight : 0.0;
+  return scoring_points(cost, T_radar_lidar).mean_range_m();
 }
 
 ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& variants, const MountRotation& mount,
@@ -71,9 +61,10 @@ ModelSpread fit_model_variants(const CostFunction& cost, const ModelVariants& va
     spread.evaluations += evaluations;
   }
   for (int k = 0; k < 6; ++k) spread.sigma[k] = calibration.locked[k] ? 0.0 : largest[k];
-  spread.scoring_range_m = scoring_range_m(cost, T_from_xi(xi, mount));
+  const ScoringPoints scoring = scoring_points(cost, T_from_xi(xi, mount));  // each point located once
+  spread.scoring_range_m = scoring.mean_range_m();
   spread.tilt_tz_sigma = spread.scoring_range_m * std::tan(deg_to_rad(tilt_sigma_deg));
-  spread.ring_spacing_deg = lidar_ring_spacing_deg(cost, T_from_xi(xi, mount));
+  spread.ring_spacing_deg = lidar_ring_spacing_deg(cost, scoring);
   spread.ring_sigma_deg = ring_sampling_sigma_deg(spread.ring_spacing_deg);
   spread.ring_tz_sigma = spread.scoring_range_m * std::tan(deg_to_rad(spread.ring_sigma_deg));
   for (int k : {0, 1})

@@ -45,14 +45,28 @@ std::vector<double> ring_centres_deg(const std::vector<double>& counts, double l
 
 }  // namespace
 
-double lidar_ring_spacing_deg(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
-  std::vector<double> scoring;
+ScoringPoints scoring_points(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
+  ScoringPoints out;
   for (const PreparedFrame& frame : cost.frames()) {
     const std::vector<Containment> found = locate_points(frame, T_radar_lidar);
-    for (std::size_t i = 0; i < found.size(); ++i)
-      if (found[i].weight > 0.0f && std::hypot(frame.x_m[i], frame.y_m[i]) >= kMinRangeM)
-        scoring.push_back(elevation_deg(frame.x_m[i], frame.y_m[i], frame.z_m[i]));
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      if (!(found[i].weight > 0.0f)) continue;
+      const Eigen::Vector3d p = frame.radar_point(i, T_radar_lidar);
+      out.weighted_range_m += found[i].weight * std::hypot(p.x(), p.y());
+      out.weight += found[i].weight;
+      if (std::hypot(frame.x_m[i], frame.y_m[i]) >= kMinRangeM)
+        out.elevation_deg.push_back(elevation_deg(frame.x_m[i], frame.y_m[i], frame.z_m[i]));
+    }
   }
+  return out;
+}
+
+double lidar_ring_spacing_deg(const CostFunction& cost, const Eigen::Isometry3d& T_radar_lidar) {
+  return lidar_ring_spacing_deg(cost, scoring_points(cost, T_radar_lidar));
+}
+
+double lidar_ring_spacing_deg(const CostFunction& cost, const ScoringPoints& points) {
+  const std::vector<double>& scoring = points.elevation_deg;
   if (scoring.size() < 2) return 0.0;
   const double scoring_low = percentile(scoring, 0.05) - kBinDeg, scoring_high = percentile(scoring, 0.95) + kBinDeg;
   const double low = scoring_low - kMarginDeg, high = scoring_high + kMarginDeg;
