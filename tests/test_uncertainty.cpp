@@ -121,6 +121,10 @@ TEST(ReportedSigma, CombinesResamplingModelAndStartSpread) {
   EXPECT_NEAR(r.sigma[3], 0.01, 1e-12);
   EXPECT_FALSE(r.poorly_constrained[3]);
   EXPECT_DOUBLE_EQ(r.curvature_sigma[3], 5.0);
+  // What sets each sigma: roll's model term (0.4) outweighs its resampling (0.3); x has no model term.
+  EXPECT_EQ(r.limited_by[0], SigmaSource::kSensorModel);
+  EXPECT_EQ(r.limited_by[3], SigmaSource::kData);
+  EXPECT_EQ(r.limited_by[1], SigmaSource::kLocked);
   // A flat ridge along x: the profile's half-width counts only with few sweeps.
   ProfileResult profile;
   profile.interval[3].lower_offset = -0.2;
@@ -128,6 +132,14 @@ TEST(ReportedSigma, CombinesResamplingModelAndStartSpread) {
   EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.01, 1e-12);
   u.sweeps = 6;
   EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.2, 1e-12);
+  EXPECT_EQ(report_uncertainty(result, u, &profile, &model).limited_by[3], SigmaSource::kFlatObjective);
+  // Two near-equal optima 0.6 m apart in x: the starts' spread sets it.
+  LocalResult other = best;
+  other.xi[3] = 0.6;
+  CalibrationResult two = result;
+  two.starts.push_back(other);
+  EXPECT_EQ(report_uncertainty(two, u, &profile, &model).limited_by[3], SigmaSource::kDistinctOptima);
+  EXPECT_NEAR(report_uncertainty(two, u, &profile, &model).sigma[3], 0.3, 1e-12);
   EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).profile_half_width[3], 0.2, 1e-12);
   // One sweep: no resampling, the curvature sigma stands in.
   u.data_sigma.clear();

@@ -76,7 +76,7 @@ void print_summary(const nlohmann::json& out) {
   if (truth) std::cout << std::setw(12) << "truth" << std::setw(12) << "error";
   std::cout << '\n' << std::setprecision(4);
   const auto& per = out["uncertainty"]["parameters"];
-  bool any_poor = false;
+  bool any_poor = false, any_model_bias = false;
   for (const char* name : kXiNames) {
     std::cout << std::setw(10) << name << std::setw(12) << out["initial_guess"]["xi"][name].get<double>() << std::setw(12)
               << out["estimate"]["xi"][name].get<double>();
@@ -92,7 +92,12 @@ void print_summary(const nlohmann::json& out) {
                 << out["error_vs_truth"]["estimate"][name].get<double>();
     const bool poor = per.contains(name) && per[name]["poorly_constrained"].get<bool>();
     any_poor = any_poor || poor;
-    std::cout << (poor ? "  POORLY CONSTRAINED" : "") << '\n';
+    if (poor) {
+      const std::string source = per[name]["limited_by"].get<std::string>();
+      any_model_bias = any_model_bias || source == "sensor model";
+      std::cout << "  POORLY CONSTRAINED (" << source << ")";
+    }
+    std::cout << '\n';
   }
   if (out.contains("prior")) {
     const auto& prior = out["prior"];
@@ -116,6 +121,10 @@ void print_summary(const nlohmann::json& out) {
     std::cout << "warning: the parameters marked POORLY CONSTRAINED are not determined by this data (resampling the "
                  "sweeps, plausible variants of the sensor model or equally good optima disagree by more than 0.3 deg / "
                  "0.05 m); do not use them as estimates: lock them (--lock) or give a --prior at CAD values, or add data.\n";
+  if (any_model_bias)
+    std::cout << "note: where the sensor model limits sigma, the alternative radar / LiDAR models put the optimum "
+                 "apart: a bias of the model, which more data of the same kind does not remove (a --prior or --lock "
+                 "does).\n";
   print_extrinsic("estimate T_radar_lidar", out["estimate"]);
 }
 

@@ -70,7 +70,8 @@ nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty&
                         {"curvature_sigma", finite_or_unbounded(reported.curvature_sigma[p])},
                         {"start_spread", reported.start_spread[p]},
                         {"profile_half_width", reported.profile_half_width[p]},
-                        {"poorly_constrained", static_cast<bool>(reported.poorly_constrained[p])}};
+                        {"poorly_constrained", static_cast<bool>(reported.poorly_constrained[p])},
+                        {"limited_by", sigma_source_name(reported.limited_by[p])}};
   }
   out["parameters"] = per;
   nlohmann::json directions = nlohmann::json::array();

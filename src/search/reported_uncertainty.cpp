@@ -5,6 +5,22 @@
 
 namespace liraco {
 
+const char* sigma_source_name(SigmaSource source) {
+  switch (source) {
+    case SigmaSource::kLocked:
+      return "locked";
+    case SigmaSource::kData:
+      return "data";
+    case SigmaSource::kSensorModel:
+      return "sensor model";
+    case SigmaSource::kDistinctOptima:
+      return "distinct optima";
+    case SigmaSource::kFlatObjective:
+      return "flat objective";
+  }
+  return "locked";
+}
+
 ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
                                        const ProfileResult* profile, const std::array<double, 6>* model_sigma,
                                        const ConstraintThresholds& thresholds, double tolerance) {
@@ -29,8 +45,15 @@ ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Un
     out.resampling_sigma[k] = curvature.data_sigma.empty() ? curvature.sigma[i] : curvature.data_sigma[i];
     if (model_sigma) out.model_sigma[k] = (*model_sigma)[k];
     const bool few_sweeps = curvature.data_sigma.empty() || curvature.sweeps < static_cast<int>(kMinSweepUnits);
-    out.sigma[k] = std::max({std::hypot(out.resampling_sigma[k], out.model_sigma[k]), out.start_spread[k],
-                             few_sweeps ? out.profile_half_width[k] : 0.0});
+    const double combined = std::hypot(out.resampling_sigma[k], out.model_sigma[k]);
+    const double profile_term = few_sweeps ? out.profile_half_width[k] : 0.0;
+    out.sigma[k] = std::max({combined, out.start_spread[k], profile_term});
+    // The term the maximum took (the combined one named by its larger part).
+    out.limited_by[k] = out.sigma[k] == profile_term && profile_term > combined ? SigmaSource::kFlatObjective
+                        : out.sigma[k] == out.start_spread[k] && out.start_spread[k] > combined
+                            ? SigmaSource::kDistinctOptima
+                        : out.model_sigma[k] > out.resampling_sigma[k] ? SigmaSource::kSensorModel
+                                                                       : SigmaSource::kData;
     out.poorly_constrained[k] =
         out.sigma[k] > (xi_param_is_angle(k) ? thresholds.sigma_deg : thresholds.sigma_m);
   }

@@ -29,6 +29,16 @@
 
 namespace liraco {
 
+// Which term of the maximum sets a parameter's sigma: what would narrow it.
+enum class SigmaSource {
+  kLocked,          // not estimated
+  kData,            // resampling: more (or more varied) data narrows it
+  kSensorModel,     // the sensor-model variants disagree: a bias more data of this kind keeps
+  kDistinctOptima,  // near-equal optima from different starts
+  kFlatObjective,   // the profile (few sweeps): the objective barely changes along it
+};
+const char* sigma_source_name(SigmaSource source);
+
 struct ReportedUncertainty {
   std::array<double, 6> sigma{};  // per xi entry; 0 for locked ones, inf: unbounded
   std::array<double, 6> curvature_sigma{};
@@ -37,6 +47,7 @@ struct ReportedUncertainty {
   std::array<double, 6> start_spread{};        // half the range of near-optimal start optima
   std::array<double, 6> profile_half_width{};  // profile_uncertainty.hpp; 0 when not computed
   std::array<bool, 6> poorly_constrained{};
+  std::array<SigmaSource, 6> limited_by{};  // kLocked for locked ones
   int near_optimal_starts = 0;  // starts within `tolerance` of the best, the best included
   double tolerance = 0.0;
   double profile_tolerance = 0.0;  // the profile's, 0 when not computed
