@@ -13,7 +13,7 @@ MotionCompensation motion_compensation_from_name(const std::string& name);  // t
 const char* motion_compensation_name(MotionCompensation mode);
 
 struct EngineSettings {
-  PrepareOptions prepare;  // prepare.restrainer and prepare.motion.compensate follow from the rest
+  PrepareOptions prepare;  // prepare.motion.compensate follows from motion_compensation and the data
   CostOptions cost;
   MotionCompensation motion_compensation = MotionCompensation::kAuto;
   // Throws std::invalid_argument naming the setting.
