@@ -66,6 +66,13 @@ bool take_engine_option(EngineSettings& engine, const std::string& name, const p
   else if (name == "v_th") engine.prepare.occupancy.v_threshold = value.cast<double>();
   else if (name == "w_th") engine.prepare.occupancy.w_threshold = value.cast<double>();
   else if (name == "ground_removal") engine.prepare.lidar.ground.enabled = value.cast<bool>();
+  else if (name == "max_range") engine.prepare.occupancy.max_range_m = value.cast<double>();
+  else if (name == "min_range") engine.prepare.occupancy.min_range_m = value.cast<double>();
+  else if (name == "vertical_beamwidth") engine.prepare.occupancy.vertical_beamwidth_deg = value.cast<double>();
+  else if (name == "horizontal_beamwidth") engine.prepare.occupancy.horizontal_beamwidth_deg = value.cast<double>();
+  else if (name == "beam_density_weighting") engine.prepare.lidar.beam_density_weighting = value.cast<bool>();
+  else if (name == "coverage_saturation") engine.cost.coverage.saturation_weight = value.cast<double>();
+  else if (name == "false_alarm_weight") engine.cost.coverage.false_alarm_weight = value.cast<double>();
   else return false;
   return true;
 }
@@ -220,7 +227,10 @@ PYBIND11_MODULE(liraco, m) {
            }),
            py::arg("dataset"),
            "Objective(dataset, objective='phi', restrainer='parabolic', index='auto', motion_compensation='auto',\n"
-           "          threads=0, lidar_time_offset_ms=0, v_th=..., w_th=..., ground_removal=True)")
+           "          threads=0, lidar_time_offset_ms=0, v_th=..., w_th=..., ground_removal=True,\n"
+           "          min_range=(the dataset's), max_range=100 [m] (the radar cells scored),\n"
+           "          vertical_beamwidth=1.8, horizontal_beamwidth=0.9 [deg], beam_density_weighting=False,\n"
+           "          coverage_saturation=0.3, false_alarm_weight=1.0)")
       .def("__call__", [](const PyObjective& o, const py::object& x) { return o.cost->objective(transform_of(x, o.mount)); },
            py::arg("T_or_xi"), "the objective's value at a 4x4 T_radar_lidar or an xi")
       .def("evaluate", [](const PyObjective& o, const py::object& x) {

@@ -46,6 +46,23 @@ def test_objective_equals_the_cli_cost(simulated):
     assert objective(np.array(xi)) == expected["objective_value"]
 
 
+def test_objective_takes_the_model_options_the_cli_does(simulated):
+    dataset = liraco.load_dataset(simulated)
+    xi = [0.1, -0.2, -2.0, 0.05, 0.02, 0.25]
+    options = {"vertical_beamwidth": 2.2, "horizontal_beamwidth": 1.2, "beam_density_weighting": True,
+               "coverage_saturation": 0.5, "false_alarm_weight": 0.7}
+    value = liraco.Objective(dataset, objective="coverage", **options).evaluate(np.array(xi))
+    expected = json.loads(cli("cost", simulated, "--xi", ",".join(map(repr, xi)), "--json", "--objective", "coverage",
+                              "--vertical-beamwidth", "2.2", "--horizontal-beamwidth", "1.2", "--beam-density-weighting",
+                              "--coverage-saturation", "0.5", "--false-alarm-weight", "0.7"))
+    assert value["phi"] == expected["phi"] and value["objective"] == expected["objective_value"]
+    assert value["phi"] != liraco.Objective(dataset).evaluate(np.array(xi))["phi"]
+    with pytest.raises(ValueError):
+        liraco.Objective(dataset, vertical_beamwidth=-1.0)
+    with pytest.raises(ValueError):
+        liraco.Objective(dataset, false_alarm_weight=float("nan"))
+
+
 @pytest.mark.skipif(not os.path.isdir(ORR), reason="the real ORR sample (../shared/data) is absent")
 def test_objective_equals_the_cli_cost_on_the_real_orr_sample():
     dataset = liraco.load_dataset(ORR)
@@ -104,3 +121,29 @@ def test_the_convexity_study_example_runs(simulated, tmp_path):
     done = subprocess.run([sys.executable, script, simulated, "--pair", "yaw:x", "--steps", "9", "--out", str(out)],
                           check=True, capture_output=True, text=True)
     assert "local maxima" in done.stdout and out.stat().st_size > 10000
+
+
+def test_the_height_bias_script_finds_each_curves_peak(simulated, tmp_path):
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "analysis", "height_bias.py")
+    out = tmp_path / "peaks.json"
+    subprocess.run([sys.executable, script, simulated, "--objectives", "phi", '{"objective": "coverage"}',
+                    "--params", "yaw,z", "--json", str(out)], check=True, capture_output=True, text=True)
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["setting"] for r in rows] == [{"objective": "phi"}, {"objective": "coverage"}]
+    dataset = liraco.load_dataset(simulated)
+    for row in rows:
+        objective = liraco.Objective(dataset, **row["setting"])
+        for param, k, step in (("yaw", 2, 0.1), ("z", 5, 0.02)):
+            offsets = np.arange(-15 if k == 5 else -12, 16 if k == 5 else 13) * step
+            values = []
+            for offset in offsets:
+                xi = list(dataset.truth_xi)
+                xi[k] += offset
+                values.append(objective(np.array(xi)))
+            best = offsets[int(np.argmax(values))]
+            assert row["peaks"][param] is not None and abs(row["peaks"][param] - best) <= 0.5 * step, (row, param, best)
+    bad = subprocess.run([sys.executable, script, simulated, "--params", "zz"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "unknown parameter 'zz'" in bad.stderr
+    bad = subprocess.run([sys.executable, script, simulated, "--objectives", '{"objective": "phi", "colour": 1}'],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "unknown option 'colour'" in bad.stderr
