@@ -247,9 +247,10 @@ PYBIND11_MODULE(liraco, m) {
         EngineSettings engine;
         const PipelineSettings pipeline = pipeline_settings(settings, engine);
         const MountRotation& mount = dataset->dataset.mount;
+        const Xi initial = xi_of(init, mount);  // reads a Python object: before the GIL is released
         DatasetCalibration result = [&] {
           py::gil_scoped_release release;
-          return calibrate_dataset(dataset->dataset, engine, mount, xi_of(init, mount), pipeline);
+          return calibrate_dataset(dataset->dataset, engine, mount, initial, pipeline);
         }();
         const nlohmann::json reading = {{"engine", {{"motion_compensation", result.engine.prepare.motion.compensate}}}};
         return json_to_python(calibration_record(dataset->dataset, mount, result, pipeline, "python", reading));

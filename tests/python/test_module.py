@@ -147,3 +147,14 @@ def test_the_height_bias_script_finds_each_curves_peak(simulated, tmp_path):
     bad = subprocess.run([sys.executable, script, simulated, "--objectives", '{"objective": "phi", "colour": 1}'],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "unknown option 'colour'" in bad.stderr
+
+
+def test_calibrate_as_the_first_call_of_a_process(simulated):
+    # The guess is read as a numpy array before the GIL is released: reading it first inside the
+    # released section imported numpy's C API without the GIL and crashed the interpreter.
+    code = ("import sys, numpy as np, liraco\n"
+            "d = liraco.load_dataset(sys.argv[1])\n"
+            "r = liraco.calibrate(d, np.array(d.truth_xi) + 0.1, starts=0, max_evals=60, profile=False, model_spread=False)\n"
+            "print(len(r['estimate']['xi']) if isinstance(r['estimate'], dict) else 'estimate')\n")
+    done = subprocess.run([sys.executable, "-c", code, simulated], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
