@@ -398,33 +398,39 @@ TEST(Trials, TheNoiseExperimentMovesTheTruthWithTheCloud) {
 }
 
 TEST(ProfileInterval, EndsWhereAnAnalyticProfileLeavesTheTolerance) {
-  // best(d) = 100 - d^2: within a floor of 99 for |d| <= 1. Steps 0.25, 0.5, 1, 2, 4, 8:
-  // 1 is the last within, 2 the first beyond, so the interval ends at 1.5 each way.
-  const auto quadratic = [](double d) { return 100.0 - d * d; };
-  const ProfileInterval q = profile_interval(quadratic, 0.25, 99.0, 6, 2.0);
-  EXPECT_DOUBLE_EQ(q.lower_offset, -1.5);
-  EXPECT_DOUBLE_EQ(q.upper_offset, 1.5);
+  // best(d) = 100 - 2 d^2: within a floor of 99 for |d| <= 1/sqrt(2). Steps 0.25, 0.5, 1, 2, 4,
+  // 8: 0.5 is the last within, 1 the first beyond; the crossing, interpolated in the square root
+  // of the drop, is exact for a quadratic (halfway between the steps would say 0.75).
+  const auto quadratic = [](double d) { return 100.0 - 2.0 * d * d; };
+  const ProfileInterval q = profile_interval(quadratic, 0.25, 100.0, 99.0, 6, 2.0);
+  EXPECT_NEAR(q.lower_offset, -std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(q.upper_offset, std::sqrt(0.5), 1e-12);
   EXPECT_FALSE(q.open_lower || q.open_upper);
+  // Steeper than the first step: 100 - 100 d^2 leaves the floor at 0.1, inside the first step
+  // (0.25), and the interval says so (halfway between 0 and the first step would say 0.125).
+  const ProfileInterval steep = profile_interval([](double d) { return 100.0 - 100.0 * d * d; }, 0.25, 100.0, 99.0, 6, 2.0);
+  EXPECT_NEAR(steep.upper_offset, 0.1, 1e-12);
+  EXPECT_NEAR(steep.lower_offset, -0.1, 1e-12);
   // A second basin as good at +8 (the farthest step) widens the upper side to reach it.
-  const auto two_basins = [](double d) { return std::max(100.0 - d * d, 100.0 - (d - 8.0) * (d - 8.0)); };
-  const ProfileInterval b = profile_interval(two_basins, 0.25, 99.0, 6, 2.0);
+  const auto two_basins = [](double d) { return std::max(100.0 - 2.0 * d * d, 100.0 - (d - 8.0) * (d - 8.0)); };
+  const ProfileInterval b = profile_interval(two_basins, 0.25, 100.0, 99.0, 6, 2.0);
   EXPECT_DOUBLE_EQ(b.upper_offset, 8.0);
-  EXPECT_DOUBLE_EQ(b.lower_offset, -1.5);
-  EXPECT_DOUBLE_EQ(b.half_width(), 4.75);
+  EXPECT_NEAR(b.lower_offset, -std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(b.half_width(), 0.5 * (8.0 + std::sqrt(0.5)), 1e-12);
   // Flat: open on both sides at the last step.
-  const ProfileInterval f = profile_interval([](double) { return 100.0; }, 0.25, 99.0, 6, 2.0);
+  const ProfileInterval f = profile_interval([](double) { return 100.0; }, 0.25, 100.0, 99.0, 6, 2.0);
   EXPECT_TRUE(f.open_lower && f.open_upper);
   EXPECT_DOUBLE_EQ(f.upper_offset, 8.0);
 }
 
 TEST(ProfileInterval, SquareRootTwoStepsProbeEveryOtherStepPastTheFirstFailure) {
-  // Steps 0.25 sqrt(2)^i, i < 11 (0.25 .. 8). Floor 98.5: |d| <= 1.22 is within, so 1 is the
-  // last step within and sqrt(2) the first beyond; the interval ends halfway between them.
+  // Steps 0.25 sqrt(2)^i, i < 11 (0.25 .. 8). Floor 98.5: |d| <= sqrt(1.5) is within, so 1 is
+  // the last step within and sqrt(2) the first beyond; the interval ends at the crossing.
   const double root2 = std::sqrt(2.0);
   const auto quadratic = [](double d) { return 100.0 - d * d; };
-  const ProfileInterval q = profile_interval(quadratic, 0.25, 98.5, 11, root2);
-  EXPECT_NEAR(q.upper_offset, 0.5 * (1.0 + root2), 1e-12);
-  EXPECT_NEAR(q.lower_offset, -0.5 * (1.0 + root2), 1e-12);
+  const ProfileInterval q = profile_interval(quadratic, 0.25, 100.0, 98.5, 11, root2);
+  EXPECT_NEAR(q.upper_offset, std::sqrt(1.5), 1e-12);
+  EXPECT_NEAR(q.lower_offset, -std::sqrt(1.5), 1e-12);
   // A second basin around -4 sqrt(2) (step 9): the probes after the failure at step 5 are steps
   // 7, 9 and 10; step 9 lands in it, step 10 (8) does not.
   const double basin = -0.25 * std::pow(root2, 9);
@@ -433,9 +439,9 @@ TEST(ProfileInterval, SquareRootTwoStepsProbeEveryOtherStepPastTheFirstFailure) 
     asked.push_back(d);
     return std::max(100.0 - d * d, 100.0 - 4.0 * (d - basin) * (d - basin));
   };
-  const ProfileInterval b = profile_interval(two_basins, 0.25, 98.5, 11, root2);
+  const ProfileInterval b = profile_interval(two_basins, 0.25, 100.0, 98.5, 11, root2);
   EXPECT_NEAR(b.lower_offset, basin, 1e-12);
-  EXPECT_NEAR(b.upper_offset, 0.5 * (1.0 + root2), 1e-12);
+  EXPECT_NEAR(b.upper_offset, std::sqrt(1.5), 1e-12);
   const std::vector<double> lower_side(asked.begin(), asked.begin() + 9);  // steps 0..5, then 7, 9, 10
   ASSERT_EQ(lower_side.size(), 9u);
   EXPECT_NEAR(lower_side[6], -0.25 * std::pow(root2, 7), 1e-12);

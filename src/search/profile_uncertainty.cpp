@@ -38,17 +38,32 @@ double profile_point(const ExtrinsicObjective& cost, const MountRotation& mount,
   return refined.objective;
 }
 
+// Where the profile crosses the floor between an offset within the tolerance (drop_within below
+// the peak) and the next one beyond it (drop_beyond): the square root of the drop is linear in the
+// offset near a quadratic peak, so the crossing is interpolated there -- exact for a quadratic
+// profile, where halfway between the steps was off by up to half a step (a first step already
+// beyond the floor gave half of it, however steep the profile).
+double floor_crossing(double within, double drop_within, double beyond, double drop_beyond, double drop_at_floor) {
+  const double a = std::sqrt(std::max(drop_within, 0.0));
+  const double b = std::sqrt(drop_beyond);
+  const double f = std::sqrt(drop_at_floor);
+  if (!(b > a)) return beyond;
+  return within + (beyond - within) * std::clamp((f - a) / (b - a), 0.0, 1.0);
+}
+
 // One side of an interval (direction +-1): the offset where the profile leaves the tolerance.
 double profile_side(const std::function<double(double)>& best_at, double first_step, double growth, double direction,
-                    double floor, int steps, bool& open) {
-  double last_within = 0.0, reach = 0.0;
+                    double peak, double floor, int steps, bool& open) {
+  double last_within = 0.0, drop_within = 0.0, reach = 0.0;
   int i = 0;
   for (double step = first_step; i < steps; ++i, step *= growth) {
-    if (best_at(direction * step) < floor) {
-      reach = 0.5 * (last_within + step);
+    const double value = best_at(direction * step);
+    if (value < floor) {
+      reach = floor_crossing(last_within, drop_within, step, peak - value, peak - floor);
       break;
     }
     last_within = step;
+    drop_within = peak - value;
   }
   if (i == steps) {
     open = true;
@@ -66,11 +81,11 @@ double profile_side(const std::function<double(double)>& best_at, double first_s
 
 }  // namespace
 
-ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor,
-                                 int steps, double growth) {
+ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double peak,
+                                 double floor, int steps, double growth) {
   ProfileInterval interval;
-  interval.lower_offset = profile_side(best_at, first_step, growth, -1.0, floor, steps, interval.open_lower);
-  interval.upper_offset = profile_side(best_at, first_step, growth, +1.0, floor, steps, interval.open_upper);
+  interval.lower_offset = profile_side(best_at, first_step, growth, -1.0, peak, floor, steps, interval.open_lower);
+  interval.upper_offset = profile_side(best_at, first_step, growth, +1.0, peak, floor, steps, interval.open_upper);
   return interval;
 }
 
@@ -100,7 +115,7 @@ ProfileResult profile_intervals(const ExtrinsicObjective& cost, const MountRotat
       return profile_point(cost, mount, xi, warm, k, offset, calibration, options, own);
     };
     const double first = xi_param_is_angle(k) ? options.first_step_deg : options.first_step_m;
-    const ProfileInterval interval = profile_interval(best_at, first, floor, options.steps, options.growth);
+    const ProfileInterval interval = profile_interval(best_at, first, peak, floor, options.steps, options.growth);
     std::vector<double> out{interval.lower_offset, interval.upper_offset, interval.open_lower ? 1.0 : 0.0,
                             interval.open_upper ? 1.0 : 0.0, static_cast<double>(own.evaluations), own.better_objective};
     out.insert(out.end(), own.better_xi.begin(), own.better_xi.end());

@@ -7,7 +7,8 @@
 // Each parameter is stepped out both ways in steps growing by sqrt(2) (0.25 .. 8 deg; 0.05 ..
 // 1.6 m), held there while the other free parameters are refined locally from the previous
 // step's solution on that side (continuation: the profile follows a ridge as it bends); the interval
-// ends halfway between the last step within the tolerance and the first beyond it, or at the
+// ends where the profile crosses the floor between the last step within the tolerance and the
+// first beyond it (interpolated in the square root of the drop: exact for a quadratic), or at the
 // farthest step back within it (probed past the first failure at every other step and the
 // last) -- a separate basin as good as the optimum.
 #include <array>
@@ -47,10 +48,10 @@ struct ProfileResult {
 };
 
 // One parameter's interval from `best_at(offset)`, the best objective with the parameter held at
-// that offset from the optimum: steps first_step * growth^i, i < steps, each way; `floor` is
-// the lowest objective still within the tolerance.
-ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double floor, int steps,
-                                 double growth);
+// that offset from the optimum (`peak` at 0): steps first_step * growth^i, i < steps, each way;
+// `floor` is the lowest objective still within the tolerance.
+ProfileInterval profile_interval(const std::function<double(double)>& best_at, double first_step, double peak,
+                                 double floor, int steps, double growth);
 
 // The tolerance is twice the cost's own roughness at the peak (the curvature fit's residual RMS,
 // as a share of the peak), within 1% .. 5%: differences below it are noise, not information.
