@@ -1,8 +1,15 @@
 #!/usr/bin/env python3
 """Per run of a `liraco study` file (a world x radar variant): each parameter's errors against
-the sigma calibrate reported, with the +-2 sigma band and the bars; and the family's table
-(error mean (std), RMS error, median sigma, truth within 2 sigma, flagged, within the bars) as
-Markdown for docs/accuracy.md."""
+the sigma calibrate reported, with the +-2 sigma band and the bars; and the family's tables as
+Markdown for docs/accuracy.md: per run error mean (std) / median sigma, truth within 2 sigma and
+flags, with the run's verdict against the bars; over all runs the RMS error, median sigma, their
+ratio, truth within 2 sigma, flagged and within the bars.
+
+A run's verdict: "bars" when at least 90% of its trials are within the bars in every parameter;
+"flags" when, instead, in every trial each of roll, pitch and t_z is flagged with its error within
+2 sigma or is within its bar, and yaw, t_x and t_y are unflagged and within theirs (the data
+cannot tell the height, and calibrate says so); "no" otherwise. A trial's parameter is flagged
+when its sigma exceeds the POORLY CONSTRAINED threshold (0.3 deg / 0.05 m)."""
 import argparse
 
 import h5py
@@ -19,8 +26,46 @@ def runs(f):
         yield name, group.attrs, error, sigma
 
 
+FLAG_THRESHOLD = np.array([0.3, 0.3, 0.3, 0.05, 0.05, 0.05])
+HEIGHT = [0, 1, 5]
+PLANAR = [2, 3, 4]
+
+
+def verdict(error, sigma, bars):
+    within_bars = np.abs(error) <= bars
+    if within_bars.all(axis=1).mean() >= 0.9:
+        return "bars"
+    flagged = sigma > FLAG_THRESHOLD
+    covered = np.abs(error) <= 2 * sigma
+    height_ok = (flagged[:, HEIGHT] & covered[:, HEIGHT]) | within_bars[:, HEIGHT]
+    planar_ok = ~flagged[:, PLANAR] & within_bars[:, PLANAR]
+    return "flags" if height_ok.all() and planar_ok.all() else "no"
+
+
+def totals(f, bars):
+    data = list(runs(f))
+    error = np.concatenate([d[2] for d in data])
+    sigma = np.concatenate([d[3] for d in data])
+    rms = np.sqrt((error ** 2).mean(axis=0))
+    median = np.median(sigma, axis=0)
+    n = len(error)
+    lines = [f"| over the {n} calibrations | " + " | ".join(XI_NAMES) + " |", "|---|" + "---|" * len(XI_NAMES)]
+    lines.append("| RMS error | " + " | ".join(f"{v:.4f}" for v in rms) + " |")
+    lines.append("| median sigma | " + " | ".join(f"{v:.4f}" for v in median) + " |")
+    lines.append("| median sigma / RMS error | " + " | ".join(f"{m / r:.1f}" if r > 0 else "-" for m, r in zip(median, rms)) + " |")
+    lines.append("| truth within 2 sigma | " + " | ".join(f"{int(v)} of {n}" for v in (np.abs(error) <= 2 * sigma).sum(axis=0)) + " |")
+    lines.append("| flagged | " + " | ".join(str(int(v)) for v in (sigma > FLAG_THRESHOLD).sum(axis=0)) + " |")
+    lines.append("| within the bars | " + " | ".join(str(int(v)) for v in (np.abs(error) <= bars).sum(axis=0)) + " |")
+    verdicts = [verdict(d[2], d[3], bars) for d in data]
+    lines.append("")
+    lines.append(f"Runs meeting the bars: {verdicts.count('bars')} of {len(verdicts)}; flagging honestly instead: "
+                 f"{verdicts.count('flags')}; neither: {verdicts.count('no')}.")
+    return "\n".join(lines) + "\n"
+
+
 def table(f):
-    rows = ["| run | radar | " + " | ".join(XI_NAMES) + " |", "|---|---|" + "---|" * len(XI_NAMES)]
+    bars = f.attrs["success_tolerance"]
+    rows = ["| run | radar | " + " | ".join(XI_NAMES) + " | verdict |", "|---|---|" + "---|" * (len(XI_NAMES) + 1)]
     total_within = np.zeros(6)
     total = 0
     for name, attrs, error, sigma in runs(f):
@@ -29,11 +74,11 @@ def table(f):
         cells = [f"{error[:, k].mean():+.3f} ({error[:, k].std():.3f}) / {np.median(sigma[:, k]):.3f}, "
                  f"{within[k]}/{len(error)} in 2s, {int(flagged[k])} flagged" for k in range(6)]
         radar = attrs["radar"].decode() if isinstance(attrs["radar"], bytes) else str(attrs["radar"])
-        rows.append(f"| {name} | {radar} | " + " | ".join(cells) + " |")
+        rows.append(f"| {name} | {radar} | " + " | ".join(cells) + f" | {verdict(error, sigma, bars)} |")
         total_within += within
         total += len(error)
-    rows.append("| all | | " + " | ".join(f"{int(w)}/{total} within 2 sigma" for w in total_within) + " |")
-    return "\n".join(rows) + "\n"
+    rows.append("| all | | " + " | ".join(f"{int(w)}/{total} within 2 sigma" for w in total_within) + " | |")
+    return "\n".join(rows) + "\n\n" + totals(f, bars)
 
 
 def main():

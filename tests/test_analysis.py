@@ -94,10 +94,17 @@ try:
     check_image(os.path.join(figures, "study.png"), 800, 1500)
     with open(os.path.join(figures, "study.md")) as handle:
         rows = handle.read().splitlines()
-    ok = len(rows) == 7 and all(any(r.startswith(f"| {run} |") for r in rows) for run in ["urban_v1", "urban-2_v2"]) \
-        and "within 2 sigma" in rows[-1]
+    all_row = next((i for i, r in enumerate(rows) if r.startswith("| all |")), -1)
+    totals_within = next((r for r in rows if r.startswith("| truth within 2 sigma |")), "")
+    verdicts = next((r for r in rows if r.startswith("Runs meeting the bars:")), "")
+    counted = [int(w) for w in verdicts.replace(";", " ").replace(".", " ").split() if w.isdigit()]
+    ok = all_row == 6 and all(any(r.startswith(f"| {run} |") for r in rows) for run in ["urban_v1", "urban-2_v2"]) \
+        and [c.split("/")[0].strip() for c in rows[all_row].split("|")[3:9]] == [c.split(" of ")[0].strip() for c in totals_within.split("|")[2:8]] \
+        and len(counted) == 4 and counted[1] == 4 and counted[0] + counted[2] + counted[3] == 4 \
+        and all(r.rstrip().endswith(("| bars |", "| flags |", "| no |")) for r in rows[2:6])
     failures += 0 if ok else 1
-    print(f"{'ok' if ok else 'FAIL'}: study.md has a row per world x variant and the family's total")
+    print(f"{'ok' if ok else 'FAIL'}: study.md has a row per world x variant with its verdict, the family's total "
+          f"and the totals table agreeing with it")
     run(liraco, "compare", data, "--trials", "2", "--starts", "0", "--max-evals", "60", "--lock", "roll,pitch,z",
         "--out", os.path.join(result, "compare"))
     run(python, os.path.join(analysis, "compare.py"), os.path.join(result, "compare", "compare.h5"), "--out",
