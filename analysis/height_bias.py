@@ -19,15 +19,12 @@ import numpy as np
 
 import liraco
 
-NAMES = ["roll", "pitch", "yaw", "x", "y", "z"]
-
-
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("datasets", nargs="+", help="dataset folders with ground truth")
     parser.add_argument("--objectives", nargs="+", default=["phi", "normalised", "coverage"],
                         help="objective names or JSON objects of liraco.Objective options")
-    parser.add_argument("--params", default="roll,pitch,z", help="comma-separated: roll,pitch,yaw,x,y,z")
+    parser.add_argument("--params", default="roll,pitch,z", help="comma-separated: roll,pitch,yaw,x,y,z,time")
     parser.add_argument("--range-deg", type=float, default=1.2, help="half-width of the angle curves [deg]")
     parser.add_argument("--step-deg", type=float, default=0.1)
     parser.add_argument("--range-m", type=float, default=0.3, help="half-width of the translation curves [m]")
@@ -35,9 +32,6 @@ def parse_args(argv):
     parser.add_argument("--json", help="write every peak here")
     args = parser.parse_args(argv)
     args.params = [p.strip() for p in args.params.split(",")]
-    for p in args.params:
-        if p not in NAMES:
-            parser.error(f"--params: unknown parameter '{p}' (one of {','.join(NAMES)})")
     for value, name in ((args.range_deg, "--range-deg"), (args.step_deg, "--step-deg"), (args.range_m, "--range-m"),
                         (args.step_m, "--step-m")):
         if not (math.isfinite(value) and value > 0):
@@ -71,23 +65,14 @@ def peak_offset(offsets, values):
     return float(offsets[i] + shift * (offsets[1] - offsets[0]))
 
 
-def curve_offsets(param, args):
-    half, step = (args.range_deg, args.step_deg) if NAMES.index(param) < 3 else (args.range_m, args.step_m)
-    n = int(round(half / step))
-    return np.arange(-n, n + 1) * step
-
-
 def peaks_of(objective, truth, args):
+    """The 1-D curves through the truth, as `liraco landscape --curves` samples them."""
+    curves = liraco.landscape(objective, np.array(truth), curves=",".join(args.params), curve_range_deg=args.range_deg,
+                              curve_step_deg=args.step_deg, curve_range_m=args.range_m, curve_step_m=args.step_m)
     out = {}
-    for param in args.params:
-        k = NAMES.index(param)
-        offsets = curve_offsets(param, args)
-        values = []
-        for offset in offsets:
-            xi = list(truth)
-            xi[k] += offset
-            values.append(objective(np.array(xi)))
-        out[param] = peak_offset(offsets, values)
+    for param, curve in zip(args.params, curves.values()):
+        axis = curve["axes"][0]
+        out[param] = peak_offset(axis - axis[len(axis) // 2], curve["objective"])
     return out
 
 
@@ -106,7 +91,11 @@ def main(argv):
             except (ValueError, TypeError) as error:
                 print(f"--objectives {json.dumps(setting)}: {error}", file=sys.stderr)
                 return 2
-            peaks = peaks_of(objective, truth, args)
+            try:
+                peaks = peaks_of(objective, truth, args)
+            except ValueError as error:
+                print(f"--params: {error}", file=sys.stderr)
+                return 2
             rows.append({"dataset": path, "setting": setting, "peaks": peaks})
             text = "  ".join(f"{p} {'beyond' if v is None else f'{v:+.3f}'}" for p, v in peaks.items())
             print(f"{path}  {json.dumps(setting)}  {text}", flush=True)
