@@ -18,34 +18,42 @@ import numpy as np
 from liraco_plot import XI_NAMES, plt, save, write_atomically
 
 
-def runs(f):
-    for name in sorted(f["runs"]):
-        group = f["runs"][name]
-        error = group["end_xi"][...] - group["truth_xi"][...]
-        sigma = group["reported_sigma"][...]
-        yield name, group.attrs, error, sigma
-
-
+# calibrate's POORLY CONSTRAINED threshold (deg for angles, m for translations); each run's flag
+# counts in the file are checked against it, so a file made with another threshold is refused.
 FLAG_THRESHOLD = np.array([0.3, 0.3, 0.3, 0.05, 0.05, 0.05])
 HEIGHT = [0, 1, 5]
 PLANAR = [2, 3, 4]
 
 
-def verdict(error, sigma, bars):
+def runs(f, path):
+    """Per run: name, radar, errors, sigmas and per-trial flags (trials x 6 each)."""
+    out = []
+    for name in sorted(f["runs"]):
+        group = f["runs"][name]
+        error = group["end_xi"][...] - group["truth_xi"][...]
+        sigma = group["reported_sigma"][...]
+        flagged = sigma > FLAG_THRESHOLD
+        if not np.array_equal(flagged.sum(axis=0), group.attrs["flagged"]):
+            raise SystemExit(f"{path}: run {name}'s flags are not sigma > 0.3 deg / 0.05 m (another threshold?)")
+        radar = group.attrs["radar"]
+        out.append((name, radar.decode() if isinstance(radar, bytes) else str(radar), error, sigma, flagged))
+    return out
+
+
+def verdict(error, sigma, flagged, bars):
     within_bars = np.abs(error) <= bars
     if within_bars.all(axis=1).mean() >= 0.9:
         return "bars"
-    flagged = sigma > FLAG_THRESHOLD
     covered = np.abs(error) <= 2 * sigma
     height_ok = (flagged[:, HEIGHT] & covered[:, HEIGHT]) | within_bars[:, HEIGHT]
     planar_ok = ~flagged[:, PLANAR] & within_bars[:, PLANAR]
     return "flags" if height_ok.all() and planar_ok.all() else "no"
 
 
-def totals(f, bars):
-    data = list(runs(f))
+def totals(data, bars):
     error = np.concatenate([d[2] for d in data])
     sigma = np.concatenate([d[3] for d in data])
+    flagged = np.concatenate([d[4] for d in data])
     rms = np.sqrt((error ** 2).mean(axis=0))
     median = np.median(sigma, axis=0)
     n = len(error)
@@ -54,31 +62,28 @@ def totals(f, bars):
     lines.append("| median sigma | " + " | ".join(f"{v:.4f}" for v in median) + " |")
     lines.append("| median sigma / RMS error | " + " | ".join(f"{m / r:.1f}" if r > 0 else "-" for m, r in zip(median, rms)) + " |")
     lines.append("| truth within 2 sigma | " + " | ".join(f"{int(v)} of {n}" for v in (np.abs(error) <= 2 * sigma).sum(axis=0)) + " |")
-    lines.append("| flagged | " + " | ".join(str(int(v)) for v in (sigma > FLAG_THRESHOLD).sum(axis=0)) + " |")
+    lines.append("| flagged | " + " | ".join(str(int(v)) for v in flagged.sum(axis=0)) + " |")
     lines.append("| within the bars | " + " | ".join(str(int(v)) for v in (np.abs(error) <= bars).sum(axis=0)) + " |")
-    verdicts = [verdict(d[2], d[3], bars) for d in data]
+    verdicts = [verdict(d[2], d[3], d[4], bars) for d in data]
     lines.append("")
     lines.append(f"Runs meeting the bars: {verdicts.count('bars')} of {len(verdicts)}; flagging honestly instead: "
                  f"{verdicts.count('flags')}; neither: {verdicts.count('no')}.")
     return "\n".join(lines) + "\n"
 
 
-def table(f):
-    bars = f.attrs["success_tolerance"]
+def table(data, bars):
     rows = ["| run | radar | " + " | ".join(XI_NAMES) + " | verdict |", "|---|---|" + "---|" * (len(XI_NAMES) + 1)]
     total_within = np.zeros(6)
     total = 0
-    for name, attrs, error, sigma in runs(f):
+    for name, radar, error, sigma, flagged in data:
         within = (np.abs(error) <= 2 * sigma).sum(axis=0)
-        flagged = attrs["flagged"]
         cells = [f"{error[:, k].mean():+.3f} ({error[:, k].std():.3f}) / {np.median(sigma[:, k]):.3f}, "
-                 f"{within[k]}/{len(error)} in 2s, {int(flagged[k])} flagged" for k in range(6)]
-        radar = attrs["radar"].decode() if isinstance(attrs["radar"], bytes) else str(attrs["radar"])
-        rows.append(f"| {name} | {radar} | " + " | ".join(cells) + f" | {verdict(error, sigma, bars)} |")
+                 f"{within[k]}/{len(error)} in 2s, {int(flagged[:, k].sum())} flagged" for k in range(6)]
+        rows.append(f"| {name} | {radar} | " + " | ".join(cells) + f" | {verdict(error, sigma, flagged, bars)} |")
         total_within += within
         total += len(error)
     rows.append("| all | | " + " | ".join(f"{int(w)}/{total} within 2 sigma" for w in total_within) + " | |")
-    return "\n".join(rows) + "\n\n" + totals(f, bars)
+    return "\n".join(rows) + "\n\n" + totals(data, bars)
 
 
 def main():
@@ -91,12 +96,12 @@ def main():
         if "runs" not in f or not len(f["runs"]):
             raise SystemExit(f"{args.study}: no /runs (not a liraco study file)")
         bars = f.attrs["success_tolerance"]
-        data = list(runs(f))
-        text = table(f)
+        data = runs(f, args.study)
+    text = table(data, bars)
     figure, axes = plt.subplots(2, 3, figsize=(15, 8))
     for k, name in enumerate(XI_NAMES):
         axis = axes.flat[k]
-        for r, (run, _, error, sigma) in enumerate(data):
+        for r, (run, _, error, sigma, _) in enumerate(data):
             x = np.full(len(error), r, dtype=float)
             axis.errorbar(x, error[:, k], yerr=2 * np.where(np.isfinite(sigma[:, k]), sigma[:, k], np.nan), fmt="o",
                           ms=4, capsize=3)
