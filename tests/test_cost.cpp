@@ -119,6 +119,49 @@ TEST(Cost, MatchesABruteForcePerPointSum) {
   }
 }
 
+// The kernel guesses each point's row from a single-precision angle and leaves every point within
+// kFastAngleFloatSafeRad of a row edge to the exact lookup: points on, and 1e-9 .. 1e-4 rad either
+// side of, every edge of a sweep whose rows alternate between occupied and empty score as the
+// exact per-point reference says, under a pose that turns and shifts them.
+TEST(Cost, PointsBesideRowEdgesScoreAsTheExactReference) {
+  constexpr double kSpacingRad = 2 * kPi / 400;
+  PreparedFrame frame = test::polar_frame_of_walls([](double azimuth_rad) {
+    const long row = std::lround(std::fmod(azimuth_rad + 4 * kPi, 2 * kPi) / kSpacingRad);
+    return row % 2 == 0 ? std::vector<double>{8.05, 30.05, 37.55} : std::vector<double>{};
+  });
+  const OccupancyGrid& grid = *frame.grid;
+  const Eigen::Isometry3d T = T_from_xi({0.0, 0.0, 17.0, 0.3, -0.2, 0.0}, mount_from_name("identity"));
+  const Eigen::Isometry3d lidar_of_radar = T.inverse();
+  for (int row = 0; row < grid.num_rows; ++row)
+    for (double delta :
+         {0.0, 1e-9, -1e-9, 1e-7, -1e-7, 1e-6, -1e-6, 3e-6, -3e-6, 1e-5, -1e-5, 2e-5, -2e-5, 1e-4, -1e-4})
+      for (double range_m : {8.05, 30.05, 37.55}) {
+        const double a = grid.row_centre_rad[row] - grid.half_horizontal_rad + delta;
+        const Eigen::Vector3d p = lidar_of_radar * Eigen::Vector3d(range_m * std::cos(a), range_m * std::sin(a), 0.01);
+        frame.x_m.push_back(static_cast<float>(p.x()));
+        frame.y_m.push_back(static_cast<float>(p.y()));
+        frame.z_m.push_back(static_cast<float>(p.z()));
+      }
+  double phi = 0.0;
+  std::int64_t contained = 0;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+    const Containment c = test::reference_locate(grid, p.x(), p.y(), p.z());
+    const double s = p.z() / (std::hypot(p.x(), p.y()) * grid.tan_half_vertical);
+    phi += (1.0 - s * s) * c.weight;
+    contained += c.weight != 0.0f;
+  }
+  ASSERT_GT(contained, 2000);
+  ASSERT_LT(contained, static_cast<std::int64_t>(frame.size()) - 2000);
+  for (IndexKind kind : {IndexKind::kPolar, IndexKind::kEmbree}) {
+    PreparedFrame indexed = frame;
+    indexed.index = make_containment_index(grid, kind);
+    const CostValue value = CostFunction({indexed}, {Restrainer::kParabolic, Objective::kPhi, {}, 1}).evaluate(T);
+    EXPECT_EQ(value.contained_points, contained) << index_kind_name(kind);
+    EXPECT_NEAR(value.phi, phi, 1e-9 * phi) << index_kind_name(kind);
+  }
+}
+
 TEST(Cost, IdenticalForOneAndTwoThreads) {
   const std::vector<PreparedFrame> frames = synthetic_frames(IndexKind::kEmbree);
   SeededRandom random(4);

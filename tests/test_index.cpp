@@ -329,6 +329,30 @@ TEST(PolarPoint, FastAtan2IsWithinItsBound) {
   EXPECT_EQ(fast_atan2(0.0, 0.0), std::atan2(0.0, 0.0));
 }
 
+// The cost kernel's row guess: single precision, from double inputs rounded to float, over every
+// octant, near the octant and pi/8 boundaries, and over the magnitudes it is used for.
+TEST(PolarPoint, SinglePrecisionAtan2IsWithinItsBound) {
+  SeededRandom random(29);
+  double worst = 0.0;
+  const auto check = [&](double y, double x) {
+    worst = std::max(worst, std::abs(static_cast<double>(fast_atan2f(static_cast<float>(y), static_cast<float>(x))) -
+                                     std::atan2(y, x)));
+  };
+  for (int i = 0; i < 400000; ++i) {
+    const double a = random.uniform(-kPi, kPi), r = std::pow(10.0, random.uniform(-19.5, 29.5));
+    check(r * std::sin(a), r * std::cos(a));
+  }
+  for (int octant = -8; octant <= 8; ++octant)
+    for (double offset : {-1e-7, -1e-12, 0.0, 1e-12, 1e-7}) {
+      const double a = octant * kPi / 8 + offset;
+      check(std::sin(a), std::cos(a));
+      check(50 * std::sin(a), 50 * std::cos(a));
+    }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(1e-6, kFastAngleFloatSafeRad / 5) << "the kernel's edge margin must stay well above the error";
+  EXPECT_EQ(fast_atan2f(0.0f, 0.0f), 0.0f);
+}
+
 TEST(PolarPoint, FastRowLookupEqualsTheExactOne) {
   for (double beamwidth_deg : {0.9, 0.6}) {
     OccupancyOptions options;

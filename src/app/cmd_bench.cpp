@@ -143,7 +143,8 @@ bool wanted(const BenchCli& cli, BenchIndex which) {
 }
 
 void print_row(const nlohmann::json& row) {
-  std::cout << std::left << std::setw(40) << row["workload"].get<std::string>() << std::setw(14)
+  const std::string workload = row["workload"].get<std::string>();
+  std::cout << std::left << std::setw(40) << (workload.size() < 40 ? workload : workload + ' ') << std::setw(14)
             << row["index"].get<std::string>() << std::right << std::setw(4) << row["threads"].get<int>() << std::setw(10)
             << row["points"].get<std::size_t>() << std::fixed << std::setprecision(1) << std::setw(12)
             << row["evaluations_per_s"].get<double>() << std::setprecision(2) << std::setw(10)

@@ -18,6 +18,28 @@ struct NoCells {
   void empty(const NearBandBatch&, std::size_t, double) {}
 };
 
+// Frusta as recorded on a regular sweep (the polar index): the cell's weight read in the same loop
+// as the sums, so its loads overlap their additions; the same sums in the same order as below.
+inline void sum_regular(const OccupancyGrid& grid, const NearBandBatch& batch, std::size_t points,
+                        CostValue& sum) {
+  const std::size_t bins = static_cast<std::size_t>(grid.num_bins);
+  for (std::size_t k = 0; k < points; ++k) {
+    const bool in_band = batch.bin[k] >= 0;
+    int row = batch.row[k];
+    if (row == BandSample::kRowUnknown && in_band) [[unlikely]]
+      row = regular_row_of(grid, batch.x[k], batch.y[k]);
+    const bool found = in_band & (row >= 0);
+    const std::size_t cell =
+        found ? static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(batch.bin[k]) : 0;
+    const float weight = found ? grid.weight_of_cell(cell) : 0.0f;
+    const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
+    sum.band_weight += h;
+    sum.band_points += in_band;
+    sum.phi += h * weight;
+    sum.contained_points += weight != 0.0f;
+  }
+}
+
 // Frusta as recorded: the index answers the in-band points of each batch at once.
 template <typename Cells>
 CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
@@ -26,8 +48,16 @@ CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, 
   const ContainmentIndex& index = *frame.index;
   CostValue sum;
   float weight[kBlockPoints];
+  const bool polar = index.reads_grid_directly();
+  const OccupancyGrid& grid = *frame.grid;
   for_each_batch(frame, groups, begin, end, R, t, restrainer,
                  [&](const NearBandBatch& batch, std::size_t points) {
+                   if constexpr (std::is_same_v<Cells, NoCells>) {
+                     if (polar) {
+                       sum_regular(grid, batch, points, sum);
+                       return;
+                     }
+                   }
                    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
                    if constexpr (std::is_same_v<Cells, NoCells>) {
                      // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).

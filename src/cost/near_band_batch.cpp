@@ -10,7 +10,12 @@ namespace {
 template <Restrainer kRestrainer>
 __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n,
                                                           const BatchConstants& c) {
-  constexpr double kTwoPi = 2.0 * kPi, kSafeRad = 1e-8;
+  constexpr double kTwoPi = 2.0 * kPi, kSafeRad = kFastAngleFloatSafeRad;
+  // The row guess's angle in single precision, in a loop of its own (inside the double loop the
+  // mixed widths cost more than they save); within kSafeRad of an edge the exact lookup decides.
+  float azimuth[kBlockPoints];
+  for (std::size_t k = 0; k < n; ++k)
+    azimuth[k] = fast_atan2f(static_cast<float>(b.y[k]), static_cast<float>(b.x[k]));
   for (std::size_t k = 0; k < n; ++k) {
     const double x = b.x[k], y = b.y[k], z = b.z[k];
     const double r2 = x * x + y * y;
@@ -19,8 +24,9 @@ __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std:
     const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
     b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
     b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
-    const double angle = fast_atan2(y, x);
-    const bool zero_direction = std::abs(x) == 0.0 && std::abs(y) == 0.0;
+    const double angle = azimuth[k];
+    const double larger = std::abs(x) > std::abs(y) ? std::abs(x) : std::abs(y);
+    const bool outside_float_range = !(larger >= 1e-20) | !(larger <= 1e30);
     double past = angle - c.first_row_lower_rad;
     past = past < 0.0 ? past + kTwoPi : past;
     past = past < 0.0 ? past + kTwoPi : past;
@@ -30,7 +36,7 @@ __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std:
     const double within = past - row_real * c.spacing_rad;
     const bool near_edge = (within < kSafeRad) | (within > c.spacing_rad - kSafeRad) |
                            (std::abs(within - c.beam_width_rad) < kSafeRad) | (past > kTwoPi - kSafeRad) |
-                           zero_direction;
+                           outside_float_range;
     const double row_clamped = row_real >= c.num_rows ? 0.0 : row_real;
     const double past_lower = (u - row_clamped) * c.spacing_rad;
     const double row = near_edge ? -2.0 : past_lower < c.beam_width_rad ? row_clamped : -1.0;

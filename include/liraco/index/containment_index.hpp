@@ -27,6 +27,8 @@ class ContainmentIndex {
   virtual void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                               const std::int32_t* regular_row, std::size_t n, float* weight) const = 0;
   virtual const char* name() const = 0;
+  // True when locate_weights is the grid's own regular-row lookup, which a caller may inline.
+  virtual bool reads_grid_directly() const { return false; }
 };
 
 enum class IndexKind { kAuto, kPolar, kEmbree };

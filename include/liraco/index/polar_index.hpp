@@ -18,6 +18,7 @@ class PolarIndex final : public ContainmentIndex {
   void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                       const std::int32_t* regular_row, std::size_t n, float* weight) const override;
   const char* name() const override { return "polar"; }
+  bool reads_grid_directly() const override { return true; }
 
  private:
   const OccupancyGrid& grid_;

@@ -64,6 +64,26 @@ __attribute__((always_inline)) inline double fast_atan2(double y, double x) {
   return y < 0.0 ? -angle : angle;
 }
 
+// fast_atan2 in single precision, to within 1e-6 rad (measured worst 4e-7, tests/test_index.cpp)
+// for inputs whose larger magnitude lies in [1e-20, 1e30] once rounded to float (rounding them
+// moves the angle by at most 2^-24 rad): twice the lanes of the double one, for the cost kernel's
+// row guess, which decides only where the angle is at least kFastAngleFloatSafeRad from every edge.
+inline constexpr double kFastAngleFloatSafeRad = 1e-5;
+__attribute__((always_inline)) inline float fast_atan2f(float y, float x) {
+  constexpr float kPiF = 3.14159265f, kTanPiOver8 = 0.41421356f;
+  const float ax = std::abs(x), ay = std::abs(y);
+  const bool y_major = ay > ax;
+  const float hi = y_major ? ay : ax, lo = y_major ? ax : ay;
+  const bool big = lo > kTanPiOver8 * hi;
+  const float t = (big ? lo - hi : lo) / (big ? lo + hi : hi > 0.0f ? hi : 1.0f);
+  const float t2 = t * t;
+  const float poly = 0.99999762f + t2 * (-0.33314168f + t2 * (0.19580974f + t2 * -0.10779708f));
+  float angle = (big ? 0.25f * kPiF : 0.0f) + t * poly;
+  angle = y_major ? 0.5f * kPiF - angle : angle;
+  angle = x < 0.0f ? kPiF - angle : angle;
+  return y < 0.0f ? -angle : angle;
+}
+
 // Row of a regular grid whose azimuth interval holds the point; -1 in a gap between rows
 // (dB_H narrower than the row spacing). Exact: the fast angle decides only where it is at
 // least 1e-8 rad from every edge, std::atan2 decides the rest.
