@@ -125,14 +125,22 @@ TEST(ReportedSigma, CombinesResamplingModelAndStartSpread) {
   EXPECT_EQ(r.limited_by[0], SigmaSource::kSensorModel);
   EXPECT_EQ(r.limited_by[3], SigmaSource::kData);
   EXPECT_EQ(r.limited_by[1], SigmaSource::kLocked);
-  // A flat ridge along x: the profile's half-width counts only with few sweeps.
+  // A flat ridge along x: the profile's half-width counts only with few sweeps, and then only
+  // where the resampling leaves another free parameter unbounded.
   ProfileResult profile;
   profile.interval[3].lower_offset = -0.2;
   profile.interval[3].upper_offset = 0.2;
   EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.01, 1e-12);
   u.sweeps = 6;
+  EXPECT_FALSE(profile_joins_sigma(u));
+  EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.01, 1e-12);
+  u.data_sigma[0] = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(profile_joins_sigma(u));
   EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.2, 1e-12);
   EXPECT_EQ(report_uncertainty(result, u, &profile, &model).limited_by[3], SigmaSource::kFlatObjective);
+  u.sweeps = 28;
+  EXPECT_NEAR(report_uncertainty(result, u, &profile, &model).sigma[3], 0.01, 1e-12) << "many sweeps: never";
+  u.sweeps = 6;
   // Two near-equal optima 0.6 m apart in x: the starts' spread sets it.
   LocalResult other = best;
   other.xi[3] = 0.6;

@@ -30,7 +30,8 @@ nlohmann::json model_spread_json(const ModelSpread& spread) {
 
 nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported, const ModelSpread* spread) {
   nlohmann::json out;
-  out["method"] = "sigma = max(sqrt(resampling_sigma^2 + model_sigma^2), start_spread, and profile_half_width with fewer than 10 sweeps); poorly_constrained: sigma above "
+  out["method"] = "sigma = max(sqrt(resampling_sigma^2 + model_sigma^2), start_spread, and profile_half_width with fewer than 10 sweeps where "
+                  "another free parameter's resampling_sigma is unbounded, or with no resampling); poorly_constrained: sigma above "
                   "0.3 deg / 0.05 m. resampling_sigma: the sandwich covariance over resampled sweeps ((-H)^-1 J (-H)^-1, "
                   "J the covariance of each sweep's gradient of its share of the objective, from the same quadratic fit; "
                   "batches of consecutive sweeps too, the largest kept; scaled by t(0.975, batches - 1) / 1.96), the "

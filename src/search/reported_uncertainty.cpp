@@ -21,6 +21,13 @@ const char* sigma_source_name(SigmaSource source) {
   return "locked";
 }
 
+bool profile_joins_sigma(const Uncertainty& curvature) {
+  if (curvature.data_sigma.empty()) return true;
+  if (curvature.sweeps >= static_cast<int>(kMinSweepUnits)) return false;
+  return std::any_of(curvature.data_sigma.begin(), curvature.data_sigma.end(),
+                     [](double sigma) { return !std::isfinite(sigma); });
+}
+
 ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Uncertainty& curvature,
                                        const ProfileResult* profile, const std::array<double, 6>* model_sigma,
                                        const ConstraintThresholds& thresholds, double tolerance) {
@@ -38,15 +45,15 @@ ReportedUncertainty report_uncertainty(const CalibrationResult& result, const Un
     }
   }
   for (int k = 0; k < 6; ++k) out.start_spread[k] = 0.5 * (highest[k] - lowest[k]);
+  const bool profile_joins = profile_joins_sigma(curvature);
   for (std::size_t i = 0; i < curvature.parameters.size(); ++i) {
     const int k = curvature.parameters[i];
     out.curvature_sigma[k] = curvature.sigma[i];
     if (profile) out.profile_half_width[k] = profile->interval[k].half_width();
     out.resampling_sigma[k] = curvature.data_sigma.empty() ? curvature.sigma[i] : curvature.data_sigma[i];
     if (model_sigma) out.model_sigma[k] = (*model_sigma)[k];
-    const bool few_sweeps = curvature.data_sigma.empty() || curvature.sweeps < static_cast<int>(kMinSweepUnits);
     const double combined = std::hypot(out.resampling_sigma[k], out.model_sigma[k]);
-    const double profile_term = few_sweeps ? out.profile_half_width[k] : 0.0;
+    const double profile_term = profile_joins ? out.profile_half_width[k] : 0.0;
     out.sigma[k] = std::max({combined, out.start_spread[k], profile_term});
     // The term the maximum took (the combined one named by its larger part).
     out.limited_by[k] = out.sigma[k] == profile_term && profile_term > combined ? SigmaSource::kFlatObjective

@@ -10,12 +10,15 @@
 //   start_spread  half the range of the multi-start optima within `tolerance` of the best: what a
 //                 user sees on rerunning from another guess where the cost has near-equal maxima
 //
-//   profile_half_width  only with fewer than kMinSweepUnits sweeps: so few are too few for the
-//                 resampling to see a flat ridge (on a 6-sweep open road every sweep agreed on a
-//                 t_y 8 cm off, along a ridge the profile spans +-13 cm)
+//   profile_half_width  only when the resampling cannot vouch for the others (profile_joins_sigma):
+//                 with fewer than kMinSweepUnits sweeps, where it leaves some free parameter
+//                 unbounded -- the local analysis then sits at an arbitrary point of a flat
+//                 direction, along which the others can move (on a one-sweep open road t_y was
+//                 0.31 m off with a resampling sigma of 0.026 m and roll and t_z unbounded); or
+//                 where no resampling could be formed
 //
 // A parameter is POORLY CONSTRAINED exactly when its sigma exceeds the threshold. The curvature
-// sigma (the cost's drop by its own roughness) and, with enough sweeps, the profile half-width
+// sigma (the cost's drop by its own roughness) and, where it does not join, the profile half-width
 // (how far a parameter moves before the objective drops by the profile tolerance) are reported
 // beside it; they say
 // how flat the cost is, in objective units, not how far the estimate is from the truth, and on
@@ -35,9 +38,13 @@ enum class SigmaSource {
   kData,            // resampling: more (or more varied) data narrows it
   kSensorModel,     // the sensor-model variants disagree: a bias more data of this kind keeps
   kDistinctOptima,  // near-equal optima from different starts
-  kFlatObjective,   // the profile (few sweeps): the objective barely changes along it
+  kFlatObjective,   // the profile (profile_joins_sigma): the objective barely changes along it
 };
 const char* sigma_source_name(SigmaSource source);
+
+// Whether the profile half-width joins sigma: no resampling sigma, or fewer than
+// kMinSweepUnits sweeps and some free parameter's resampling sigma unbounded.
+bool profile_joins_sigma(const Uncertainty& curvature);
 
 struct ReportedUncertainty {
   std::array<double, 6> sigma{};  // per xi entry; 0 for locked ones, inf: unbounded
