@@ -209,11 +209,15 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
     EXPECT_GT(posed.max_shift_m(), 0.5);
     int contained = 0, seam = 0;
     std::vector<Point> points = random_points(7, 20000, 60.0, grid.tan_half_vertical);
-    for (const OccupiedCell& cell : grid.cells) {  // occupied frusta's centres and azimuth edges, posed
+    // Occupied frusta's centres and azimuth edges, posed, and points just inside and outside the
+    // edges, where the exact test's shortcut (1e-6 rad inside the interval) must give way to it.
+    for (const OccupiedCell& cell : grid.cells) {
       if (cell.row != 0 && cell.row != 399 && cell.bin % 7 != 0) continue;
       const double r = grid.range.range_of_bin_m(cell.bin), centre = grid.row_centre_rad[cell.row];
       const RowPose& pose = poses[cell.row];
-      for (double a : {centre, centre - grid.half_horizontal_rad, centre + grid.half_horizontal_rad}) {
+      const double lower = centre - grid.half_horizontal_rad, upper = centre + grid.half_horizontal_rad;
+      for (double a : {centre, lower, upper, lower + 1e-7, lower - 1e-7, upper + 1e-7, upper - 1e-7, lower + 1e-6,
+                       upper - 1e-6, lower + 2e-6, lower - 2e-6, upper + 2e-6, upper - 2e-6}) {
         const double x = r * std::cos(a), y = r * std::sin(a);
         points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
                           pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});

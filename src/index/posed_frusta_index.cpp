@@ -35,13 +35,15 @@ bool better(const PosedContainment& candidate, const PosedContainment& best) {
 
 // The exact test of one cell (row, and any bin of [bin_begin, bin_end)) in the row's frame.
 PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose,
-                             Restrainer restrainer, int row, int bin_begin, int bin_end, double x, double y,
-                             double z) {
+                             const RowWedge& wedge, Restrainer restrainer, int row, int bin_begin, int bin_end,
+                             double x, double y, double z) {
   const RowPose::Planar q = pose.into_row(x, y);
   const BandSample sample = band_sample(grid, q.x, q.y, z);
   if (!sample.in_band || sample.bin < bin_begin || sample.bin >= bin_end) return {};
+  // Well inside the row's interval no angle is needed; near its edges the exact test decides.
   const bool inside =
-      exclusive_rows ? regular_row_of(grid, q.x, q.y) == row : azimuth_inside_row(grid, row, q.x, q.y);
+      wedge.surely_holds(q.x, q.y) ||
+      (exclusive_rows ? regular_row_of(grid, q.x, q.y) == row : azimuth_inside_row(grid, row, q.x, q.y));
   if (!inside) return {};
   const float weight = grid.weight_at(row, sample.bin);
   if (weight == 0.0f) return {};
@@ -88,7 +90,11 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
     const double exact_lower = exclusive_rows ? grid.first_row_lower_rad + row * grid.azimuth_spacing_rad
                                               : grid.row_centre_rad[row] - grid.half_horizontal_rad;
     const double lower = exact_lower - kMarginRad;
-    wedges[row] = {std::cos(lower), std::sin(lower), std::cos(lower + width), std::sin(lower + width), true};
+    const double inner_lower = exact_lower + kMarginRad;
+    const double inner_upper = exact_lower + 2.0 * grid.half_horizontal_rad - kMarginRad;
+    wedges[row] = {std::cos(lower),       std::sin(lower),       std::cos(lower + width), std::sin(lower + width),
+                   true,                  std::cos(inner_lower), std::sin(inner_lower), std::cos(inner_upper),
+                   std::sin(inner_upper)};
   }
   return wedges;
 }
@@ -153,8 +159,8 @@ bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
     if (!may_hold[j]) continue;
     const std::size_t k = first + j;
     const PosedContainment candidate =
-        test_in_row(self.grid_, self.exclusive_rows_, pose, points->restrainer, run.row, run.bin_begin,
-                    run.bin_end, points->x[k], points->y[k], points->z[k]);
+        test_in_row(self.grid_, self.exclusive_rows_, pose, self.row_wedge_[run.row], points->restrainer, run.row,
+                    run.bin_begin, run.bin_end, points->x[k], points->y[k], points->z[k]);
     if (better(candidate, points->best[k])) points->best[k] = candidate;
   }
   return false;
@@ -193,9 +199,10 @@ void PosedFrustaIndex::locate_weights(const double* x, const double* y, const do
 PosedContainment locate_posed_brute_force(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,
                                           Restrainer restrainer, double x, double y, double z) {
   const bool exclusive_rows = polar_index_applies(grid);
+  const RowWedge none;  // no shortcut: the brute force always takes the exact test
   PosedContainment best;
   for (const OccupiedCell& cell : grid.cells) {
-    const PosedContainment candidate = test_in_row(grid, exclusive_rows, row_pose[cell.row], restrainer,
+    const PosedContainment candidate = test_in_row(grid, exclusive_rows, row_pose[cell.row], none, restrainer,
                                                    cell.row, cell.bin, cell.bin + 1, x, y, z);
     if (better(candidate, best)) best = candidate;
   }

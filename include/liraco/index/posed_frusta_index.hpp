@@ -33,17 +33,25 @@ struct RowPose {
   }
 };
 
-// A conservative azimuth test that needs no atan2: the row's interval widened by 1e-6 rad on each
+// Conservative azimuth tests that need no atan2: the row's interval widened by 1e-6 rad on each
 // side (far beyond fast_atan2's error and the rounding of the cross products) as a wedge of two
-// half-planes. A point outside it is outside the row; one inside goes to the exact test.
+// half-planes -- a point outside it is outside the row -- and narrowed by as much -- a point
+// inside that is inside the row. The rest goes to the exact test.
 struct RowWedge {
   double lower_x = 1.0, lower_y = 0.0;  // unit direction of the widened interval's lower edge
   double upper_x = 1.0, upper_y = 0.0;  // and of its upper edge
   bool usable = false;                  // the widened interval is narrower than pi
 
+  // The interval narrowed by 1e-6 rad on each side: a point inside it lies in the row.
+  double inner_lower_x = 1.0, inner_lower_y = 0.0, inner_upper_x = 1.0, inner_upper_y = 0.0;
+
   bool may_hold(double x, double y) const {
     return (!usable) |
            ((lower_x * y - lower_y * x >= 0.0) & (x * upper_y - y * upper_x >= 0.0));  // branch-free
+  }
+  bool surely_holds(double x, double y) const {
+    return usable & (inner_lower_x * y - inner_lower_y * x > 0.0) &
+           (x * inner_upper_y - y * inner_upper_x > 0.0);
   }
 };
 
