@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "liraco/cost/cost_function.hpp"
+#include "liraco/index/polar_index.hpp"
 #include "near_band_batch.hpp"
 
 namespace liraco::kernel {
@@ -18,25 +19,23 @@ struct NoCells {
   void empty(const NearBandBatch&, std::size_t, double) {}
 };
 
-// Frusta as recorded on a regular sweep (the polar index): the cell's weight read in the same loop
-// as the sums, so its loads overlap their additions; the same sums in the same order as below.
+// One point's terms of phi and the normalised cost, branch-free: h is 0 outside the band, and a
+// point no frustum holds (weight 0) adds exactly 0.0 to phi.
+__attribute__((always_inline)) inline void add_point(CostValue& sum, bool in_band, double h, float weight) {
+  sum.band_weight += h;
+  sum.band_points += in_band;
+  sum.phi += h * weight;
+  sum.contained_points += weight != 0.0f;
+}
+
+// Frusta as recorded on a regular sweep (the polar index): the cell's weight read in the loop of
+// the sums, so its loads overlap their additions.
 inline void sum_regular(const OccupancyGrid& grid, const NearBandBatch& batch, std::size_t points,
                         CostValue& sum) {
-  const std::size_t bins = static_cast<std::size_t>(grid.num_bins);
   for (std::size_t k = 0; k < points; ++k) {
     const bool in_band = batch.bin[k] >= 0;
-    int row = batch.row[k];
-    if (row == BandSample::kRowUnknown && in_band) [[unlikely]]
-      row = regular_row_of(grid, batch.x[k], batch.y[k]);
-    const bool found = in_band & (row >= 0);
-    const std::size_t cell =
-        found ? static_cast<std::size_t>(row) * bins + static_cast<std::size_t>(batch.bin[k]) : 0;
-    const float weight = found ? grid.weight_of_cell(cell) : 0.0f;
     const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
-    sum.band_weight += h;
-    sum.band_points += in_band;
-    sum.phi += h * weight;
-    sum.contained_points += weight != 0.0f;
+    add_point(sum, in_band, h, regular_cell_weight(grid, batch.bin[k], batch.row[k], batch.x[k], batch.y[k]));
   }
 }
 
@@ -60,14 +59,9 @@ CostValue accumulate(const PreparedFrame& frame, const DirectionGroups& groups, 
                    }
                    index.locate_weights(batch.x, batch.y, batch.z, batch.bin, batch.row, points, weight);
                    if constexpr (std::is_same_v<Cells, NoCells>) {
-                     // Branch-free: a point outside the band or the frusta adds exactly 0.0 (h is finite).
                      for (std::size_t k = 0; k < points; ++k) {
                        const bool in_band = batch.bin[k] >= 0;
-                       const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
-                       sum.band_weight += h;
-                       sum.band_points += in_band;
-                       sum.phi += h * weight[k];
-                       sum.contained_points += weight[k] != 0.0f;
+                       add_point(sum, in_band, in_band ? batch.restrainer[k] * batch.weight[k] : 0.0, weight[k]);
                      }
                      return;
                    }

@@ -4,6 +4,18 @@
 
 namespace liraco {
 
+// The weight of the cell holding a point of a regular sweep, from its band sample's bin (-1:
+// outside the band) and the batch's row guess (BandSample::regular_row; kRowUnknown near an edge,
+// decided exactly here). Branch-free but for that rare row, so a batch's weight loads overlap.
+__attribute__((always_inline)) inline float regular_cell_weight(const OccupancyGrid& grid, std::int32_t bin,
+                                                                std::int32_t row_guess, double x, double y) {
+  int row = row_guess;
+  if (row == BandSample::kRowUnknown && bin >= 0) [[unlikely]]
+    row = regular_row_of(grid, x, y);
+  const bool found = (bin >= 0) & (row >= 0);
+  return found ? grid.weight_of_cell(grid.cell_of(found ? row : 0, found ? bin : 0)) : 0.0f;
+}
+
 class PolarIndex final : public ContainmentIndex {
  public:
   explicit PolarIndex(const OccupancyGrid& grid);  // throws std::invalid_argument if !applies
