@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 #include <tuple>
+#include <vector>
 
 #include "liraco/cost/direction_groups.hpp"
 #include "liraco/cost/prepared_frame.hpp"
@@ -26,6 +27,7 @@ constexpr double kTanHalf = 0.015708;  // tan(0.9 deg)
 PreparedFrame test_frame(std::uint64_t seed, bool deskewed) {
   PreparedFrame frame;
   SeededRandom random(seed);
+  std::vector<float> times_s;
   const auto add = [&](double x, double y, double z) {
     frame.x_m.push_back(static_cast<float>(x));
     frame.y_m.push_back(static_cast<float>(y));
@@ -33,7 +35,7 @@ PreparedFrame test_frame(std::uint64_t seed, bool deskewed) {
     frame.weight.push_back(static_cast<float>(random.uniform(0.5, 1.5)));
     if (!deskewed) return;
     // Turns of up to 0.05 rad, shifts of up to 0.8 m along x and 0.3 m across.
-    frame.deskew_dt_s.push_back(static_cast<float>(random.uniform(-0.1, 0.1)));
+    times_s.push_back(static_cast<float>(random.uniform(-0.1, 0.1)));
   };
   if (deskewed) frame.deskew_twist = {8.0, 3.0, 0.5};
   for (int step = 0; step < 600; ++step) {  // in firing order: a column of rings at a time
@@ -51,6 +53,7 @@ PreparedFrame test_frame(std::uint64_t seed, bool deskewed) {
     add(random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3), random.uniform(-1e-3, 1e-3));
   add(0.0, 0.0, 0.0);
   add(0.0, 0.0, 0.0);
+  frame.deskew_times = pack_firing_times(times_s);
   return frame;
 }
 
@@ -68,16 +71,31 @@ bool in_widened_band(const PreparedFrame& frame, std::size_t i, const Eigen::Iso
   return std::abs(p.z()) <= (std::hypot(p.x(), p.y()) + shift_m) * kTanHalf;
 }
 
+// Each group's first point: groups tile their blocks in order.
+std::vector<std::size_t> group_starts(const DirectionGroups& groups, std::size_t block_points) {
+  std::vector<std::size_t> starts(groups.size() + 1);
+  for (std::size_t b = 0; b + 1 < groups.block_first_group.size(); ++b) {
+    std::size_t first = b * block_points;
+    for (std::size_t g = groups.block_first_group[b]; g < groups.block_first_group[b + 1]; ++g) {
+      starts[g] = first;
+      first += groups.group[g].points;
+    }
+    starts[groups.block_first_group[b + 1]] = first;
+  }
+  return starts;
+}
+
 }  // namespace
 
 TEST(DirectionGroups, SortingKeepsEveryPointWithItsWeightAndDeskew) {
   const PreparedFrame original = test_frame(1, true);
   PreparedFrame sorted = original;
   sort_points_by_direction(sorted);
-  using Row = std::tuple<float, float, float, float, float>;
+  using Row = std::tuple<float, float, float, float, std::uint16_t>;
   const auto rows = [](const PreparedFrame& f) {
     std::multiset<Row> out;
-    for (std::size_t i = 0; i < f.size(); ++i) out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_dt_s[i]});
+    for (std::size_t i = 0; i < f.size(); ++i)
+      out.insert({f.x_m[i], f.y_m[i], f.z_m[i], f.weight[i], f.deskew_times.ticks[i]});
     return out;
   };
   EXPECT_EQ(rows(sorted), rows(original));
@@ -91,17 +109,17 @@ TEST(DirectionGroups, GroupsTileEachBlockInOrder) {
   const DirectionGroups groups = build_direction_groups(frame, block_points);
   const std::size_t blocks = (frame.size() + block_points - 1) / block_points;
   ASSERT_EQ(groups.block_first_group.size(), blocks + 1);
-  ASSERT_EQ(groups.first_point.size(), groups.size() + 1);
-  EXPECT_EQ(groups.first_point.front(), 0u);
-  EXPECT_EQ(groups.first_point.back(), frame.size());
+  ASSERT_EQ(groups.block_first_group.back(), groups.size());
+  const std::vector<std::size_t> first_point = group_starts(groups, block_points);
+  EXPECT_EQ(first_point.back(), frame.size());
   for (std::size_t b = 0; b < blocks; ++b) {
-    EXPECT_EQ(groups.first_point[groups.block_first_group[b]], b * block_points);
+    ASSERT_LT(groups.block_first_group[b], groups.block_first_group[b + 1]);
     for (std::size_t g = groups.block_first_group[b]; g < groups.block_first_group[b + 1]; ++g) {
-      EXPECT_LT(groups.first_point[g], groups.first_point[g + 1]);
-      EXPECT_LE(groups.first_point[g + 1], std::min(frame.size(), (b + 1) * block_points));
-      EXPECT_LE(groups.first_point[g + 1] - groups.first_point[g],
-                static_cast<std::uint32_t>(kGroupMaxPoints));
+      EXPECT_GE(groups.group[g].points, 1);
+      EXPECT_LE(groups.group[g].points, kGroupMaxPoints);
+      EXPECT_LE(first_point[g + 1], std::min(frame.size(), (b + 1) * block_points));
     }
+    EXPECT_EQ(first_point[groups.block_first_group[b + 1]], std::min(frame.size(), (b + 1) * block_points));
   }
   // Direction order makes far fewer, larger groups than the scan order.
   EXPECT_LT(2 * groups.size(), build_direction_groups(test_frame(2, false), block_points).size());
@@ -114,7 +132,7 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
       PreparedFrame frame = test_frame(deskewed ? 4 : 5, deskewed);
       if (sorted) sort_points_by_direction(frame);
       const DirectionGroups groups = build_direction_groups(frame, 1024);
-      ASSERT_EQ(groups.group.deskew_shift_m.size(), deskewed ? groups.size() : 0u);
+      for (const PackedGroup& group : groups.group) ASSERT_EQ(group.deskew_shift > 0, deskewed);
       std::size_t dropped = 0, in_band = 0, blocks_dropped = 0;
       for (int trial = 0; trial < 40; ++trial) {
         const bool extreme = trial % 4 == 3;
@@ -133,17 +151,18 @@ TEST(DirectionGroups, ADroppedGroupHoldsNoPointOfTheBand) {
           probe.z_m.push_back(static_cast<float>(p.z()));
           probe.weight.push_back(1.0f);
           if (!deskewed) continue;
-          probe.deskew_dt_s.push_back(0.0f);
+          probe.deskew_times.ticks.push_back(0);  // fired first
         }
         const DirectionGroups probe_groups = build_direction_groups(probe, 1024);
+        const std::vector<std::size_t> first_point = group_starts(probe_groups, 1024);
         const BandReach reach = band_reach(T.linear(), T.translation(), kTanHalf, shift_m);
         for (std::size_t b = 0; b + 1 < probe_groups.block_first_group.size(); ++b) {
           const bool block_kept = may_reach_band(probe_groups.block, b, reach);
           blocks_dropped += !block_kept;
           for (std::size_t g = probe_groups.block_first_group[b]; g < probe_groups.block_first_group[b + 1];
                ++g) {
-            const bool kept = may_reach_band(probe_groups.group, g, reach);
-            for (std::size_t i = probe_groups.first_point[g]; i < probe_groups.first_point[g + 1]; ++i) {
+            const bool kept = may_reach_band(probe_groups.group[g], reach);
+            for (std::size_t i = first_point[g]; i < first_point[g + 1]; ++i) {
               const bool inside = in_widened_band(probe, i, T, shift_m);
               in_band += inside;
               dropped += !kept;

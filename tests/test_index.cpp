@@ -231,7 +231,7 @@ TEST_P(IndexAgreement, CostsAndContainedSetsAreIdenticalAtRandomPoses) {
       f->y_m.push_back(static_cast<float>(p.y));
       f->z_m.push_back(static_cast<float>(p.z));
     }
-    posed_frame.deskew_dt_s.push_back(0.0f);
+    posed_frame.deskew_times.ticks.push_back(0);
   }
   SeededRandom random(9);
   for (Restrainer restrainer : {Restrainer::kParabolic, Restrainer::kPaper, Restrainer::kBox, Restrainer::kAuthors}) {

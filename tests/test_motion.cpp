@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/index/polar_index.hpp"
 #include "liraco/index/posed_frusta_index.hpp"
 #include "liraco/lidar/spin_times.hpp"
+#include "liraco/motion/firing_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
 #include "liraco/util/seeded_random.hpp"
 #include "liraco/util/input_error.hpp"
@@ -277,7 +281,7 @@ TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
       f->y_m.push_back(static_cast<float>(p.y));
       f->z_m.push_back(static_cast<float>(p.z));
     }
-    posed.deskew_dt_s.push_back(0.0f);
+    posed.deskew_times.ticks.push_back(0);
   }
   const CostFunction a({plain}, {}), b({posed}, {});
   const Eigen::Isometry3d T = T_from_xi({0.3, -0.2, 4.0, 0.5, -0.4, 0.1}, mount_from_name("identity"));
@@ -343,4 +347,28 @@ TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
     EXPECT_EQ(error.path(), spinning.front().lidar_scans.front().source_path);
     EXPECT_NE(std::string(error.what()).find("91 deg"), std::string::npos) << error.what();
   }
+}
+
+TEST(FiringTimes, PackedTimesAreWithinHalfAStepOfTheScansOwn) {
+  SeededRandom random(11);
+  std::vector<float> times_s;
+  for (int i = 0; i < 20000; ++i) times_s.push_back(static_cast<float>(random.uniform(-0.05, 0.05)));
+  times_s.push_back(-0.07f);  // the earliest and latest are kept exactly
+  times_s.push_back(0.06f);
+  const FiringTimes packed = pack_firing_times(times_s);
+  ASSERT_EQ(packed.size(), times_s.size());
+  EXPECT_EQ(packed.bytes(), 2 * times_s.size());
+  const double span_s = 0.06 - (-0.07);
+  double worst_s = 0.0;
+  for (std::size_t i = 0; i < times_s.size(); ++i) worst_s = std::max(worst_s, std::abs(packed.at_s(i) - times_s[i]));
+  EXPECT_LE(worst_s, span_s / (2.0 * kFiringTimeSteps) * (1.0 + 1e-6));
+  EXPECT_GT(worst_s, span_s / (2.0 * kFiringTimeSteps) * 0.9);  // the bound is the real one
+  EXPECT_EQ(packed.at_s(times_s.size() - 2), double(-0.07f));
+  EXPECT_NEAR(packed.at_s(times_s.size() - 1), double(0.06f), 1e-15);
+
+  const FiringTimes together = pack_firing_times({0.01f, 0.01f});
+  EXPECT_EQ(together.at_s(0), double(0.01f));
+  EXPECT_EQ(together.at_s(1), double(0.01f));
+  EXPECT_TRUE(pack_firing_times({}).empty());
+  EXPECT_THROW(pack_firing_times({0.0f, std::numeric_limits<float>::quiet_NaN()}), std::invalid_argument);
 }

@@ -67,8 +67,8 @@ std::size_t CostFunction::point_bytes() const {
   std::size_t bytes = 0;
   for (std::size_t f = 0; f < prepared_->frames.size(); ++f) {
     const PreparedFrame& frame = prepared_->frames[f];
-    bytes += sizeof(float) * (frame.x_m.size() + frame.y_m.size() + frame.z_m.size() + frame.weight.size() +
-                              frame.deskew_dt_s.size());
+    bytes += sizeof(float) * (frame.x_m.size() + frame.y_m.size() + frame.z_m.size() + frame.weight.size()) +
+             frame.deskew_times.bytes();
     bytes += prepared_->groups[f].bytes();
   }
   return bytes;

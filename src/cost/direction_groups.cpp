@@ -1,6 +1,7 @@
 #include "liraco/cost/direction_groups.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -85,36 +86,82 @@ struct GroupBounds {
 };
 
 // The bounds of points [first, end): directions within the given spans of (elevation, azimuth)
-// centres, ranges in [range_lo, range_hi].
-void append_bounds(const PreparedFrame& frame, std::size_t first, std::size_t end, const double direction[3],
-                   double half_span_rad, double half_azimuth_span_rad, double range_lo, double range_hi,
-                   DirectionBounds& bounds) {
-  bounds.direction_x.push_back(static_cast<float>(direction[0]));
-  bounds.direction_y.push_back(static_cast<float>(direction[1]));
-  bounds.direction_z.push_back(static_cast<float>(direction[2]));
-  bounds.half_span_rad.push_back(round_up(half_span_rad));
-  bounds.half_azimuth_span_rad.push_back(round_up(half_azimuth_span_rad));
-  // A point at the origin gives an infinite inverse range; the test stays exact with it.
-  bounds.inverse_range_min.push_back(round_down((1.0 / range_hi) * (1.0 - 1e-9)));
-  bounds.inverse_range_max.push_back(round_up((1.0 / range_lo) * (1.0 + 1e-9)));
-  if (!frame.deskewed()) return;
+// centres, ranges in [range_lo, range_hi], the largest deskew translation.
+struct SetBounds {
+  double direction[3];
+  double half_span_rad, half_azimuth_span_rad;
+  float inverse_range_min, inverse_range_max;
+  double deskew_shift_m = 0.0;  // already widened; 0 unless deskewed
+};
+
+SetBounds set_bounds(const PreparedFrame& frame, std::size_t first, std::size_t end, double elevation_rad,
+                     double azimuth_rad, double half_span_rad, double half_azimuth_span_rad, double range_lo,
+                     double range_hi) {
+  SetBounds b{{std::cos(elevation_rad) * std::cos(azimuth_rad), std::cos(elevation_rad) * std::sin(azimuth_rad),
+               std::sin(elevation_rad)},
+              half_span_rad,
+              half_azimuth_span_rad,
+              // A point at the origin gives an infinite inverse range; the test stays exact with it.
+              round_down((1.0 / range_hi) * (1.0 - 1e-9)),
+              round_up((1.0 / range_lo) * (1.0 + 1e-9))};
+  if (!frame.deskewed()) return b;
   double shift = 0.0;
   for (std::size_t i = first; i < end; ++i) {
     const PlanarStep d = frame.deskew_step(i);
     shift = std::max(shift, std::hypot(d.tx_m, d.ty_m));
   }
-  bounds.deskew_shift_m.push_back(round_up(shift * (1.0 + 1e-6) + 1e-6));
+  b.deskew_shift_m = shift * (1.0 + 1e-6) + 1e-6;
+  return b;
+}
+
+void append_bounds(const PreparedFrame& frame, const SetBounds& b, DirectionBounds& bounds) {
+  bounds.direction_x.push_back(static_cast<float>(b.direction[0]));
+  bounds.direction_y.push_back(static_cast<float>(b.direction[1]));
+  bounds.direction_z.push_back(static_cast<float>(b.direction[2]));
+  bounds.half_span_rad.push_back(round_up(b.half_span_rad));
+  bounds.half_azimuth_span_rad.push_back(round_up(b.half_azimuth_span_rad));
+  bounds.inverse_range_min.push_back(b.inverse_range_min);
+  bounds.inverse_range_max.push_back(b.inverse_range_max);
+  if (frame.deskewed()) bounds.deskew_shift_m.push_back(round_up(b.deskew_shift_m));
+}
+
+std::uint16_t span_steps_up(double span_rad) {
+  const double steps = std::ceil(span_rad / kGroupSpanUnitRad * (1.0 + 1e-12));
+  if (!(steps >= 0.0 && steps <= 65535.0)) throw std::logic_error("direction groups: a span past 16 bits");
+  return static_cast<std::uint16_t>(steps);
+}
+
+std::uint16_t bfloat16_up(double value) {
+  std::uint32_t bits = std::bit_cast<std::uint32_t>(round_up(value));  // value >= 0: bits grow with it
+  if (bits & 0xFFFFu) bits += 0x10000u;
+  return static_cast<std::uint16_t>(bits >> 16);
+}
+
+PackedGroup packed_group(const SetBounds& b, std::size_t points) {
+  PackedGroup g{};
+  g.inverse_range_min = b.inverse_range_min;
+  g.inverse_range_max = b.inverse_range_max;
+  // |n.d - n.d_q| <= |n.d - n.d_c| + |d_c - d_q| for the unit axis n: the fixed point's error
+  // joins the elevation half span, whose factor in the test is 1.
+  double rounding_sq = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double steps = std::round(b.direction[k] * kGroupDirectionScale);
+    g.direction[k] = static_cast<std::int16_t>(steps);
+    rounding_sq += std::pow(b.direction[k] - steps / kGroupDirectionScale, 2);
+  }
+  g.half_span = span_steps_up(b.half_span_rad + std::sqrt(rounding_sq) * (1.0 + 1e-9));
+  g.half_azimuth_span = span_steps_up(b.half_azimuth_span_rad);
+  g.deskew_shift = bfloat16_up(b.deskew_shift_m);
+  g.points = static_cast<std::uint8_t>(points);
+  return g;
 }
 
 void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& b,
                   DirectionGroups& groups) {
-  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi),
-               azimuth = 0.5 * (b.azimuth_lo + b.azimuth_hi);
-  const double direction[3] = {std::cos(elevation) * std::cos(azimuth),
-                               std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
-  groups.first_point.push_back(static_cast<std::uint32_t>(first));
-  append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo),
-                0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi, groups.group);
+  const SetBounds bounds =
+      set_bounds(frame, first, end, 0.5 * (b.elevation_lo + b.elevation_hi), 0.5 * (b.azimuth_lo + b.azimuth_hi),
+                 0.5 * (b.elevation_hi - b.elevation_lo), 0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi);
+  groups.group.push_back(packed_group(bounds, end - first));
 }
 
 void append_block(const PreparedFrame& frame, const std::vector<Direction>& directions, std::size_t first,
@@ -122,9 +169,11 @@ void append_block(const PreparedFrame& frame, const std::vector<Direction>& dire
   GroupBounds b(directions[first]);
   for (std::size_t i = first + 1; i < end; ++i) b.add(directions[i]);
   const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi);
-  const double direction[3] = {0.0, 0.0, std::sin(elevation)};
-  append_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo), std::cos(elevation),
-                b.range_lo, b.range_hi, groups.block);
+  SetBounds bounds = set_bounds(frame, first, end, elevation, 0.0, 0.5 * (b.elevation_hi - b.elevation_lo),
+                                std::cos(elevation), b.range_lo, b.range_hi);
+  bounds.direction[0] = bounds.direction[1] = 0.0;  // d_c = (0, 0, sin t_c)
+  bounds.direction[2] = std::sin(elevation);
+  append_bounds(frame, bounds, groups.block);
 }
 
 }  // namespace
@@ -147,8 +196,8 @@ void sort_points_by_direction(PreparedFrame& frame) {
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
-  for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight, &frame.deskew_dt_s})
-    permute(*values, order);
+  for (std::vector<float>* values : {&frame.x_m, &frame.y_m, &frame.z_m, &frame.weight}) permute(*values, order);
+  permute(frame.deskew_times.ticks, order);
 }
 
 DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t block_points) {
@@ -175,7 +224,6 @@ DirectionGroups build_direction_groups(const PreparedFrame& frame, std::size_t b
     }
   }
   groups.block_first_group.push_back(static_cast<std::uint32_t>(groups.size()));
-  groups.first_point.push_back(static_cast<std::uint32_t>(frame.size()));
   return groups;
 }
 
@@ -187,6 +235,7 @@ BandReach band_reach(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double 
   pose.t_z_m = t.z();
   pose.tan_half = tan_half_vertical * (1.0 + 1e-9);
   pose.reach_m = (t.norm() + shift_m) * (1.0 + 1e-9) + 1e-9;
+  pose.axis_per_step = pose.axis / kGroupDirectionScale;
   return pose;
 }
 

@@ -46,7 +46,8 @@ __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std:
 
 // The per-point deskew motion of the compensated path (PreparedFrame::deskew_step).
 struct DeskewArrays {
-  const float* dt_s = nullptr;
+  const std::uint16_t* ticks = nullptr;
+  double first_s = 0.0, step_s = 0.0;  // FiringTimes::at_s
   PlanarTwist twist;
 };
 
@@ -74,7 +75,7 @@ __attribute__((always_inline)) inline std::size_t runs_into_batch(
       const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
       bz[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
       if constexpr (kDeskewed) {
-        const PlanarStep step = planar_step(d.twist, d.dt_s[first + k]);
+        const PlanarStep step = planar_step(d.twist, d.first_s + d.step_s * static_cast<double>(d.ticks[first + k]));
         bx[k] = step.c * rx - step.s * ry + step.tx_m;
         by[k] = step.s * rx + step.c * ry + step.ty_m;
       } else {
@@ -106,16 +107,19 @@ void runs_near_band(const DirectionGroups& groups, std::size_t block_start, cons
   runs.count = 0;
   const std::size_t block = block_start / kBlockPoints;
   if (!may_reach_band(groups.block, block, reach)) return;
+  std::uint32_t first = 0;
   for (std::size_t g = groups.block_first_group[block]; g < groups.block_first_group[block + 1]; ++g) {
-    if (!may_reach_band(groups.group, g, reach)) continue;
-    const auto first = static_cast<std::uint32_t>(groups.first_point[g] - block_start);
-    const auto end = static_cast<std::uint32_t>(groups.first_point[g + 1] - block_start);
-    if (runs.count > 0 && runs.end[runs.count - 1] == first) {
-      runs.end[runs.count - 1] = end;
-    } else {
-      runs.begin[runs.count] = first, runs.end[runs.count] = end;
-      ++runs.count;
+    const PackedGroup& group = groups.group[g];
+    const std::uint32_t end = first + group.points;
+    if (may_reach_band(group, reach)) {
+      if (runs.count > 0 && runs.end[runs.count - 1] == first) {
+        runs.end[runs.count - 1] = end;
+      } else {
+        runs.begin[runs.count] = first, runs.end[runs.count] = end;
+        ++runs.count;
+      }
     }
+    first = end;
   }
 }
 
@@ -169,7 +173,8 @@ std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& 
   const float *x = &frame.x_m[block_start], *y = &frame.y_m[block_start], *z = &frame.z_m[block_start];
   const float* weight = frame.weight.empty() ? nullptr : &frame.weight[block_start];
   if (!frame.posed) return transform_into_batch(x, y, z, weight, runs, T, batch);
-  const DeskewArrays d{&frame.deskew_dt_s[block_start], frame.deskew_twist};
+  const FiringTimes& times = frame.deskew_times;
+  const DeskewArrays d{&times.ticks[block_start], times.first_s, times.step_s, frame.deskew_twist};
   return transform_deskewed_into_batch(x, y, z, weight, d, runs, T, batch);
 }
 

@@ -48,6 +48,8 @@ std::vector<PreparedFrame> coarsen_frames(const std::vector<PreparedFrame>& fram
     coarse.motion = frame.motion;
     coarse.reference_time_us = frame.reference_time_us;
     coarse.deskew_twist = frame.deskew_twist;
+    coarse.deskew_times.first_s = frame.deskew_times.first_s;
+    coarse.deskew_times.step_s = frame.deskew_times.step_s;
     if (frame.posed) {  // a merged row takes the pose of its middle fine row
       std::vector<RowPose> poses(static_cast<std::size_t>(grid->num_rows));
       for (int row = 0; row < grid->num_rows; ++row) poses[row] = frame.posed->row_poses()[row * factor + factor / 2];
@@ -61,7 +63,7 @@ std::vector<PreparedFrame> coarsen_frames(const std::vector<PreparedFrame>& fram
       coarse.x_m.push_back(frame.x_m[i]);
       coarse.y_m.push_back(frame.y_m[i]);
       coarse.z_m.push_back(frame.z_m[i]);
-      if (frame.posed) coarse.deskew_dt_s.push_back(frame.deskew_dt_s[i]);
+      if (frame.posed) coarse.deskew_times.ticks.push_back(frame.deskew_times.ticks[i]);
     }
     out.push_back(std::move(coarse));
   }

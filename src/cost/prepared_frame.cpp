@@ -1,6 +1,7 @@
 #include "liraco/cost/prepared_frame.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "liraco/util/input_error.hpp"
 #include "liraco/lidar/beam_density.hpp"
@@ -13,6 +14,7 @@ namespace {
 // Each point's firing time, from which deskew_step gives the radar's motion from then to the
 // scan's stamp (the series it uses holds for turns up to kMaxSeriesTurnRad).
 void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame& out) {
+  if (out.deskewed()) throw std::logic_error("deskew: one LiDAR scan a motion-compensated frame");
   out.deskew_twist = {motion.vx_mps, motion.vy_mps, motion.yaw_rate_radps};
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const double turn_rad = std::abs(motion.yaw_rate_radps * double(scan.point_time_s[i]));
@@ -21,8 +23,8 @@ void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame
                                              " s from the scan's stamp, while the radar turns " +
                                              std::to_string(turn_rad * 180.0 / 3.14159265358979) +
                                              " deg: more than 91 deg within a scan is not a motion to deskew");
-    out.deskew_dt_s.push_back(scan.point_time_s[i]);
   }
+  out.deskew_times = pack_firing_times(scan.point_time_s);
 }
 
 void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, const EgoMotion* deskew_motion,

@@ -14,6 +14,7 @@
 #include "liraco/index/containment_index.hpp"
 #include "liraco/index/posed_frusta_index.hpp"
 #include "liraco/lidar/ground_removal.hpp"
+#include "liraco/motion/firing_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"
 
@@ -46,11 +47,11 @@ struct PreparedFrame {
   // Deskewing, when motion-compensated: the radar's planar motion from each point's firing time
   // to the scan's stamp, p_stamp = R(theta) (T_radar_lidar p) + t, applied after the extrinsic
   // being evaluated -- so the deskew is exact for every candidate extrinsic, not a nominal one.
-  // Held as the firing time (4 bytes a point) and the sweep's twist; deskew_step evaluates it.
-  std::vector<float> deskew_dt_s;
+  // Held as the firing time (2 bytes a point) and the sweep's twist; deskew_step evaluates it.
+  FiringTimes deskew_times;
   PlanarTwist deskew_twist;
-  bool deskewed() const { return !deskew_dt_s.empty(); }
-  PlanarStep deskew_step(std::size_t i) const { return planar_step(deskew_twist, deskew_dt_s[i]); }
+  bool deskewed() const { return !deskew_times.empty(); }
+  PlanarStep deskew_step(std::size_t i) const { return planar_step(deskew_twist, deskew_times.at_s(i)); }
   std::size_t ground_points_removed = 0;
   std::size_t size() const { return x_m.size(); }
   const char* index_name() const { return index->name(); }
