@@ -83,8 +83,10 @@ PY
 done
 if "$liraco" simulate --rig boreas --frames 2 --drive 10 --out "$tmp/bad" 2>"$tmp/err"; then echo "FAIL: bad --drive accepted"; exit 1; fi
 grep -q "SPEED,YAWRATE" "$tmp/err"
-# Driving calibration: motion compensation on by default, the time and range offsets searched;
-# the simulator's truth is a zero time offset and the layout's own range offset.
+# Driving calibration: motion compensation on by default, the range offset searched (the
+# simulator's truth is the layout's own); the time offset asked for but not searched: every
+# sweep turns at the same rate, so yaw and t_x absorb any offset (searched, +20 ms once put yaw
+# 0.35 deg and t_x 16 cm off), and the calibration says so and keeps it.
 "$liraco" calibrate "$tmp/drive-orr-turn" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
   --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --out "$tmp/drive-cal" >"$tmp/drive-cal.log"
 python3 - "$tmp/drive-cal/calibration.json" <<'PY'
@@ -95,12 +97,18 @@ assert result["index"] == "embree-posed", result["index"]
 assert [s["log_index"] for s in result["sweeps_used"]] == [0, 1, 2], result["sweeps_used"]
 assert all(s["radar_file"].endswith(".png") and "structure_score" not in s for s in result["sweeps_used"])
 secondary = result["secondary_parameters"]
-assert abs(secondary["time_offset_ms"]["estimate"]) <= 10.0, secondary["time_offset_ms"]
+time = secondary["time_offset_ms"]
+assert time["observability"]["observable"] is False and time["observability"]["unabsorbed_shift_m"] < 0.01, time
+assert "estimate" not in time and "yaw / t_x / t_y" in time["not_searched"], time
+assert result["options"]["engine"]["lidar_time_offset_ms"] == 0, result["options"]["engine"]
 assert abs(secondary["range_offset_m"]["estimate"] - (-0.31)) <= 0.05, secondary["range_offset_m"]
-assert len(secondary["time_offset_ms"]["values"]) == 5 and len(secondary["range_offset_m"]["objectives"]) == 5
+assert len(secondary["range_offset_m"]["values"]) == 5 and len(secondary["range_offset_m"]["objectives"]) == 5
+error = result["error_vs_truth"]["estimate"]
+assert abs(error["yaw_deg"]) < 0.1 and abs(error["tx_m"]) < 0.06 and abs(error["ty_m"]) < 0.06, error
 for name in ("roll_deg", "yaw_deg", "tx_m"):
     assert "start_spread" in result["uncertainty"]["parameters"][name]
 PY
+grep -q "^LiDAR time offset: not searched (the frames' motions differ too little" "$tmp/drive-cal.log"
 echo "ok: driving calibration with compensation and offsets"
 "$liraco" landscape "$tmp/drive-orr" --pairing overlap --centre truth --curves time,yaw --curve-range-ms 20 --curve-step-ms 5 \
   --out "$tmp/time.h5" >/dev/null

@@ -280,6 +280,9 @@ int run_calibrate(CalibrateCli& cli) {
     static_cast<EngineSettings&>(cli.engine) = calibration.engine;  // the decisions, for the record
     print_secondary("radar range offset: ", calibration.report.range_offset_m, "m");
     print_secondary("LiDAR time offset: ", calibration.report.time_offset_ms, "ms");
+    if (const auto& seen = calibration.report.time_offset_observability; seen && !seen->observable())
+      std::cout << "LiDAR time offset: not searched (" << seen->reason() << "); kept at "
+                << calibration.engine.cost.lidar_time_offset_s * 1e3 << " ms\n";
     const CalibrationResult& result = calibration.report.result;
     const nlohmann::json out = result_json(cli, dataset, mount, calibration, settings, init_source);
     std::filesystem::create_directories(cli.out_dir);

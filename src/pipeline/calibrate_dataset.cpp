@@ -224,6 +224,16 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     xi = report.range_offset_m->xi;
   }
   if (!settings.time_offset_grid.empty()) {
+    const double centre_ms = engine.cost.lidar_time_offset_s * 1e3;
+    const std::vector<double> grid = secondary_grid(settings.time_offset_grid, centre_ms);
+    const std::vector<PreparedFrame>& frames = out.cost.frames();
+    report.time_offset_observability =
+        time_offset_observability(frames, frames.front().grid->range.resolution_m,
+                                  std::max(std::abs(grid.front() - centre_ms), std::abs(grid.back() - centre_ms)));
+    if (!report.time_offset_observability->observable())
+      announce(settings, "time offset not searched: " + report.time_offset_observability->reason());
+  }
+  if (report.time_offset_observability && report.time_offset_observability->observable()) {
     const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
     std::optional<CostFunction> shifted;
     const auto cost_at = [&](double offset_ms) -> const CostFunction& {

@@ -159,6 +159,14 @@ nlohmann::json secondary_json(const CalibrationReport& report) {
   nlohmann::json out = nlohmann::json::object();
   if (report.range_offset_m) out["range_offset_m"] = curve_json(*report.range_offset_m);
   if (report.time_offset_ms) out["time_offset_ms"] = curve_json(*report.time_offset_ms);
+  if (const auto& seen = report.time_offset_observability) {
+    nlohmann::json& time = out["time_offset_ms"];
+    time["observability"] = {{"unabsorbed_shift_m", seen->unabsorbed_shift_m},
+                             {"median_range_m", seen->range_m},
+                             {"range_cell_m", seen->cell_m},
+                             {"observable", seen->observable()}};
+    if (!seen->observable()) time["not_searched"] = seen->reason();
+  }
   return out;
 }
 
@@ -214,7 +222,7 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
     out["error_vs_truth"] = {{"initial", error_json(result.initial_xi, truth)}, {"estimate", error_json(result.xi, truth)}};
   }
   if (report.global) out["global_search"] = global_json(*report.global, settings.global_options);
-  if (report.range_offset_m || report.time_offset_ms) out["secondary_parameters"] = secondary_json(report);
+  if (report.range_offset_m || report.time_offset_observability) out["secondary_parameters"] = secondary_json(report);
   if (report.certified) {
     out["certificate"] = certificate_json(report.certified->certificate);
     out["certificate"]["search_objective"] = report.certified->search_objective;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "liraco/pipeline/engine_settings.hpp"
+#include "liraco/pipeline/time_offset_observability.hpp"
 #include "liraco/search/branch_and_bound.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
@@ -72,6 +73,7 @@ struct CalibrationReport {
   std::optional<GlobalSearchResult> global;
   std::optional<CertifiedEstimate> certified;
   std::optional<SecondaryCurve> range_offset_m, time_offset_ms;
+  std::optional<TimeOffsetObservability> time_offset_observability;  // when the time offset was asked for
   double seconds = 0.0;
 };
 
