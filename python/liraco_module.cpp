@@ -42,6 +42,7 @@ DatasetOptions dataset_options(const py::kwargs& options) {
     else if (name == "frame_stride") out.frame_stride = value.cast<int>();
     else if (name == "select_frames") out.select_frames = value.cast<int>();
     else if (name == "drop_unpaired") out.drop_unpaired = value.cast<bool>();
+    else if (name == "stream_frames") out.defer_frames = value.cast<bool>();
     else if (name == "lidar_stamp") out.lidar_stamp = spin_stamp_from_name(value.cast<std::string>());
     else if (name == "layout") out.layout_file = value.cast<std::string>();
     else if (name == "calib") out.calib_file = value.cast<std::string>();
@@ -210,6 +211,7 @@ PYBIND11_MODULE(liraco, m) {
       py::arg("path"),
       "load_dataset(path, pairing='nearest', frames=0, first_frame=0, stationary_only=False, frame_stride=1,\n"
       "             select_frames=0 (this many chosen by radar structure, one per equal stretch), drop_unpaired=False,\n"
+      "             stream_frames=False (frames held without pixels and points, read while prepared),\n"
       "             lidar_stamp='middle', layout='radiate' or 'rig.yaml', calib='default-calib.yaml') -> Dataset. Raises liraco.InputError naming the file on bad input.");
 
   py::class_<PyObjective>(m, "Objective",

@@ -110,6 +110,17 @@ for name in ("roll_deg", "yaw_deg", "tx_m"):
 PY
 grep -q "^LiDAR time offset: not searched (the frames' motions differ too little" "$tmp/drive-cal.log"
 echo "ok: driving calibration with compensation and offsets"
+# The same with the frames streamed (read while prepared, again for each range offset): the same result.
+"$liraco" calibrate "$tmp/drive-orr-turn" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
+  --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --stream-frames --out "$tmp/drive-cal-streamed" >/dev/null
+python3 - "$tmp/drive-cal/calibration.json" "$tmp/drive-cal-streamed/calibration.json" <<'PY'
+import json, sys
+whole, streamed = (json.load(open(path)) for path in sys.argv[1:])
+for key in ("estimate", "cost", "secondary_parameters", "uncertainty", "sweeps_used"):
+    assert whole[key] == streamed[key], key
+PY
+test -s "$tmp/drive-cal-streamed/overlay.h5"
+echo "ok: streamed frames calibrate as the whole load does"
 "$liraco" landscape "$tmp/drive-orr" --pairing overlap --centre truth --curves time,yaw --curve-range-ms 20 --curve-step-ms 5 \
   --out "$tmp/time.h5" >/dev/null
 "$python" - "$tmp/time.h5" <<'PY'

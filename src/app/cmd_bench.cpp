@@ -28,6 +28,7 @@ struct BenchCli {
   std::string work_dir = "build/bench-data";
   bool json = false;
   std::vector<std::string> indexes{"polar", "embree", "posed"};
+  bool stream_frames = false;
 };
 
 struct Workload {
@@ -63,7 +64,7 @@ nlohmann::json bench_one(const Workload& workload, BenchIndex which, int threads
   prepare.index = which == BenchIndex::kPolar ? IndexKind::kPolar : IndexKind::kEmbree;
   prepare.motion.compensate = which == BenchIndex::kPosed;
   const auto build_start = std::chrono::steady_clock::now();
-  const CostFunction cost(prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m),
+  const CostFunction cost(prepare_frames(workload.dataset, prepare),
                           {Restrainer::kParabolic, Objective::kPhi, {}, threads});
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
   const Xi centre = workload.dataset.T_radar_lidar_truth ? xi_from_T(*workload.dataset.T_radar_lidar_truth, workload.dataset.mount) : Xi{};
@@ -102,7 +103,7 @@ constexpr Restrainer kBenchRestrainer = CostOptions{}.restrainer;
 nlohmann::json compare_posed_lookups(const Workload& workload) {
   PrepareOptions prepare;
   prepare.motion.compensate = true;
-  const std::vector<PreparedFrame> frames = prepare_frames(workload.dataset.frames, prepare, workload.dataset.radar_min_range_m);
+  const std::vector<PreparedFrame> frames = prepare_frames(workload.dataset, prepare);
   const Eigen::Isometry3d T = workload.dataset.T_radar_lidar_truth.value_or(T_from_xi(Xi{}, workload.dataset.mount));
   std::size_t candidates = 0, contained = 0, disagreements = 0;
   double exact_s = 0.0, approximate_s = 0.0, checksum = 0.0;
@@ -166,6 +167,9 @@ CommandRunner add_bench_command(CLI::App& app) {
   command->add_option("--seconds", cli->seconds, "time per measurement")->capture_default_str();
   command->add_option("--work-dir", cli->work_dir, "where the simulated workload is cached")->capture_default_str();
   command->add_flag("--json", cli->json, "print JSON");
+  command->add_flag("--stream-frames", cli->stream_frames,
+                    "hold the datasets' frames without pixels and points, read while preparing (the build s column "
+                    "then includes the reading)");
   command->add_option("--indexes", cli->indexes, "which indexes to measure (polar, embree, posed)")
       ->delimiter(',')
       ->check(CLI::IsMember({"polar", "embree", "posed"}))
@@ -175,7 +179,9 @@ CommandRunner add_bench_command(CLI::App& app) {
     nlohmann::json loads = nlohmann::json::array();
     for (const std::string& root : cli->datasets) {
       const auto start = std::chrono::steady_clock::now();
-      workloads.push_back({root, load_dataset(root, DatasetOptions{})});
+      DatasetOptions options;
+      options.defer_frames = cli->stream_frames;
+      workloads.push_back({root, load_dataset(root, options)});
       loads.push_back({{"workload", root},
                        {"frames", workloads.back().dataset.frames.size()},
                        {"load_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}});

@@ -139,7 +139,7 @@ void write_figures(const CalibrateCli& cli, const Dataset& dataset, const CostFu
     for (std::size_t j = 0; j < k; ++j) prepared += dataset.frames[j].lidar_scans.size();
   }
   const std::string overlay = (std::filesystem::path(cli.out_dir) / "overlay.h5").string();
-  write_overlay_file(overlay, dataset.frames[k].radar, cost.frames()[prepared], cli.engine.prepare.occupancy,
+  write_overlay_file(overlay, read_frame(dataset, k).radar, cost.frames()[prepared], cli.engine.prepare.occupancy,
                      {T_from_xi(result.initial_xi, mount), T_from_xi(result.xi, mount), dataset.T_radar_lidar_truth});
   if (cli.no_figures) return;
   const std::string png = (std::filesystem::path(cli.out_dir) / "overlay.png").string();
@@ -320,6 +320,7 @@ CommandRunner add_calibrate_command(CLI::App& app) {
   auto cli = std::make_shared<CalibrateCli>();
   CLI::App* command = app.add_subcommand("calibrate", "estimate T_radar_lidar from an initial guess");
   cli->dataset.add_to(*command);
+  cli->dataset.add_streaming_to(*command);
   cli->engine.add_to(*command);
   CalibrationOptions& c = cli->calibration;
   auto* init = command->add_option("--init", cli->init_file, "initial guess file (our JSON or a Boreas 4x4 text)");

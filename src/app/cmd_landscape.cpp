@@ -44,6 +44,7 @@ CommandRunner add_landscape_command(CLI::App& app) {
   auto cli = std::make_shared<LandscapeCli>();
   CLI::App* command = app.add_subcommand("landscape", "map the cost around a centre into HDF5 (curves, slices, grids)");
   cli->dataset.add_to(*command);
+  cli->dataset.add_streaming_to(*command);
   cli->engine.add_to(*command);
   command->add_option("--center,--centre", cli->centre, "truth, a result/extrinsic FILE, FILE:initial, or xi")->capture_default_str();
   command->add_option("--mount", cli->mount, "nominal mount rotation (default: the dataset's)");

@@ -165,6 +165,7 @@ CommandRunner add_trials_command(CLI::App& app) {
   auto cli = std::make_shared<TrialsCli>();
   CLI::App* command = app.add_subcommand("trials", "calibrate from N seeded random initial guesses; HDF5 and a table");
   cli->dataset.add_to(*command);
+  cli->dataset.add_streaming_to(*command);
   cli->engine.add_to(*command);
   TrialsOptions& t = cli->trials;
   command->add_option("--trials", t.trials, "number of initial guesses")->capture_default_str();

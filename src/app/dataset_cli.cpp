@@ -39,6 +39,12 @@ void DatasetCli::add_to(CLI::App& command) {
                                         "spin rate for files without per-point times [Hz] (default: the layout's; ORR 20)");
 }
 
+void DatasetCli::add_streaming_to(CLI::App& command) {
+  command.add_flag("--stream-frames", stream_frames,
+                   "read each frame's pixels and points only while preparing it, so a long log is never held whole "
+                   "(every preparation -- range offsets, model variants -- reads the files again)");
+}
+
 DatasetOptions DatasetCli::options(const OccupancyOptions& occupancy) const {
   DatasetOptions options;
   options.pairing = pairing_from_name(pairing);
@@ -63,6 +69,7 @@ DatasetOptions DatasetCli::options(const OccupancyOptions& occupancy) const {
   options.select_frames = select_frames;
   if (select_frames > 0) options.frame_score = structure_frame_score(occupancy);
   options.drop_unpaired = drop_unpaired;
+  options.defer_frames = stream_frames;
   options.orr_lidar = orr_lidar;
   if (!lidar_stamp.empty()) options.lidar_stamp = spin_stamp_from_name(lidar_stamp);
   if (spin_rate_option != nullptr && spin_rate_option->count() > 0) {

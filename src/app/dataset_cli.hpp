@@ -28,8 +28,11 @@ struct DatasetCli {
   CLI::Option* spin_rate_option = nullptr;
   std::string layout;  // a built-in layout's name or a YAML file
   std::string calib_file;
+  bool stream_frames = false;
 
   void add_to(CLI::App& command);
+  // --stream-frames, for the commands that only prepare frames (calibrate, trials, landscape).
+  void add_streaming_to(CLI::App& command);
   // Throws std::invalid_argument on bad names. --select-frames scores sweeps under `occupancy`
   // (the command's thresholds).
   DatasetOptions options(const OccupancyOptions& occupancy = OccupancyOptions{}) const;

@@ -103,17 +103,34 @@ std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOption
   return per_scan;
 }
 
-std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, const PrepareOptions& options,
-                                          double dataset_min_range_m) {
+namespace {
+
+// Frames 0 .. n-1 as `frame_at` gives them, prepared on every core, in order.
+template <typename FrameAt>
+std::vector<PreparedFrame> prepare_each(std::size_t n, const PrepareOptions& options, double dataset_min_range_m,
+                                        const FrameAt& frame_at) {
   options.occupancy.validate();
-  std::vector<std::vector<PreparedFrame>> prepared(frames.size());
-  parallel_for_each(frames.size(), 0, [&](std::size_t k) {
-    prepared[k] = prepare_frame(frames[k], options, dataset_min_range_m);
-  });
+  std::vector<std::vector<PreparedFrame>> prepared(n);
+  parallel_for_each(n, 0,
+                    [&](std::size_t k) { prepared[k] = prepare_frame(frame_at(k), options, dataset_min_range_m); });
   std::vector<PreparedFrame> all;
   for (auto& group : prepared)
     for (auto& frame : group) all.push_back(std::move(frame));
   return all;
+}
+
+}  // namespace
+
+std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, const PrepareOptions& options,
+                                          double dataset_min_range_m) {
+  return prepare_each(frames.size(), options, dataset_min_range_m,
+                      [&](std::size_t k) -> const Frame& { return frames[k]; });
+}
+
+std::vector<PreparedFrame> prepare_frames(const Dataset& dataset, const PrepareOptions& options) {
+  if (!dataset.frames_deferred) return prepare_frames(dataset.frames, options, dataset.radar_min_range_m);
+  return prepare_each(dataset.frames.size(), options, dataset.radar_min_range_m,
+                      [&](std::size_t k) { return read_frame(dataset, k); });
 }
 
 }  // namespace liraco

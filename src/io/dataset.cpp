@@ -420,28 +420,45 @@ std::vector<PlannedFrame> pair_sweeps(Dataset& dataset, std::vector<SweepHeader>
   return planned;
 }
 
+LidarScan read_scan(const std::string& path, std::int64_t time_us, const LidarLayoutDescription& lidar) {
+  LidarScan scan = load_lidar_file(path, lidar.format, time_us);
+  if (scan.point_time_s.empty())
+    scan.point_time_s = estimate_spin_times_s(scan, lidar.spin_rate_hz, lidar.stamp_in_spin);
+  return scan;
+}
+
+// Deferred: the sweep as its header was read, and each scan its path and stamp.
+void keep_frame_files(Frame& frame, const PlannedFrame& planned, const std::vector<TimedFile>& scans) {
+  for (std::size_t index : planned.scans) {
+    LidarScan scan;
+    scan.source_path = scans[index].path;
+    scan.time_us = scans[index].time_us;
+    frame.lidar_scans.push_back(std::move(scan));
+  }
+}
+
 // The selected frames with their pixels and scans; a frame whose every scan fails is dropped
-// (its faults are the dataset's problems).
+// (its faults are the dataset's problems); deferred, only their files.
 void load_selected(Dataset& dataset, const std::vector<PlannedFrame>& planned, const std::vector<std::size_t>& selected,
                    const std::vector<TimedFile>& scans, bool scored) {
-  const LidarLayoutDescription& lidar = dataset.layout.lidar;
   std::vector<Frame> loaded;
   for (std::size_t k : selected) {
     Frame& frame = dataset.frames[k];
-    try {
-      frame.radar = read_sweep(planned[k].radar_file, dataset.layout.radar);
-    } catch (const InputError& error) {
-      dataset.problems.push_back({error.path(), error.problem(), true});
-      continue;
-    }
-    for (std::size_t index : planned[k].scans) {
+    if (dataset.frames_deferred) {
+      keep_frame_files(frame, planned[k], scans);
+    } else {
       try {
-        LidarScan scan = load_lidar_file(scans[index].path, lidar.format, scans[index].time_us);
-        if (scan.point_time_s.empty())
-          scan.point_time_s = estimate_spin_times_s(scan, lidar.spin_rate_hz, lidar.stamp_in_spin);
-        frame.lidar_scans.push_back(std::move(scan));
+        frame.radar = read_sweep(planned[k].radar_file, dataset.layout.radar);
       } catch (const InputError& error) {
         dataset.problems.push_back({error.path(), error.problem(), true});
+        continue;
+      }
+      for (std::size_t index : planned[k].scans) {
+        try {
+          frame.lidar_scans.push_back(read_scan(scans[index].path, scans[index].time_us, dataset.layout.lidar));
+        } catch (const InputError& error) {
+          dataset.problems.push_back({error.path(), error.problem(), true});
+        }
       }
     }
     if (frame.lidar_scans.empty()) continue;
@@ -553,6 +570,7 @@ LayoutDescription resolve_layout(const std::string& root, const DatasetOptions& 
 Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
   Dataset dataset;
   dataset.root = root;
+  dataset.frames_deferred = options.defer_frames;
   if (!is_dir(root)) throw InputError(root, "not a folder");
   dataset.layout = resolve_layout(root, options, dataset.layout_source);
   const LayoutDescription& layout = dataset.layout;
@@ -597,6 +615,18 @@ Dataset load_dataset(const std::string& root, const DatasetOptions& options) {
   for (const DatasetProblem& problem : dataset.problems)
     if (problem.fatal) throw InputError(problem.where, problem.what);
   return dataset;
+}
+
+Frame read_frame(const Dataset& dataset, std::size_t k) {
+  Frame frame = dataset.frames.at(k);
+  if (!dataset.frames_deferred) return frame;
+  RadarSweep& header = frame.radar;
+  RadarSweep read = read_sweep({header.file_time_us, header.source_path}, dataset.layout.radar);
+  if (read.num_rows != header.num_rows || read.num_bins != header.num_bins)
+    throw InputError(header.source_path, "changed on disk since the dataset was read");
+  header.power = std::move(read.power);
+  for (LidarScan& scan : frame.lidar_scans) scan = read_scan(scan.source_path, scan.time_us, dataset.layout.lidar);
+  return frame;
 }
 
 }  // namespace liraco

@@ -39,7 +39,7 @@ CostFunction build_cost_function(const Dataset& dataset, EngineSettings& setting
   settings.validate();
   settings.prepare.motion.compensate = settings.motion_compensation == MotionCompensation::kOn ||
                                        (settings.motion_compensation == MotionCompensation::kAuto && dataset_moves(dataset));
-  return CostFunction(prepare_frames(dataset.frames, settings.prepare, dataset.radar_min_range_m), settings.cost);
+  return CostFunction(prepare_frames(dataset, settings.prepare), settings.cost);
 }
 
 }  // namespace liraco

@@ -13,6 +13,7 @@
 #include "liraco/data/frame.hpp"
 #include "liraco/index/containment_index.hpp"
 #include "liraco/index/posed_frusta_index.hpp"
+#include "liraco/io/dataset.hpp"
 #include "liraco/lidar/ground_removal.hpp"
 #include "liraco/motion/firing_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
@@ -74,5 +75,8 @@ struct PrepareOptions {
 std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m);
 std::vector<PreparedFrame> prepare_frames(const std::vector<Frame>& frames, const PrepareOptions& options,
                                           double dataset_min_range_m);
+// The dataset's frames; deferred ones each read (io/dataset.hpp, read_frame) and prepared in
+// turn, so at most one raw frame a thread is held beside the prepared ones.
+std::vector<PreparedFrame> prepare_frames(const Dataset& dataset, const PrepareOptions& options);
 
 }  // namespace liraco

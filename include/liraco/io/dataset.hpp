@@ -50,6 +50,9 @@ struct DatasetOptions {
   int select_frames = 0;
   std::function<double(const RadarSweep& sweep, double radar_min_range_m)> frame_score;
   bool drop_unpaired = false;  // otherwise a sweep with no LiDAR scan is a fatal problem
+  // Keep each frame without its pixels and its scans without their points (path and stamp only);
+  // read_frame reads them when a frame is prepared, so a long log is never held whole.
+  bool defer_frames = false;
 };
 
 struct DatasetProblem {
@@ -64,7 +67,8 @@ struct Dataset {
   LayoutDescription layout;  // as read, with the options' overrides
   std::string layout_source;  // "detected", "liraco.yaml", or the --layout file
   MountRotation mount;  // the rig's nominal axis flip
-  std::vector<Frame> frames;
+  std::vector<Frame> frames;  // without their pixels and points when frames_deferred
+  bool frames_deferred = false;
   // Per frame: its place among the log's paired sweeps, and (only when chosen by it) its frame_score.
   std::vector<std::size_t> frame_log_index;
   std::vector<double> frame_score;
@@ -99,5 +103,10 @@ double boreas_range_resolution_m(std::int64_t radar_time_us);
 // ego-motion and move slower than speed_mps.
 std::vector<bool> stationary_frames(const std::vector<std::optional<double>>& speed_mps,
                                     double threshold_mps = 0.05, int window = 5);
+
+// Frame k with its pixels and points: a copy of dataset.frames[k], read from its files when the
+// frames are deferred (its header as held: a range offset set on it stays). Throws InputError
+// naming a file that cannot be read or no longer matches the sweep read before.
+Frame read_frame(const Dataset& dataset, std::size_t k);
 
 }  // namespace liraco
