@@ -112,7 +112,7 @@ grep -q "^LiDAR time offset: not searched (the frames' motions differ too little
 echo "ok: driving calibration with compensation and offsets"
 # The same with the frames streamed (read while prepared, again for each range offset): the same result.
 "$liraco" calibrate "$tmp/drive-orr-turn" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
-  --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --stream-frames --out "$tmp/drive-cal-streamed" >/dev/null
+  --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --stream-frames on --out "$tmp/drive-cal-streamed" >/dev/null
 python3 - "$tmp/drive-cal/calibration.json" "$tmp/drive-cal-streamed/calibration.json" <<'PY'
 import json, sys
 whole, streamed = (json.load(open(path)) for path in sys.argv[1:])

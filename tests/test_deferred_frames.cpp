@@ -3,6 +3,7 @@
 // changed or vanished since it was read.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 
 #include "liraco/cost/cost_function.hpp"
@@ -105,4 +106,22 @@ TEST(DeferredFrames, AFileChangedOrGoneSinceTheLoadIsNamed) {
     EXPECT_EQ(error.path(), shorter.source_path);
     EXPECT_NE(std::string(error.what()).find("changed on disk"), std::string::npos) << error.what();
   }
+}
+
+TEST(DeferredFrames, ASelectionWhoseFilesExceedTheThresholdIsDeferred) {
+  const std::string dir = driving_dataset();
+  DatasetOptions options = overlap(false);
+  options.defer_frames_above_bytes = 1;  // any file is more
+  EXPECT_TRUE(load_dataset(dir, options).frames_deferred);
+  options.defer_frames_above_bytes = std::uintmax_t{1} << 40;
+  EXPECT_FALSE(load_dataset(dir, options).frames_deferred);
+  options.max_frames = 1;  // the selection's files count, not the folder's
+  std::uintmax_t one_frame = 0;
+  const Dataset first = load_dataset(dir, options);
+  one_frame += std::filesystem::file_size(first.frames[0].radar.source_path);
+  for (const LidarScan& scan : first.frames[0].lidar_scans) one_frame += std::filesystem::file_size(scan.source_path);
+  options.defer_frames_above_bytes = one_frame;
+  EXPECT_FALSE(load_dataset(dir, options).frames_deferred);
+  options.defer_frames_above_bytes = one_frame - 1;
+  EXPECT_TRUE(load_dataset(dir, options).frames_deferred);
 }

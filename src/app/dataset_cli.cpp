@@ -40,9 +40,14 @@ void DatasetCli::add_to(CLI::App& command) {
 }
 
 void DatasetCli::add_streaming_to(CLI::App& command) {
-  command.add_flag("--stream-frames", stream_frames,
-                   "read each frame's pixels and points only while preparing it, so a long log is never held whole "
-                   "(every preparation -- range offsets, model variants -- reads the files again)");
+  stream_frames = "auto";
+  command
+      .add_option("--stream-frames", stream_frames,
+                  "on: read each frame's pixels and points only while preparing it, so a long log is never held "
+                  "whole (every preparation -- range offsets, model variants -- reads the files again); auto: "
+                  "when the selected frames' files exceed 2 GiB")
+      ->check(CLI::IsMember({"on", "off", "auto"}))
+      ->capture_default_str();
 }
 
 DatasetOptions DatasetCli::options(const OccupancyOptions& occupancy) const {
@@ -69,7 +74,8 @@ DatasetOptions DatasetCli::options(const OccupancyOptions& occupancy) const {
   options.select_frames = select_frames;
   if (select_frames > 0) options.frame_score = structure_frame_score(occupancy);
   options.drop_unpaired = drop_unpaired;
-  options.defer_frames = stream_frames;
+  options.defer_frames = stream_frames == "on";
+  if (stream_frames == "auto") options.defer_frames_above_bytes = kAutoStreamBytes;
   options.orr_lidar = orr_lidar;
   if (!lidar_stamp.empty()) options.lidar_stamp = spin_stamp_from_name(lidar_stamp);
   if (spin_rate_option != nullptr && spin_rate_option->count() > 0) {

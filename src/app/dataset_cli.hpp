@@ -1,12 +1,16 @@
 #pragma once
 // Dataset-reading options shared by every command that reads a dataset.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
 #include "liraco/io/dataset.hpp"
 #include "liraco/occupancy/occupancy_options.hpp"
 
 namespace liraco::app {
+
+// --stream-frames auto: a selection whose files hold more than this is read while prepared.
+inline constexpr std::uintmax_t kAutoStreamBytes = std::uintmax_t{2} << 30;
 
 struct DatasetCli {
   std::string root;
@@ -28,10 +32,11 @@ struct DatasetCli {
   CLI::Option* spin_rate_option = nullptr;
   std::string layout;  // a built-in layout's name or a YAML file
   std::string calib_file;
-  bool stream_frames = false;
+  std::string stream_frames = "off";  // on, off, auto (add_streaming_to: auto)
 
   void add_to(CLI::App& command);
-  // --stream-frames, for the commands that only prepare frames (calibrate, trials, landscape).
+  // --stream-frames, for the commands that only prepare frames (calibrate, trials, landscape):
+  // auto streams a selection whose files exceed kAutoStreamBytes.
   void add_streaming_to(CLI::App& command);
   // Throws std::invalid_argument on bad names. --select-frames scores sweeps under `occupancy`
   // (the command's thresholds).

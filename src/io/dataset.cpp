@@ -469,6 +469,22 @@ void load_selected(Dataset& dataset, const std::vector<PlannedFrame>& planned, c
   dataset.frames = std::move(loaded);
 }
 
+// What the selected frames' files hold on disk (a file that cannot be sized counts nothing).
+std::uintmax_t files_bytes(const std::vector<PlannedFrame>& planned, const std::vector<std::size_t>& selected,
+                           const std::vector<TimedFile>& scans) {
+  std::uintmax_t bytes = 0;
+  const auto add = [&](const std::string& path) {
+    std::error_code error;
+    const std::uintmax_t size = fs::file_size(path, error);
+    if (!error) bytes += size;
+  };
+  for (std::size_t k : selected) {
+    add(planned[k].radar_file.path);
+    for (std::size_t index : planned[k].scans) add(scans[index].path);
+  }
+  return bytes;
+}
+
 void attach_ego_motion(Dataset& dataset, const EgoMotionByRadarTime& motions) {
   std::vector<std::optional<double>> speeds;
   for (Frame& frame : dataset.frames) {
@@ -604,7 +620,11 @@ Dataset read_dataset(const std::string& root, const DatasetOptions& options) {
   const std::vector<PlannedFrame> planned = pair_sweeps(dataset, sweeps, lidar_files, options);
   attach_ego_motion(dataset, read_ego_motion(dataset));
   read_ground_truth(dataset, options);
-  load_selected(dataset, planned, selected_frames(dataset, planned, options), lidar_files, options.select_frames > 0);
+  const std::vector<std::size_t> selected = selected_frames(dataset, planned, options);
+  if (options.defer_frames_above_bytes > 0 &&
+      files_bytes(planned, selected, lidar_files) > options.defer_frames_above_bytes)
+    dataset.frames_deferred = true;
+  load_selected(dataset, planned, selected, lidar_files, options.select_frames > 0);
   if (dataset.frames.empty() && !dataset.has_fatal_problem())
     dataset.problems.push_back({root, "no frames selected", true});
   return dataset;

@@ -203,7 +203,8 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   const auto start = std::chrono::steady_clock::now();
   settings.validate_with(engine);
   EngineSettings used = engine;
-  announce(settings, "preparing " + std::to_string(dataset.frames.size()) + " frames");
+  announce(settings, "preparing " + std::to_string(dataset.frames.size()) + " frames" +
+                         (dataset.frames_deferred ? ", each read from its files while prepared" : ""));
   DatasetCalibration out{CalibrationReport{}, build_cost_function(dataset, used), used};
 
   CalibrationReport& report = out.report;

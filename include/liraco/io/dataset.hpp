@@ -2,6 +2,7 @@
 // Reads a dataset folder into frames by its layout description (io/layout_description.hpp):
 // layout detection, radar/LiDAR pairing, ego-motion, ground truth and stationary selection.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -51,8 +52,10 @@ struct DatasetOptions {
   std::function<double(const RadarSweep& sweep, double radar_min_range_m)> frame_score;
   bool drop_unpaired = false;  // otherwise a sweep with no LiDAR scan is a fatal problem
   // Keep each frame without its pixels and its scans without their points (path and stamp only);
-  // read_frame reads them when a frame is prepared, so a long log is never held whole.
+  // read_frame reads them when a frame is prepared, so a long log is never held whole. Also
+  // when the selected frames' files add up to more than defer_frames_above_bytes (0: never).
   bool defer_frames = false;
+  std::uintmax_t defer_frames_above_bytes = 0;
 };
 
 struct DatasetProblem {
