@@ -110,6 +110,24 @@ for name in ("roll_deg", "yaw_deg", "tx_m"):
 PY
 grep -q "^LiDAR time offset: not searched (the frames' motions differ too little" "$tmp/drive-cal.log"
 echo "ok: driving calibration with compensation and offsets"
+# A weaving drive (the simulator's yaw rate changes sign every 2 s) does tell the offset: 12
+# sweeps over 3 s, +-40 ms moves points 8 cm apart beyond what an extrinsic absorbs. The search
+# runs and its curve peaks at the truth (+-20 ms: 4 cm, under one range cell, not searched).
+"$liraco" simulate --rig orr --frames 12 --drive 8,-15 --lidar-beams 16 --seed 3 --out "$tmp/weave" >/dev/null
+"$liraco" calibrate "$tmp/weave" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 \
+  --no-figures --no-profile --no-model-spread --estimate-time-offset 40:10 --out "$tmp/weave-cal" >/dev/null
+python3 - "$tmp/weave-cal/calibration.json" <<'PY'
+import json, sys
+result = json.load(open(sys.argv[1]))
+time = result["secondary_parameters"]["time_offset_ms"]
+assert time["observability"]["observable"] is True and "not_searched" not in time, time
+assert abs(time["estimate"]) <= 5.0 and len(time["values"]) == 9, time
+objectives = time["objectives"]
+assert objectives.index(max(objectives)) == 4, objectives  # 0 ms, the truth
+error = result["error_vs_truth"]["estimate"]
+assert abs(error["yaw_deg"]) < 0.1 and abs(error["tx_m"]) < 0.06, error
+PY
+echo "ok: a drive whose sweeps turn both ways tells the time offset"
 # The same with the frames streamed (read while prepared, again for each range offset): the same result.
 "$liraco" calibrate "$tmp/drive-orr-turn" --pairing overlap --init-xi -0.2865,0.4584,0.4518,0.1034,-0.4608,0.2819 --starts 0 --max-evals 200 --no-figures \
   --estimate-time-offset 20:10 --estimate-range-offset 0.1:0.05 --stream-frames on --out "$tmp/drive-cal-streamed" >/dev/null
