@@ -228,24 +228,23 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
     const double centre_ms = engine.cost.lidar_time_offset_s * 1e3;
     const std::vector<double> grid = secondary_grid(settings.time_offset_grid, centre_ms);
     const std::vector<PreparedFrame>& frames = out.cost.frames();
-    report.time_offset_observability =
-        time_offset_observability(frames, frames.front().grid->range.resolution_m,
-                                  std::max(std::abs(grid.front() - centre_ms), std::abs(grid.back() - centre_ms)));
-    if (!report.time_offset_observability->observable())
-      announce(settings, "time offset not searched: " + report.time_offset_observability->reason());
-  }
-  if (report.time_offset_observability && report.time_offset_observability->observable()) {
-    const std::vector<double> grid = secondary_grid(settings.time_offset_grid, engine.cost.lidar_time_offset_s * 1e3);
-    std::optional<CostFunction> shifted;
-    const auto cost_at = [&](double offset_ms) -> const CostFunction& {
-      announce(settings, "time offset " + short_number(offset_ms) + " ms");
-      shifted = out.cost.with_lidar_time_offset_s(offset_ms * 1e-3);
-      return *shifted;
-    };
-    report.time_offset_ms = search_secondary("time_offset_ms", grid, cost_at, mount, xi, settings.calibration);
-    out.cost = out.cost.with_lidar_time_offset_s(report.time_offset_ms->estimate * 1e-3);
-    out.engine.cost.lidar_time_offset_s = report.time_offset_ms->estimate * 1e-3;
-    xi = report.time_offset_ms->xi;
+    const TimeOffsetObservability& seen = report.time_offset_observability.emplace(time_offset_observability(
+        frames, frames.front().grid->range.resolution_m,
+        std::max(std::abs(grid.front() - centre_ms), std::abs(grid.back() - centre_ms))));
+    if (seen.observable()) {
+      std::optional<CostFunction> shifted;
+      const auto cost_at = [&](double offset_ms) -> const CostFunction& {
+        announce(settings, "time offset " + short_number(offset_ms) + " ms");
+        shifted = out.cost.with_lidar_time_offset_s(offset_ms * 1e-3);
+        return *shifted;
+      };
+      report.time_offset_ms = search_secondary("time_offset_ms", grid, cost_at, mount, xi, settings.calibration);
+      out.cost = out.cost.with_lidar_time_offset_s(report.time_offset_ms->estimate * 1e-3);
+      out.engine.cost.lidar_time_offset_s = report.time_offset_ms->estimate * 1e-3;
+      xi = report.time_offset_ms->xi;
+    } else {
+      announce(settings, "time offset not searched: " + seen.reason());
+    }
   }
   if (report.range_offset_m || report.time_offset_ms) {
     // The multi-start again, around the incumbent: its starts are then comparable with each other
