@@ -94,11 +94,9 @@ struct SetBounds {
   double deskew_shift_m = 0.0;  // already widened; 0 unless deskewed
 };
 
-SetBounds set_bounds(const PreparedFrame& frame, std::size_t first, std::size_t end, double elevation_rad,
-                     double azimuth_rad, double half_span_rad, double half_azimuth_span_rad, double range_lo,
-                     double range_hi) {
-  SetBounds b{{std::cos(elevation_rad) * std::cos(azimuth_rad), std::cos(elevation_rad) * std::sin(azimuth_rad),
-               std::sin(elevation_rad)},
+SetBounds set_bounds(const PreparedFrame& frame, std::size_t first, std::size_t end, const double (&direction)[3],
+                     double half_span_rad, double half_azimuth_span_rad, double range_lo, double range_hi) {
+  SetBounds b{{direction[0], direction[1], direction[2]},
               half_span_rad,
               half_azimuth_span_rad,
               // A point at the origin gives an infinite inverse range; the test stays exact with it.
@@ -158,9 +156,12 @@ PackedGroup packed_group(const SetBounds& b, std::size_t points) {
 
 void append_group(const PreparedFrame& frame, std::size_t first, std::size_t end, const GroupBounds& b,
                   DirectionGroups& groups) {
-  const SetBounds bounds =
-      set_bounds(frame, first, end, 0.5 * (b.elevation_lo + b.elevation_hi), 0.5 * (b.azimuth_lo + b.azimuth_hi),
-                 0.5 * (b.elevation_hi - b.elevation_lo), 0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi);
+  const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi),
+               azimuth = 0.5 * (b.azimuth_lo + b.azimuth_hi);
+  const double direction[3] = {std::cos(elevation) * std::cos(azimuth),
+                               std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+  const SetBounds bounds = set_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo),
+                                      0.5 * (b.azimuth_hi - b.azimuth_lo), b.range_lo, b.range_hi);
   groups.group.push_back(packed_group(bounds, end - first));
 }
 
@@ -169,11 +170,11 @@ void append_block(const PreparedFrame& frame, const std::vector<Direction>& dire
   GroupBounds b(directions[first]);
   for (std::size_t i = first + 1; i < end; ++i) b.add(directions[i]);
   const double elevation = 0.5 * (b.elevation_lo + b.elevation_hi);
-  SetBounds bounds = set_bounds(frame, first, end, elevation, 0.0, 0.5 * (b.elevation_hi - b.elevation_lo),
-                                std::cos(elevation), b.range_lo, b.range_hi);
-  bounds.direction[0] = bounds.direction[1] = 0.0;  // d_c = (0, 0, sin t_c)
-  bounds.direction[2] = std::sin(elevation);
-  append_bounds(frame, bounds, groups.block);
+  const double direction[3] = {0.0, 0.0, std::sin(elevation)};
+  append_bounds(frame,
+                set_bounds(frame, first, end, direction, 0.5 * (b.elevation_hi - b.elevation_lo), std::cos(elevation),
+                           b.range_lo, b.range_hi),
+                groups.block);
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ __attribute__((always_inline)) inline std::size_t runs_into_batch(
       const double ry = T.r[3] * px + T.r[4] * py + T.r[5] * pz + T.t[1];
       bz[k] = T.r[6] * px + T.r[7] * py + T.r[8] * pz + T.t[2];
       if constexpr (kDeskewed) {
-        const PlanarStep step = planar_step(d.twist, d.first_s + d.step_s * static_cast<double>(d.ticks[first + k]));
+        const PlanarStep step = planar_step(d.twist, firing_time_s(d.first_s, d.step_s, d.ticks[first + k]));
         bx[k] = step.c * rx - step.s * ry + step.tx_m;
         by[k] = step.s * rx + step.c * ry + step.ty_m;
       } else {

@@ -48,8 +48,7 @@ std::vector<PreparedFrame> coarsen_frames(const std::vector<PreparedFrame>& fram
     coarse.motion = frame.motion;
     coarse.reference_time_us = frame.reference_time_us;
     coarse.deskew_twist = frame.deskew_twist;
-    coarse.deskew_times.first_s = frame.deskew_times.first_s;
-    coarse.deskew_times.step_s = frame.deskew_times.step_s;
+    coarse.deskew_times = {frame.deskew_times.first_s, frame.deskew_times.step_s, {}};  // ticks: below
     if (frame.posed) {  // a merged row takes the pose of its middle fine row
       std::vector<RowPose> poses(static_cast<std::size_t>(grid->num_rows));
       for (int row = 0; row < grid->num_rows; ++row) poses[row] = frame.posed->row_poses()[row * factor + factor / 2];

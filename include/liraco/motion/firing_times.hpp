@@ -12,13 +12,18 @@ namespace liraco {
 
 inline constexpr double kFiringTimeSteps = 65535.0;
 
+// A packed time: the one formula FiringTimes::at_s and the cost kernel's deskew loop use.
+inline double firing_time_s(double first_s, double step_s, std::uint16_t tick) {
+  return first_s + step_s * static_cast<double>(tick);
+}
+
 struct FiringTimes {
   double first_s = 0.0;  // the earliest time
   double step_s = 0.0;   // the span over kFiringTimeSteps; 0 when every point fired at once
   std::vector<std::uint16_t> ticks;
   std::size_t size() const { return ticks.size(); }
   bool empty() const { return ticks.empty(); }
-  double at_s(std::size_t i) const { return first_s + step_s * static_cast<double>(ticks[i]); }
+  double at_s(std::size_t i) const { return firing_time_s(first_s, step_s, ticks[i]); }
   std::size_t bytes() const { return sizeof(std::uint16_t) * ticks.size(); }
 };
 
