@@ -65,6 +65,21 @@ double sampled_max(const CostFunction& cost, const MountRotation& mount, const X
   return best;
 }
 
+// A small simulated drive, read with overlap pairing, and its frames motion-compensated.
+Dataset small_drive_dataset(const std::string& name, const SyntheticDatasetOptions& sim) {
+  const std::string dir = test::scratch_dir(name);
+  write_synthetic_dataset(dir, sim);
+  DatasetOptions reading;
+  reading.pairing = Pairing::kOverlap;
+  return load_dataset(dir, reading);
+}
+
+CostFunction compensated_cost(const Dataset& dataset, const std::vector<Frame>& frames) {
+  PrepareOptions compensated;
+  compensated.motion.compensate = true;
+  return CostFunction(prepare_frames(frames, compensated, dataset.radar_min_range_m), {});
+}
+
 }  // namespace
 
 TEST(WeightPyramid, BoundsEveryRectangleAndIsExactOnCells) {
@@ -113,15 +128,9 @@ TEST(PhiUpperBound, NeverBelowPhiInsideRandomBoxes) {
 }
 
 TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
-  const std::string dir = test::scratch_dir("certify-driving");
   const SyntheticDatasetOptions sim = test::small_drive(2, 8.0);
-  write_synthetic_dataset(dir, sim);
-  DatasetOptions reading;
-  reading.pairing = Pairing::kOverlap;
-  const Dataset dataset = load_dataset(dir, reading);
-  PrepareOptions compensated;
-  compensated.motion.compensate = true;
-  const CostFunction cost(prepare_frames(dataset.frames, compensated, dataset.radar_min_range_m), {});
+  const Dataset dataset = small_drive_dataset("certify-driving", sim);
+  const CostFunction cost = compensated_cost(dataset, dataset.frames);
   ASSERT_TRUE(cost.frames().front().posed);
   const MountRotation mount = mount_from_name("rx180");
   const CostFunction shifted = cost.with_lidar_time_offset_s(0.02);  // the frames move rigidly by the offset's motion
@@ -146,6 +155,87 @@ TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
   EXPECT_LE(at_point, phi * 1.001);
 }
 
+// One point's bound against the densest sampling: summed over many points a bound that
+// under-counts a point's reach would hide behind the others' slack; alone it shows. Small yaw /
+// t_x / t_y boxes (some with roll and pitch a little free), on frames as recorded, compensated,
+// and moved by a LiDAR time offset; the LiDAR offset from the radar makes yaw move points along
+// their range too.
+CostFunction one_point_cost(const CostFunction& cost, std::size_t frame_index, std::size_t i) {
+  PreparedFrame frame = cost.frames()[frame_index];
+  frame.x_m = {frame.x_m[i]}, frame.y_m = {frame.y_m[i]}, frame.z_m = {frame.z_m[i]};
+  if (!frame.weight.empty()) frame.weight = {frame.weight[i]};
+  if (!frame.deskew_times.empty()) frame.deskew_times.ticks = {frame.deskew_times.ticks[i]};
+  std::vector<PreparedFrame> frames;
+  frames.push_back(std::move(frame));
+  return CostFunction(std::move(frames), cost.options());
+}
+
+TEST(PhiUpperBound, OnePointNeverBelowItsBestInsideSmallBoxes) {
+  const CostFunction still = small_cost();
+  const SyntheticDatasetOptions sim = test::small_drive(2, 8.0);
+  const Dataset dataset = small_drive_dataset("certify-one-point", sim);
+  const CostFunction moving = compensated_cost(dataset, dataset.frames);
+  const CostFunction shifted = moving.with_lidar_time_offset_s(-0.03);
+  // Rows stamped in packets of 12, as the Navtech does: one pose segment a packet.
+  std::vector<Frame> packeted = dataset.frames;
+  for (Frame& frame : packeted)
+    for (std::size_t k = 0; k < frame.radar.row_time_us.size(); ++k)
+      frame.radar.row_time_us[k] = frame.radar.row_time_us[k - k % 12];
+  const CostFunction packets = compensated_cost(dataset, packeted);
+  // A sweep stamped all at once: every row has one pose, and one segment holds them all.
+  std::vector<Frame> at_once = dataset.frames;
+  for (Frame& frame : at_once)
+    for (std::int64_t& stamp : frame.radar.row_time_us) stamp = frame.radar.row_time_us[0];
+  const CostFunction one_pose = compensated_cost(dataset, at_once);
+  const MountRotation mount = mount_from_name("rx180");
+  int case_index = 0, tested = 0;
+  for (const auto& [cost, truth] : {std::pair<const CostFunction*, Xi>{&still, kTruth}, {&moving, sim.truth_xi},
+                                    {&shifted, sim.truth_xi}, {&packets, sim.truth_xi},
+                                    {&one_pose, sim.truth_xi}}) {
+    SeededRandom random(61 + case_index++);
+    // The points drawn from those that can score near the truth.
+    PhiUpperBound near_truth(*cost);
+    near_truth.restrict_to(truth, Xi{0.05, 0.05, 0.6, 0.1, 0.1, 0.0}, mount);
+    const CostFunction scoring = near_truth.cost_of_kept_points();
+    for (int trial = 0; trial < 400 && tested < 60 * case_index; ++trial) {
+      const double frames = static_cast<double>(scoring.frames().size());
+      const std::size_t f = static_cast<std::size_t>(random.uniform(0.0, 0.999) * frames);
+      const PreparedFrame& frame = scoring.frames()[f];
+      std::size_t i = 0;
+      // Every other point within 0.5 deg of the sweep's seam, where rows at both ends can hold it.
+      for (int draw = 0; draw < 500; ++draw) {
+        i = static_cast<std::size_t>(random.uniform(0.0, 0.999) * static_cast<double>(frame.size()));
+        const Eigen::Vector3d p = frame.radar_point(i, T_from_xi(truth, mount));
+        const double off = std::remainder(std::atan2(p.y(), p.x()) - frame.grid->first_row_lower_rad, 2.0 * M_PI);
+        if (trial % 2 == 1 || std::abs(off) < deg_to_rad(0.5)) break;
+      }
+      const CostFunction one = one_point_cost(scoring, f, i);
+      Xi centre = truth, half{};
+      for (int k = 2; k < 5; ++k) centre[k] += random.uniform(-1.0, 1.0) * (k == 2 ? 0.2 : 0.03);
+      const double scale = trial % 2 ? 1.0 : 0.2;
+      half[2] = random.uniform(0.0, 0.3) * scale;
+      half[3] = random.uniform(0.0, 0.05) * scale;
+      half[4] = random.uniform(0.0, 0.05) * scale;
+      if (trial % 3 == 2) half[0] = half[1] = 0.5 * scale;
+      const PhiUpperBound bound(one);
+      const double upper = bound.over_box(centre, half, mount);
+      if (upper == 0.0 && one.objective(T_from_xi(centre, mount)) == 0.0 && trial % 4) continue;
+      double best = 0.0;
+      for (int a = -6; a <= 6; ++a)
+        for (int b = -6; b <= 6; ++b)
+          for (int c = -6; c <= 6; ++c) {
+            Xi xi = centre;
+            xi[2] += half[2] * a / 6.0, xi[3] += half[3] * b / 6.0, xi[4] += half[4] * c / 6.0;
+            xi[0] += half[0] * ((a + b) % 2 ? 1.0 : -1.0), xi[1] += half[1] * ((b + c) % 2 ? 1.0 : -1.0);
+            best = std::max(best, one.objective(T_from_xi(xi, mount)));
+          }
+      ++tested;
+      ASSERT_GE(upper, best * (1.0 - 1e-12)) << "case " << case_index - 1 << " point " << f << ":" << i;
+    }
+  }
+  EXPECT_EQ(tested, 300);
+}
+
 TEST(PhiUpperBound, TightAtZeroWidthAndRestrictionKeepsItValid) {
   const CostFunction cost = small_cost();
   const MountRotation mount = mount_from_name("rx180");
@@ -160,11 +250,26 @@ TEST(PhiUpperBound, TightAtZeroWidthAndRestrictionKeepsItValid) {
   const Xi inner_centre{kTruth[0] + 0.2, kTruth[1] - 0.1, kTruth[2] + 1.0, kTruth[3], kTruth[4] + 0.05, kTruth[5]};
   const Xi inner_half{0.1, 0.1, 0.3, 0.05, 0.05, 0.02};
   const double before = bound.over_box(inner_centre, inner_half, mount);
-  const std::size_t kept = bound.restrict_to(kTruth, root_half, mount);
-  EXPECT_LT(kept, cost.point_count());
+  const std::size_t kept_points = bound.restrict_to(kTruth, root_half, mount);
+  EXPECT_LT(kept_points, cost.point_count());
   const double after = bound.over_box(inner_centre, inner_half, mount);
   EXPECT_LE(after, before * (1.0 + 1e-12));
   EXPECT_GE(after, sampled_max(cost, mount, inner_centre, inner_half, 60, 5) * (1.0 - 1e-12));
+  // The points kept score what all do inside the box, and no more outside it.
+  const CostFunction kept = bound.cost_of_kept_points();
+  EXPECT_EQ(kept.point_count(), kept_points);
+  SeededRandom random(12);
+  for (int trial = 0; trial < 20; ++trial) {
+    Xi xi = kTruth;
+    const double reach = trial < 14 ? 1.0 : 2.5;  // the last ones mostly outside the box
+    for (int k = 0; k < 6; ++k) xi[k] += reach * random.uniform(-1.0, 1.0) * root_half[k];
+    const double all = cost.objective(T_from_xi(xi, mount)), some = kept.objective(T_from_xi(xi, mount));
+    if (trial < 14) {
+      EXPECT_NEAR(some, all, 1e-9 * std::max(all, 1.0)) << "trial " << trial;
+    } else {
+      EXPECT_LE(some, all * (1.0 + 1e-9) + 1e-12) << "trial " << trial;
+    }
+  }
 }
 
 TEST(PhiUpperBound, AboveTheBruteForceMaximumOnATinySweep) {
@@ -187,7 +292,9 @@ TEST(PhiUpperBound, AboveTheBruteForceMaximumOnATinySweep) {
   const CostFunction cost(std::move(frames), CostOptions{});
   const MountRotation mount;
   const PhiUpperBound bound(cost);
-  for (const Xi& centre : {Xi{0, 0, 0.0, 0.0, 0, 0}, Xi{0, 0, 1.5, 0.2, 0, 0}, Xi{0, 0, -3.0, -0.4, 0, 0}}) {
+  // The last centre puts the LiDAR 2.9 m from the radar: yaw then moves points along the range too.
+  for (const Xi& centre : {Xi{0, 0, 0.0, 0.0, 0, 0}, Xi{0, 0, 1.5, 0.2, 0, 0}, Xi{0, 0, -3.0, -0.4, 0, 0},
+                           Xi{0, 0, 1.0, 2.5, -1.5, 0}}) {
     for (double scale : {1.0, 0.1, 0.01}) {
       const Xi half{0, 0, 2.0 * scale, 0.3 * scale, 0, 0};
       double brute = 0.0;
@@ -200,6 +307,41 @@ TEST(PhiUpperBound, AboveTheBruteForceMaximumOnATinySweep) {
         }
       EXPECT_GE(bound.over_box(centre, half, mount), brute * (1.0 - 1e-12)) << "scale " << scale;
     }
+  }
+}
+
+// A posed sweep whose only wall lies just before the seam (rows 395-399), and one point just after
+// it (row 0) at the box's centre: the yaw box turns the point across the seam into the wall, so the
+// bound must reach the last rows from the first -- with every row in one pose segment, and with the
+// rows drifting apart into several.
+TEST(PhiUpperBound, PosedRowsAcrossTheSeam) {
+  PreparedFrame base = test::polar_frame_of_walls([](double azimuth_rad) {
+    const double a = std::remainder(azimuth_rad, 2.0 * kPi);
+    if (a > deg_to_rad(-5.0) && a < deg_to_rad(-0.5)) return std::vector<double>{10.0 / std::cos(a)};
+    return std::vector<double>{};
+  });
+  base.x_m = {10.0f}, base.y_m = {0.05f}, base.z_m = {0.0f};
+  base.deskew_times.ticks = {0};
+  const MountRotation mount;
+  for (const double drift_m : {0.0, 2e-4}) {
+    std::vector<RowPose> poses(static_cast<std::size_t>(base.grid->num_rows));
+    for (std::size_t k = 0; k < poses.size(); ++k) poses[k].ty_m = drift_m * static_cast<double>(k);
+    PreparedFrame frame = base;
+    frame.posed = std::make_shared<PosedFrustaIndex>(*frame.grid, poses);
+    frame.index = frame.posed;
+    std::vector<PreparedFrame> frames{frame};
+    const CostFunction cost(std::move(frames), CostOptions{});
+    const PhiUpperBound bound(cost);
+    const Xi centre{}, half{0, 0, 1.0, 0, 0, 0};
+    double brute = 0.0;
+    for (int a = -200; a <= 200; ++a) {
+      Xi xi = centre;
+      xi[2] += half[2] * a / 200.0;
+      brute = std::max(brute, cost.objective(T_from_xi(xi, mount)));
+    }
+    ASSERT_GT(brute, 0.0) << "drift " << drift_m;
+    EXPECT_EQ(cost.objective(T_from_xi(centre, mount)), 0.0);
+    EXPECT_GE(bound.over_box(centre, half, mount), brute * (1.0 - 1e-12)) << "drift " << drift_m;
   }
 }
 

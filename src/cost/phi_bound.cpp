@@ -12,7 +12,10 @@
 namespace liraco {
 namespace {
 
-constexpr std::size_t kBoundBlockPoints = 4096;
+// Small enough that a few thousand points that can score still spread over the threads.
+constexpr std::size_t kBoundBlockPoints = 1024;
+// How far a segment's rows may be from its first row's pose.
+constexpr double kSegmentDeviationM = 0.02, kSegmentDeviationRad = 5e-4;
 // Slack on every reach, far above the rounding of double transforms and fast_atan2's 2e-10 rad
 // at any range the radar sees.
 constexpr double kSlackM = 1e-6;
@@ -83,9 +86,35 @@ int bin_at(const OccupancyGrid& grid, double r) {
 }
 
 // How far a point can be from where the box's centre puts it: rho sideways, and the least |z|
-// it can reach.
+// it can reach; and, where the mount keeps the vertical axis, how far along a given horizontal
+// direction (a range's reach, much shorter than rho for a yaw box: yaw turns the point about
+// the LiDAR, nearly across the radar's line of sight).
 struct PointReach {
   double rho, z_min;
+  bool directional = false;
+  double ux = 0.0, uy = 0.0, u_norm = 0.0;  // the point from the LiDAR (horizontal, final frame)
+  double cos_a = 1.0, sin_a = 0.0;          // the rotation from the extrinsic's frame to the final one
+  double tilt_m = 0.0;                      // roll and pitch's reach, chord x |p|
+  double yaw_chord = 0.0, yaw_sin_half = 0.0, wx_m = 0.0, wy_m = 0.0;
+
+  // The displacement's largest component along the unit horizontal direction (ex, ey).
+  double along(double ex, double ey) const {
+    if (!directional) return rho;
+    // The yaw arc (R_yaw - I) u: 2 sin(w/2) |u| |sin(beta + d/2)|, beta between u and e.
+    const double cross = std::abs(ux * ey - uy * ex);
+    const double arc = yaw_chord * std::min(cross + u_norm * yaw_sin_half, u_norm);
+    // The translation box, in the extrinsic's axes.
+    const double ex_box = cos_a * ex + sin_a * ey, ey_box = -sin_a * ex + cos_a * ey;
+    const double box = std::abs(ex_box) * wx_m + std::abs(ey_box) * wy_m;
+    return std::min(arc + tilt_m + box + kSlackM, rho);
+  }
+  // The horizontal ranges reachable from range r along the direction (ex, ey): the component
+  // along it within +-D and the rest within rho.
+  void range_interval(double r, double ex, double ey, double& r_low, double& r_high) const {
+    const double d = along(ex, ey);
+    r_low = std::max(r - d, 0.0);
+    r_high = std::min(r + rho, std::sqrt((r + d) * (r + d) + rho * rho));
+  }
 };
 
 double asin_upper(double ratio) {  // asin(x) <= x / sqrt(1 - x^2)
@@ -94,11 +123,13 @@ double asin_upper(double ratio) {  // asin(x) <= x / sqrt(1 - x^2)
 
 // The restrainer's bound times the cell weight's for the rows given, at horizontal range r; 0
 // when no reachable point lies in the band and the range limits.
+// (ex, ey): the unit direction of the range in the final frame.
 template <typename Weight>
-double score_upper(const OccupancyGrid& grid, Restrainer restrainer, double r, const PointReach& reach,
-                   const Weight& weight_of_bins) {
+double score_upper(const OccupancyGrid& grid, Restrainer restrainer, double r, double ex, double ey,
+                   const PointReach& reach, const Weight& weight_of_bins) {
   const double tan_half = grid.tan_half_vertical;
-  const double r_high = r + reach.rho, r_low = std::max(r - reach.rho, 0.0);
+  double r_low = 0.0, r_high = 0.0;
+  reach.range_interval(r, ex, ey, r_low, r_high);
   if (reach.z_min > r_high * tan_half) return 0.0;
   const int bin_first = std::max(bin_at(grid, r_low), grid.min_bin);
   const int bin_last = std::min(bin_at(grid, r_high), grid.max_bin);
@@ -109,130 +140,139 @@ double score_upper(const OccupancyGrid& grid, Restrainer restrainer, double r, c
                                    r_high * tan_half);
 }
 
-// Row k's centre offset from the point's azimuth in row k's own frame, wrapped into [-pi, pi).
-double row_offset_rad(const OccupancyGrid& grid, const RowPose& pose, int row, double x, double y) {
-  const RowPose::Planar q = pose.into_row(x, y);
-  double offset = fast_atan2(q.y, q.x) - grid.row_centre_rad[row];
-  offset -= 2.0 * kPi * std::floor((offset + kPi) / (2.0 * kPi));
-  return offset;
-}
+double turn_of(const RowPose& pose) { return std::atan2(pose.sin_theta, pose.cos_theta); }
 
-PosedRows posed_rows_of(const PosedFrustaIndex& posed) {
+// The rows cut into segments whose poses stay within kSegmentDeviation* of their first row's.
+PosedRows posed_rows_of(const PosedFrustaIndex& posed, const OccupancyGrid& grid) {
   PosedRows rows;
   rows.poses = &posed.row_poses();
-  rows.group.reserve(rows.poses->size());
   const auto& poses = *rows.poses;
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    rows.max_shift_m = std::max(rows.max_shift_m, std::hypot(poses[k].tx_m, poses[k].ty_m));
-    rows.max_turn_rad = std::max(rows.max_turn_rad, std::abs(std::atan2(poses[k].sin_theta, poses[k].cos_theta)));
-    const bool same = k > 0 && poses[k].cos_theta == poses[k - 1].cos_theta && poses[k].sin_theta == poses[k - 1].sin_theta &&
-                      poses[k].tx_m == poses[k - 1].tx_m && poses[k].ty_m == poses[k - 1].ty_m;
-    rows.group.push_back(k == 0 ? 0 : rows.group.back() + (same ? 0 : 1));
-    if (k == 0) continue;
-    const double turn = std::atan2(poses[k].sin_theta * poses[k - 1].cos_theta - poses[k].cos_theta * poses[k - 1].sin_theta,
-                                   poses[k].cos_theta * poses[k - 1].cos_theta + poses[k].sin_theta * poses[k - 1].sin_theta);
-    rows.max_step_rad = std::max(rows.max_step_rad, std::abs(turn));
-    rows.max_step_m = std::max(rows.max_step_m, std::hypot(poses[k].tx_m - poses[k - 1].tx_m, poses[k].ty_m - poses[k - 1].ty_m));
+  for (const RowPose& pose : poses) {
+    rows.max_shift_m = std::max(rows.max_shift_m, std::hypot(pose.tx_m, pose.ty_m));
+    rows.max_turn_rad = std::max(rows.max_turn_rad, std::abs(turn_of(pose)));
+  }
+  if (!grid.regular_azimuths) return rows;
+  const double spacing = grid.azimuth_spacing_rad, beam = 2.0 * grid.half_horizontal_rad;
+  rows.segment_of_row.resize(poses.size());
+  for (int first = 0; first < static_cast<int>(poses.size());) {
+    PosedRows::Segment segment;
+    segment.first_row = segment.last_row = first;
+    const RowPose& base = poses[first];
+    for (int k = first; k < static_cast<int>(poses.size()); ++k) {
+      const double turn =
+          std::abs(std::atan2(poses[k].sin_theta * base.cos_theta - poses[k].cos_theta * base.sin_theta,
+                              poses[k].cos_theta * base.cos_theta + poses[k].sin_theta * base.sin_theta));
+      const double shift = std::hypot(poses[k].tx_m - base.tx_m, poses[k].ty_m - base.ty_m);
+      if (turn > kSegmentDeviationRad || shift > kSegmentDeviationM) break;
+      segment.last_row = k;
+      segment.deviation_rad = std::max(segment.deviation_rad, turn);
+      segment.deviation_m = std::max(segment.deviation_m, shift);
+      segment.turn_rad = std::max(segment.turn_rad, std::abs(turn_of(poses[k])));
+      segment.shift_m = std::max(segment.shift_m, std::hypot(poses[k].tx_m, poses[k].ty_m));
+      rows.segment_of_row[k] = static_cast<int>(rows.segments.size());
+    }
+    segment.centre_rad = grid.first_row_lower_rad + 0.5 * (segment.first_row + segment.last_row) * spacing + 0.5 * beam;
+    segment.half_extent_rad = 0.5 * ((segment.last_row - segment.first_row) * spacing + beam);
+    rows.segments.push_back(segment);
+    first = segment.last_row + 1;
   }
   return rows;
 }
 
-// Rows in time order turn the point's row-frame azimuth by at most `drift` each (the largest turn
-// plus the largest step over the range, well under the row spacing on real drives), so its offset
-// g(k) to row k's centre falls by spacing -+ drift a row: the rows that can hold it (|g| within
-// half a beam plus the reach's angle) are one run, found by fixed-point steps from the sweep-frame
-// row and scanned outwards until g leaves the window; near the seam the other end of the sweep is
-// searched too. Each is then tested in its own frame, as the posed index scores it.
+double wrapped_rad(double angle) {  // into [-pi, pi)
+  constexpr double kTurn = 2.0 * kPi, kPerTurn = 1.0 / kTurn;
+  return angle - kTurn * std::floor((angle + kPi) * kPerTurn);
+}
+
+// Calls visit(row) for the rows of [first, last] whose azimuth intervals [lower + k sp, lower +
+// k sp + beam) meet the azimuths within delta of `azimuth`, as rows_within does; the azimuth is
+// taken once as it lies and once a turn either side, so a span across the seam loses none.
+template <typename Visit>
+void visit_rows_within(const OccupancyGrid& grid, int first, int last, double azimuth_rad, double delta_rad,
+                       const Visit& visit) {
+  if (delta_rad >= 0.5 * kPi) {
+    for (int row = first; row <= last; ++row) visit(row);
+    return;
+  }
+  const double past = azimuth_past_rad(azimuth_rad, grid.first_row_lower_rad);  // in [0, 2 pi)
+  const double beam = 2.0 * grid.half_horizontal_rad;
+  for (const double turn : {-2.0 * kPi, 0.0, 2.0 * kPi}) {
+    // The rows lie in [0, 2 pi + beam - spacing): a turn either side matters only near its ends.
+    if ((turn > 0.0 && past - delta_rad - beam >= 0.0) || (turn < 0.0 && past + delta_rad < 2.0 * kPi)) continue;
+    const double at = past + turn;
+    const double per_row = grid.inverse_azimuth_spacing;
+    const int lo = std::max(first, static_cast<int>(std::floor((at - delta_rad - beam) * per_row)) + 1);
+    const int hi = std::min(last, static_cast<int>(std::floor((at + delta_rad) * per_row)));
+    for (int row = lo; row <= hi; ++row) visit(row);
+  }
+}
+
+// A row's azimuth interval in its own frame holds the point's azimuth there, which is within
+// turn + asin(shift / r) of its reference-frame one (turn and shift the row pose's): over the
+// sweep's largest, the candidate rows are one span about the reference azimuth, and a segment
+// among them is dismissed with its own largest (asin x <= pi x / 2 there: no transform). The rest
+// place the point once in their first row's frame; their other rows are within the segment's
+// deviation of that, so only the rows whose intervals meet that reach are tested, each exactly in
+// its own frame, as the posed index scores it.
+template <typename ScoreInRow>
+double segments_score_upper(const OccupancyGrid& grid, const PosedRows& posed, double x, double y,
+                            const PointReach& reach, const ScoreInRow& score_in_row) {
+  const auto& poses = *posed.poses;
+  const double r_ref = std::sqrt(x * x + y * y), azimuth = fast_atan2(y, x);
+  const double angle_slack = 1e-9;  // fast_atan2's error, and the rounding of the transforms
+  const auto reach_from = [&](double r, double shift_m, double turn_rad) {
+    if (r - shift_m - reach.rho <= 0.0) return kPi;
+    return turn_rad + asin_upper(shift_m / r) + asin_upper(reach.rho / (r - shift_m)) + angle_slack;
+  };
+  const RowSpan candidates = rows_within(grid, azimuth, reach_from(r_ref, posed.max_shift_m, posed.max_turn_rad));
+  // No reached point comes nearer than r_low to any row's origin.
+  const double r_low = r_ref - posed.max_shift_m - reach.rho;
+  const double half_pi_per_r = r_low > 0.0 ? 0.5 * kPi / r_low : 0.0;
+  double best = 0.0;
+  for (int c = 0; c < candidates.count; ++c) {
+    const int first_candidate = candidates.first[c], last_candidate = candidates.last[c];
+    for (int s = posed.segment_of_row[first_candidate]; s <= posed.segment_of_row[last_candidate]; ++s) {
+      const PosedRows::Segment& segment = posed.segments[s];
+      if (r_low > 0.0) {
+        const double moved = segment.turn_rad + half_pi_per_r * (segment.shift_m + reach.rho);
+        const double off = std::abs(wrapped_rad(azimuth - segment.centre_rad));
+        if (off > segment.half_extent_rad + moved + angle_slack) continue;
+      }
+      const RowPose::Planar q = poses[segment.first_row].into_row(x, y);
+      const double r = std::sqrt(q.x * q.x + q.y * q.y);
+      // Every row of the segment puts the point at least r - deviation from its origin.
+      const double r_row_low = r - segment.deviation_m;
+      const double row_reach = r_row_low > reach.rho ? asin_upper(reach.rho / r_row_low) : kPi;
+      visit_rows_within(grid, std::max(segment.first_row, first_candidate), std::min(segment.last_row, last_candidate),
+                        fast_atan2(q.y, q.x), reach_from(r, segment.deviation_m, segment.deviation_rad),
+                        [&](int row) { best = std::max(best, score_in_row(row, row_reach)); });
+    }
+  }
+  return best;
+}
+
+// The point's best score over the rows that can hold it, each tested in its own posed frame.
 double posed_score_upper(const OccupancyGrid& grid, const WeightPyramid& pyramid, const PosedRows& posed,
                          Restrainer restrainer, double x, double y, const PointReach& reach) {
   const auto& poses = *posed.poses;
-  const int rows = grid.num_rows;
-  const double spacing = grid.azimuth_spacing_rad;
-  const double r_ref = std::sqrt(x * x + y * y);
-  const double r_min = r_ref - posed.max_shift_m - reach.rho;
-  const double drift = posed.max_step_rad + (r_min > 0.0 ? posed.max_step_m / r_min : kPi);
-  const double delta_max = r_min > 0.0 ? asin_upper(reach.rho / r_min) : kPi;
-  const double window = grid.half_horizontal_rad + delta_max + 1e-9;
-  const double azimuth = fast_atan2(y, x);
-  const double displacement = posed.max_turn_rad + (r_min > 0.0 ? asin_upper(posed.max_shift_m / r_min) : kPi);
-  const auto offset = [&](int row) { return row_offset_rad(grid, poses[row], row, x, y); };
-  // Row `row` tested with the point already in its frame (its range and azimuth there).
-  const auto score_at = [&](int row, double r, double azimuth_in_row) {
-    const double delta = r > 0.0 ? asin_upper(reach.rho / r) : kPi;
-    double off = azimuth_in_row - grid.row_centre_rad[row];
-    off -= 2.0 * kPi * std::floor((off + kPi) / (2.0 * kPi));
-    if (std::abs(off) > grid.half_horizontal_rad + delta + 1e-9) return 0.0;
-    return score_upper(grid, restrainer, r, reach,
+  // `delta`: at least the reach's angle seen from the row's origin, asin(rho / r).
+  const auto score_in_row = [&](int row, double delta) {
+    const RowPose::Planar q = poses[row].into_row(x, y);
+    const double r = std::sqrt(q.x * q.x + q.y * q.y);
+    const double off = std::abs(wrapped_rad(fast_atan2(q.y, q.x) - grid.row_centre_rad[row]));
+    if (off > grid.half_horizontal_rad + delta + 1e-9) return 0.0;
+    // The range's direction in the reference frame is the point's from the row's origin.
+    const double ex = r > 0.0 ? (x - poses[row].tx_m) / r : 1.0, ey = r > 0.0 ? (y - poses[row].ty_m) / r : 0.0;
+    return score_upper(grid, restrainer, r, ex, ey, reach,
                        [&](int b0, int b1) { return largest_weight(grid, pyramid, row, row, b0, b1); });
   };
-  const auto score_in_row = [&](int row) {
+  if (!posed.segments.empty()) return segments_score_upper(grid, posed, x, y, reach, score_in_row);
+  double best = 0.0;  // azimuths not regular: every row
+  for (int row = 0; row < grid.num_rows; ++row) {
     const RowPose::Planar q = poses[row].into_row(x, y);
-    return score_at(row, std::sqrt(q.x * q.x + q.y * q.y), fast_atan2(q.y, q.x));
-  };
-  // Where the run search does not apply: every row within the displacement, each in its frame --
-  // once per pose group (the Navtech stamps rows in packets that share a time, hence a pose).
-  const auto exhaustive = [&] {
-    double best = 0.0;
-    int group = -1;
-    double r = 0.0, azimuth_in_row = 0.0;
-    const auto visit = [&](int row) {
-      if (posed.group[row] != group) {
-        group = posed.group[row];
-        const RowPose::Planar q = poses[row].into_row(x, y);
-        r = std::sqrt(q.x * q.x + q.y * q.y);
-        azimuth_in_row = fast_atan2(q.y, q.x);
-      }
-      best = std::max(best, score_at(row, r, azimuth_in_row));
-    };
-    const double span = window + displacement + 2.0 * spacing;
-    if (!grid.regular_azimuths || span >= kPi) {
-      for (int row = 0; row < rows; ++row) visit(row);
-      return best;
-    }
-    const RowSpan span_rows = rows_within(grid, azimuth, span);
-    for (int s = 0; s < span_rows.count; ++s)
-      for (int row = span_rows.first[s]; row <= span_rows.last[s]; ++row) visit(row);
-    return best;
-  };
-  if (!grid.regular_azimuths || drift > 0.9 * spacing || window > 0.25 * kPi) return exhaustive();
-  const int longest = static_cast<int>(std::ceil(2.0 * window / (spacing - drift))) + 4;
-  bool converged = true;
-  double best = 0.0;
-  // The run around the crossing nearest `start`: [first, last] the rows scanned.
-  const auto scan_from = [&](int start, int& first, int& last) {
-    int row = start;
-    double g = offset(row);
-    for (int step = 0; step < 8; ++step) {
-      const int next = std::clamp(row + static_cast<int>(std::lround(g / spacing)), 0, rows - 1);
-      if (next == row) break;
-      row = next, g = offset(row);
-    }
-    if (std::abs(g) > 0.5 * (spacing + drift) + 1e-9 && row != 0 && row != rows - 1) converged = false;
-    first = last = row;
-    for (int k = row; k < rows; ++k) {  // g falls with k
-      const double gk = k == row ? g : offset(k);
-      if (gk < -window) break;
-      last = k;
-      if (gk <= window) best = std::max(best, score_in_row(k));
-      if (k - row >= longest) converged = false;
-    }
-    for (int k = row - 1; k >= 0; --k) {
-      const double gk = offset(k);
-      if (gk > window) break;
-      first = k;
-      if (gk >= -window) best = std::max(best, score_in_row(k));
-      if (row - k >= longest) converged = false;
-    }
-  };
-  const int start = std::min(static_cast<int>(azimuth_past_rad(azimuth, grid.first_row_lower_rad) / spacing), rows - 1);
-  int first = 0, last = 0;
-  scan_from(start, first, last);
-  const int seam = static_cast<int>(std::ceil((window + displacement + spacing) / (spacing - drift))) + 3;
-  if (first < seam || last > rows - 1 - seam) {
-    int first2 = 0, last2 = 0;
-    scan_from(first < seam ? rows - 1 : 0, first2, last2);
+    const double r = std::sqrt(q.x * q.x + q.y * q.y);
+    best = std::max(best, score_in_row(row, r > reach.rho ? asin_upper(reach.rho / r) : kPi));
   }
-  if (!converged) return exhaustive();
   return best;
 }
 
@@ -271,7 +311,7 @@ PhiUpperBound::PhiUpperBound(const CostFunction& cost) : cost_(cost) {
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const PreparedFrame& frame = frames[f];
     pyramid_of_frame_.push_back(&pyramids_[std::find(grids.begin(), grids.end(), frame.grid.get()) - grids.begin()]);
-    if (frame.posed) posed_rows_[f] = posed_rows_of(*frame.posed);
+    if (frame.posed) posed_rows_[f] = posed_rows_of(*frame.posed, *frame.grid);
     auto& norms = norm_m_[f];
     norms.resize(frame.size());
     for (std::size_t i = 0; i < frame.size(); ++i)
@@ -291,7 +331,8 @@ void PhiUpperBound::make_blocks() {
 }
 
 double PhiUpperBound::block_bound(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                                  const Reach& reach, std::vector<std::uint32_t>* reaching) const {
+                                  const Eigen::Vector2d& turn, const Reach& reach,
+                                  std::vector<std::uint32_t>* reaching) const {
   const PreparedFrame& frame = cost_.frames()[block.frame];
   const std::vector<std::uint32_t>& active = active_[block.frame];
   const OccupancyGrid& grid = *frame.grid;
@@ -302,22 +343,39 @@ double PhiUpperBound::block_bound(const Block& block, const Eigen::Matrix3d& R, 
   double sum = 0.0;
   for (std::size_t a = block.begin; a < block.end; ++a) {
     const std::uint32_t i = active[a];
-    Eigen::Vector3d p = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]) + t;
-    if (posed) {  // the deskew is a planar rigid motion: the ball stays a ball, heights stay
+    // u: the point from the LiDAR; p: where the box's centre puts it; both after the deskew, a
+    // planar rigid motion (the ball stays a ball, heights stay).
+    Eigen::Vector3d u = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]);
+    Eigen::Vector3d p = u + t;
+    double cos_a = turn.x(), sin_a = turn.y();  // from the extrinsic's axes to the final ones
+    if (posed) {
       const PlanarStep d = frame.deskew_step(i);
       p = Eigen::Vector3d(d.c * p.x() - d.s * p.y() + d.tx_m, d.s * p.x() + d.c * p.y() + d.ty_m, p.z());
+      u = Eigen::Vector3d(d.c * u.x() - d.s * u.y(), d.s * u.x() + d.c * u.y(), u.z());
+      const double c = cos_a * d.c - sin_a * d.s, s = sin_a * d.c + cos_a * d.s;
+      cos_a = c, sin_a = s;
     }
     const double norm = (1.0 + 1e-6) * norms[i];  // |p| was rounded to float
     PointReach point;
     point.rho = reach.chord_horizontal * norm + reach.horizontal_m + kSlackM;
     point.z_min = std::max(std::abs(p.z()) - (reach.chord_vertical * norm + reach.vertical_m + kSlackM), 0.0);
+    if (reach.directional) {
+      point.directional = true;
+      point.ux = u.x(), point.uy = u.y();
+      point.u_norm = (1.0 + 1e-9) * std::sqrt(u.x() * u.x() + u.y() * u.y());
+      point.cos_a = cos_a, point.sin_a = sin_a;
+      point.tilt_m = reach.tilt_chord * norm;
+      point.yaw_chord = reach.yaw_chord, point.yaw_sin_half = reach.yaw_sin_half;
+      point.wx_m = reach.wx_m, point.wy_m = reach.wy_m;
+    }
     double score = 0.0;
     if (posed) {
       score = posed_score_upper(grid, pyramid, posed_rows_[block.frame], restrainer, p.x(), p.y(), point);
     } else {
       const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
       const RowSpan rows = rows_within(grid, fast_atan2(p.y(), p.x()), r > 0.0 ? asin_upper(point.rho / r) : kPi);
-      score = score_upper(grid, restrainer, r, point, [&](int b0, int b1) {
+      const double ex = r > 0.0 ? p.x() / r : 1.0, ey = r > 0.0 ? p.y() / r : 0.0;
+      score = score_upper(grid, restrainer, r, ex, ey, point, [&](int b0, int b1) {
         float weight = 0.0f;
         for (int s = 0; s < rows.count; ++s)
           weight = std::max(weight, largest_weight(grid, pyramid, rows.first[s], rows.last[s], b0, b1));
@@ -346,32 +404,42 @@ PhiUpperBound::Reach PhiUpperBound::reach_of(const Xi& half_width, const MountRo
   reach.chord_vertical = vertical_kept ? chord(tilt) : chord(all);
   reach.horizontal_m = vertical_kept ? std::sqrt(wx * wx + wy * wy) : std::sqrt(wx * wx + wy * wy + wz * wz);
   reach.vertical_m = vertical_kept ? wz : reach.horizontal_m;
+  // R q - R_c q = R_nom Rz(yaw) (Q - Q_c) q + (A - I) R_c q, A the yaw change's turn about the
+  // vertical: roll and pitch within a ball, yaw along an arc about the LiDAR.
+  reach.directional = vertical_kept;
+  const double yaw = std::min(deg_to_rad(std::abs(half_width[2])), kPi);
+  reach.yaw_chord = chord(yaw), reach.yaw_sin_half = std::sin(0.5 * yaw);
+  reach.tilt_chord = chord(tilt);
+  reach.wx_m = std::abs(wx), reach.wy_m = std::abs(wy);
   return reach;
 }
 
-void PhiUpperBound::frame_poses(const Xi& centre, const MountRotation& mount, std::vector<Eigen::Matrix3d>& R,
-                                std::vector<Eigen::Vector3d>& t) const {
+void PhiUpperBound::frame_poses(const Xi& centre, const MountRotation& mount, FramePoses& poses) const {
   const Eigen::Isometry3d T_centre = T_from_xi(centre, mount);
   const auto& frames = cost_.frames();
-  R.resize(frames.size());
-  t.resize(frames.size());
+  poses.R.resize(frames.size());
+  poses.t.resize(frames.size());
+  poses.turn.resize(frames.size());
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Eigen::Isometry3d T = cost_.frame_transform(f, T_centre, cost_.options().lidar_time_offset_s);
-    R[f] = T.linear();
-    t[f] = T.translation();
+    poses.R[f] = T.linear();
+    poses.t[f] = T.translation();
+    const Eigen::Matrix3d motion = T.linear() * T_centre.linear().transpose();  // a turn about the vertical
+    poses.turn[f] = Eigen::Vector2d(motion(0, 0), motion(1, 0));
   }
 }
 
 double PhiUpperBound::over_box(const Xi& centre, const Xi& half_width, const MountRotation& mount) const {
   const Reach reach = reach_of(half_width, mount);
-  std::vector<Eigen::Matrix3d> R;
-  std::vector<Eigen::Vector3d> t;
-  frame_poses(centre, mount, R, t);
+  FramePoses poses;
+  frame_poses(centre, mount, poses);
   const int threads = cost_.options().num_threads > 0 ? cost_.options().num_threads : omp_get_max_threads();
   std::vector<double> partial(blocks_.size(), 0.0);
 #pragma omp parallel for schedule(guided) num_threads(threads)
-  for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
-    partial[b] = block_bound(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame], reach, nullptr);
+  for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b) {
+    const std::size_t f = blocks_[b].frame;
+    partial[b] = block_bound(blocks_[b], poses.R[f], poses.t[f], poses.turn[f], reach, nullptr);
+  }
   double total = 0.0;
   for (double value : partial) total += value;
   return total;
@@ -379,14 +447,15 @@ double PhiUpperBound::over_box(const Xi& centre, const Xi& half_width, const Mou
 
 std::size_t PhiUpperBound::restrict_to(const Xi& centre, const Xi& half_width, const MountRotation& mount) {
   const Reach reach = reach_of(half_width, mount);
-  std::vector<Eigen::Matrix3d> R;
-  std::vector<Eigen::Vector3d> t;
-  frame_poses(centre, mount, R, t);
+  FramePoses poses;
+  frame_poses(centre, mount, poses);
   std::vector<std::vector<std::uint32_t>> reaching(blocks_.size());
   const int threads = cost_.options().num_threads > 0 ? cost_.options().num_threads : omp_get_max_threads();
 #pragma omp parallel for schedule(guided) num_threads(threads)
-  for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b)
-    block_bound(blocks_[b], R[blocks_[b].frame], t[blocks_[b].frame], reach, &reaching[b]);
+  for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks_.size()); ++b) {
+    const std::size_t f = blocks_[b].frame;
+    block_bound(blocks_[b], poses.R[f], poses.t[f], poses.turn[f], reach, &reaching[b]);
+  }
   for (auto& active : active_) active.clear();
   std::size_t kept = 0;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
@@ -396,6 +465,13 @@ std::size_t PhiUpperBound::restrict_to(const Xi& centre, const Xi& half_width, c
   }
   make_blocks();
   return kept;
+}
+
+CostFunction PhiUpperBound::cost_of_kept_points() const {
+  std::vector<PreparedFrame> frames;
+  for (std::size_t f = 0; f < active_.size(); ++f)
+    if (!active_[f].empty()) frames.push_back(frame_with_points(cost_.frames()[f], active_[f]));
+  return CostFunction(std::move(frames), cost_.options());
 }
 
 double PhiUpperBound::mean_active_range_m() const {

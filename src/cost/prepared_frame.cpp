@@ -71,6 +71,22 @@ Eigen::Vector3d PreparedFrame::radar_point(std::size_t i, const Eigen::Isometry3
   return {d.c * p.x() - d.s * p.y() + d.tx_m, d.s * p.x() + d.c * p.y() + d.ty_m, p.z()};
 }
 
+PreparedFrame frame_with_points(const PreparedFrame& frame, const std::vector<std::uint32_t>& points) {
+  PreparedFrame kept;
+  kept.grid = frame.grid, kept.index = frame.index, kept.posed = frame.posed;
+  kept.motion = frame.motion;
+  kept.reference_time_us = frame.reference_time_us;
+  kept.deskew_twist = frame.deskew_twist;
+  kept.deskew_times.first_s = frame.deskew_times.first_s, kept.deskew_times.step_s = frame.deskew_times.step_s;
+  kept.ground_points_removed = frame.ground_points_removed;
+  for (std::uint32_t i : points) {
+    kept.x_m.push_back(frame.x_m[i]), kept.y_m.push_back(frame.y_m[i]), kept.z_m.push_back(frame.z_m[i]);
+    if (!frame.weight.empty()) kept.weight.push_back(frame.weight[i]);
+    if (frame.deskewed()) kept.deskew_times.ticks.push_back(frame.deskew_times.ticks[i]);
+  }
+  return kept;
+}
+
 std::vector<PreparedFrame> prepare_frame(const Frame& frame, const PrepareOptions& options, double dataset_min_range_m) {
   auto grid = std::make_shared<OccupancyGrid>(build_occupancy_grid(frame.radar, options.occupancy, dataset_min_range_m));
   if (!options.motion.compensate) {

@@ -4,13 +4,14 @@
 // most the sum of the three angle half-widths: R = R_nom Rz Ry Rx and the rotation distance is
 // bi-invariant) and the translation within |w_t|, a LiDAR point p moves at most
 // rho = 2 sin(theta / 2) |p| + |w_t| from where the centre puts it; in height only roll, pitch
-// and t_z move it when the mount keeps the vertical axis. Its best possible score is
-// then the restrainer's largest value over that ball's height reach times the largest cell
-// weight over the ball's range x azimuth reach (a max-pooled pyramid answers that in O(1)).
-// Frames with a LiDAR time offset move by a rigid motion, which keeps the ball a ball. Motion-
-// compensated frames: the deskew is a planar rigid motion too, and each row that can hold the
-// point is tested in its own posed frame (the rows near where the point's row-frame azimuth
-// crosses the row's, found by a few fixed-point steps; all rows where the poses turn too fast).
+// and t_z move it when the mount keeps the vertical axis. There, along its range it moves less:
+// yaw turns it about the LiDAR, nearly across the radar's line of sight, and the translation box
+// projects onto the range's direction. Its best possible score is then the restrainer's largest
+// value over its height reach times the largest cell weight over its range x azimuth reach (a
+// max-pooled pyramid answers that in O(1)). Frames with a LiDAR time offset move by a planar
+// rigid motion, which keeps the ball a ball and turns the box's axes. Motion-compensated frames:
+// the deskew is a planar rigid motion too, and each row that can hold the point is tested in its
+// own posed frame (the rows of the segments of near-equal poses that can hold it).
 #include <cstdint>
 #include <vector>
 
@@ -20,12 +21,21 @@
 
 namespace liraco {
 
-// A posed frame's row poses and how far they move: in all, and from one row to the next.
+// A posed frame's row poses, how far they move, and the rows cut into segments of consecutive
+// rows whose poses are within a few centimetres and a fraction of a degree of their first row's
+// (the Navtech stamps rows in packets; smooth drives give short segments): a point is placed once
+// per segment that can hold it, then tested in the few rows there that can.
 struct PosedRows {
   const std::vector<RowPose>* poses = nullptr;
   double max_shift_m = 0.0, max_turn_rad = 0.0;  // the farthest any row is moved and turned
-  double max_step_m = 0.0, max_step_rad = 0.0;    // from one row to the next
-  std::vector<int> group;  // per row: runs of rows with one pose share a number
+  struct Segment {
+    int first_row = 0, last_row = 0;
+    double deviation_rad = 0.0, deviation_m = 0.0;   // the rows' largest turn and shift from the first's
+    double turn_rad = 0.0, shift_m = 0.0;            // the rows' largest turn and shift from the reference
+    double centre_rad = 0.0, half_extent_rad = 0.0;  // the rows' azimuth intervals in their frames
+  };
+  std::vector<Segment> segments;  // empty: the azimuths are not regular
+  std::vector<int> segment_of_row;
 };
 
 class PhiUpperBound {
@@ -37,6 +47,9 @@ class PhiUpperBound {
   // Keeps only the points that can score anywhere in this box: every later bound then holds for
   // boxes inside it (and is cheaper: most points never reach the band). Returns the points kept.
   std::size_t restrict_to(const Xi& centre, const Xi& half_width, const MountRotation& mount);
+  // The cost over the points kept: phi itself inside the box restricted to (the others score
+  // nothing there), and never above it outside.
+  CostFunction cost_of_kept_points() const;
   // The mean distance from the LiDAR of the points kept (what an angle's reach scales with).
   double mean_active_range_m() const;
   // Why an objective cannot be bounded this way, or "" when it can.
@@ -49,16 +62,26 @@ class PhiUpperBound {
     std::size_t frame, begin, end;
   };
   // How far a point at |p| from the LiDAR can move: chord * |p| + metres, sideways and in height.
+  // Where the mount keeps the vertical axis, also the parts of the sideways reach: yaw's arc
+  // about the LiDAR, roll and pitch's chord, the translation box (directional).
   struct Reach {
     double chord_horizontal = 0.0, horizontal_m = 0.0, chord_vertical = 0.0, vertical_m = 0.0;
+    bool directional = false;
+    double yaw_chord = 0.0, yaw_sin_half = 0.0, tilt_chord = 0.0, wx_m = 0.0, wy_m = 0.0;
   };
   static Reach reach_of(const Xi& half_width, const MountRotation& mount);
+  // Per frame at the box's centre: the transform, and its turn about the vertical beyond the
+  // extrinsic's (a LiDAR time offset's motion) as (cos, sin).
+  struct FramePoses {
+    std::vector<Eigen::Matrix3d> R;
+    std::vector<Eigen::Vector3d> t;
+    std::vector<Eigen::Vector2d> turn;
+  };
 
   // The block's bound; `reaching` (may be null) gets the points that can score.
-  double block_bound(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Reach& reach,
-                     std::vector<std::uint32_t>* reaching) const;
-  void frame_poses(const Xi& centre, const MountRotation& mount, std::vector<Eigen::Matrix3d>& R,
-                   std::vector<Eigen::Vector3d>& t) const;
+  double block_bound(const Block& block, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                     const Eigen::Vector2d& turn, const Reach& reach, std::vector<std::uint32_t>* reaching) const;
+  void frame_poses(const Xi& centre, const MountRotation& mount, FramePoses& poses) const;
   void make_blocks();
 
   const CostFunction& cost_;

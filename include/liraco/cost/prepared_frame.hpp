@@ -61,6 +61,9 @@ struct PreparedFrame {
   Eigen::Vector3d radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const;
 };
 
+// The frame with only the points given (indices into it), each with its weight and firing time.
+PreparedFrame frame_with_points(const PreparedFrame& frame, const std::vector<std::uint32_t>& points);
+
 struct PrepareOptions {
   OccupancyOptions occupancy;
   LidarPreprocessOptions lidar;
