@@ -397,11 +397,14 @@ Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, co
                         const TaskFarm& farm) {
   PhiUpperBound bound(cost);
   bound.restrict_to(box.centre(), box.half_width(), mount);
+  // The centres and local searches are scored on the points that can score in the box alone: phi
+  // there, a lower bound of it outside (a local search may step past the box's faces).
+  const CostFunction kept = bound.cost_of_kept_points();
   CertifyOptions used = options;
   if (used.characteristic_range_m == 0.0) used.characteristic_range_m = std::max(bound.mean_active_range_m(), 1.0);
   BranchAndBoundProblem problem;
   problem.upper_bound = [&](const Xi& centre, const Xi& half_width) { return bound.over_box(centre, half_width, mount); };
-  problem.evaluate = [&](const Xi& xi) { return cost.objective(T_from_xi(xi, mount)); };
+  problem.evaluate = [&](const Xi& xi) { return kept.objective(T_from_xi(xi, mount)); };
   CalibrationOptions local = refinement;
   local.locked = locked;
   local.refinement_rounds = 2;
@@ -416,9 +419,16 @@ Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, co
     }
     step.initial_step_deg = std::max(widest_deg, 10.0 * step.xtol_deg);
     step.initial_step_m = std::max(widest_m, 10.0 * step.xtol_m);
-    return refine_locally(cost, mount, start, lower, upper, step);
+    return refine_locally(kept, mount, start, lower, upper, step);
   };
-  return branch_and_bound(problem, box, locked, incumbent, used, progress, farm);
+  Certificate certificate = branch_and_bound(problem, box, locked, incumbent, used, progress, farm);
+  // The best as the whole cost scores it (the same sum, but in the whole cost's order).
+  certificate.best = cost.objective(T_from_xi(certificate.optimum, mount));
+  certificate.upper_bound = std::max(certificate.upper_bound, certificate.best);
+  if (certificate.best != 0.0)
+    certificate.gap = (certificate.upper_bound - certificate.best) / std::abs(certificate.best);
+  certificate.certified = certificate.gap <= certificate.target_gap;
+  return certificate;
 }
 
 }  // namespace liraco
