@@ -176,6 +176,10 @@ TEST(PhiUpperBound, OnePointNeverBelowItsBestInsideSmallBoxes) {
   const Dataset dataset = small_drive_dataset("certify-one-point", sim);
   const CostFunction moving = compensated_cost(dataset, dataset.frames);
   const CostFunction shifted = moving.with_lidar_time_offset_s(-0.03);
+  // A fast turn and a long time offset: the offset's motion turns the translation box's axes by 27 deg.
+  const SyntheticDatasetOptions turning_sim = test::small_drive(2, 90.0);
+  const Dataset turning = small_drive_dataset("certify-one-point-turning", turning_sim);
+  const CostFunction turned = compensated_cost(turning, turning.frames).with_lidar_time_offset_s(0.3);
   // Rows stamped in packets of 12, as the Navtech does: one pose segment a packet.
   std::vector<Frame> packeted = dataset.frames;
   for (Frame& frame : packeted)
@@ -191,7 +195,7 @@ TEST(PhiUpperBound, OnePointNeverBelowItsBestInsideSmallBoxes) {
   int case_index = 0, tested = 0;
   for (const auto& [cost, truth] : {std::pair<const CostFunction*, Xi>{&still, kTruth}, {&moving, sim.truth_xi},
                                     {&shifted, sim.truth_xi}, {&packets, sim.truth_xi},
-                                    {&one_pose, sim.truth_xi}}) {
+                                    {&one_pose, sim.truth_xi}, {&turned, turning_sim.truth_xi}}) {
     SeededRandom random(61 + case_index++);
     // The points drawn from those that can score near the truth.
     PhiUpperBound near_truth(*cost);
@@ -233,7 +237,7 @@ TEST(PhiUpperBound, OnePointNeverBelowItsBestInsideSmallBoxes) {
       ASSERT_GE(upper, best * (1.0 - 1e-12)) << "case " << case_index - 1 << " point " << f << ":" << i;
     }
   }
-  EXPECT_EQ(tested, 300);
+  EXPECT_EQ(tested, 360);
 }
 
 TEST(PhiUpperBound, TightAtZeroWidthAndRestrictionKeepsItValid) {
