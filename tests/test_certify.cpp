@@ -161,12 +161,8 @@ TEST(PhiUpperBound, NeverBelowPhiOnMotionCompensatedFrames) {
 // and moved by a LiDAR time offset; the LiDAR offset from the radar makes yaw move points along
 // their range too.
 CostFunction one_point_cost(const CostFunction& cost, std::size_t frame_index, std::size_t i) {
-  PreparedFrame frame = cost.frames()[frame_index];
-  frame.x_m = {frame.x_m[i]}, frame.y_m = {frame.y_m[i]}, frame.z_m = {frame.z_m[i]};
-  if (!frame.weight.empty()) frame.weight = {frame.weight[i]};
-  if (!frame.deskew_times.empty()) frame.deskew_times.ticks = {frame.deskew_times.ticks[i]};
   std::vector<PreparedFrame> frames;
-  frames.push_back(std::move(frame));
+  frames.push_back(frame_with_points(cost.frames()[frame_index], {static_cast<std::uint32_t>(i)}));
   return CostFunction(std::move(frames), cost.options());
 }
 

@@ -179,13 +179,9 @@ PosedRows posed_rows_of(const PosedFrustaIndex& posed, const OccupancyGrid& grid
   return rows;
 }
 
-double wrapped_rad(double angle) {  // into [-pi, pi)
-  constexpr double kTurn = 2.0 * kPi, kPerTurn = 1.0 / kTurn;
-  return angle - kTurn * std::floor((angle + kPi) * kPerTurn);
-}
-
 // Calls visit(row) for the rows of [first, last] whose azimuth intervals [lower + k sp, lower +
-// k sp + beam) meet the azimuths within delta of `azimuth`, as rows_within does; the azimuth is
+// k sp + beam) meet the azimuths within delta of `azimuth`, as rows_within does without its
+// modulo (5% of a compensated certificate when every segment used it); the azimuth is
 // taken once as it lies and once a turn either side, so a span across the seam loses none.
 template <typename Visit>
 void visit_rows_within(const OccupancyGrid& grid, int first, int last, double azimuth_rad, double delta_rad,
@@ -235,7 +231,7 @@ double segments_score_upper(const OccupancyGrid& grid, const PosedRows& posed, d
       const PosedRows::Segment& segment = posed.segments[s];
       if (r_low > 0.0) {
         const double moved = segment.turn_rad + half_pi_per_r * (segment.shift_m + reach.rho);
-        const double off = std::abs(wrapped_rad(azimuth - segment.centre_rad));
+        const double off = std::abs(wrap_angle_rad(azimuth - segment.centre_rad));
         if (off > segment.half_extent_rad + moved + angle_slack) continue;
       }
       const RowPose::Planar q = poses[segment.first_row].into_row(x, y);
@@ -259,7 +255,7 @@ double posed_score_upper(const OccupancyGrid& grid, const WeightPyramid& pyramid
   const auto score_in_row = [&](int row, double delta) {
     const RowPose::Planar q = poses[row].into_row(x, y);
     const double r = std::sqrt(q.x * q.x + q.y * q.y);
-    const double off = std::abs(wrapped_rad(fast_atan2(q.y, q.x) - grid.row_centre_rad[row]));
+    const double off = std::abs(wrap_angle_rad(fast_atan2(q.y, q.x) - grid.row_centre_rad[row]));
     if (off > grid.half_horizontal_rad + delta + 1e-9) return 0.0;
     // The range's direction in the reference frame is the point's from the row's origin.
     const double ex = r > 0.0 ? (x - poses[row].tx_m) / r : 1.0, ey = r > 0.0 ? (y - poses[row].ty_m) / r : 0.0;

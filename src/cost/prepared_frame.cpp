@@ -72,18 +72,17 @@ Eigen::Vector3d PreparedFrame::radar_point(std::size_t i, const Eigen::Isometry3
 }
 
 PreparedFrame frame_with_points(const PreparedFrame& frame, const std::vector<std::uint32_t>& points) {
-  PreparedFrame kept;
-  kept.grid = frame.grid, kept.index = frame.index, kept.posed = frame.posed;
-  kept.motion = frame.motion;
-  kept.reference_time_us = frame.reference_time_us;
-  kept.deskew_twist = frame.deskew_twist;
-  kept.deskew_times.first_s = frame.deskew_times.first_s, kept.deskew_times.step_s = frame.deskew_times.step_s;
-  kept.ground_points_removed = frame.ground_points_removed;
-  for (std::uint32_t i : points) {
-    kept.x_m.push_back(frame.x_m[i]), kept.y_m.push_back(frame.y_m[i]), kept.z_m.push_back(frame.z_m[i]);
-    if (!frame.weight.empty()) kept.weight.push_back(frame.weight[i]);
-    if (frame.deskewed()) kept.deskew_times.ticks.push_back(frame.deskew_times.ticks[i]);
-  }
+  PreparedFrame kept = frame;  // every field, then the per-point ones narrowed
+  const auto narrowed = [&](const auto& values) {
+    std::remove_cvref_t<decltype(values)> out;
+    if (values.empty()) return out;
+    out.reserve(points.size());
+    for (std::uint32_t i : points) out.push_back(values[i]);
+    return out;
+  };
+  kept.x_m = narrowed(frame.x_m), kept.y_m = narrowed(frame.y_m), kept.z_m = narrowed(frame.z_m);
+  kept.weight = narrowed(frame.weight);
+  kept.deskew_times.ticks = narrowed(frame.deskew_times.ticks);
   return kept;
 }
 

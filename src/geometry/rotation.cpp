@@ -27,10 +27,4 @@ RollPitchYaw rpy_from_rotation(const Eigen::Matrix3d& R) {
   return out;
 }
 
-double wrap_angle_rad(double angle_rad) {
-  double wrapped = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (wrapped < 0.0) wrapped += 2.0 * kPi;
-  return wrapped - kPi;
-}
-
 }  // namespace liraco

@@ -13,6 +13,12 @@
 namespace liraco {
 namespace {
 
+// The gap (upper bound minus best, as a share of the best) and whether it meets the target.
+void set_gap(Certificate& c) {
+  c.gap = c.best != 0.0 ? (c.upper_bound - c.best) / std::abs(c.best) : (c.upper_bound > 0.0 ? INFINITY : 0.0);
+  c.certified = c.gap <= c.target_gap;
+}
+
 // Regions are joined among at most this many boxes (the highest bounds): the join is quadratic.
 constexpr std::size_t kMaxRegionBoxes = 5000;
 // Small boxes are refined only where their centre is within this share of the best.
@@ -354,9 +360,7 @@ class BranchAndBound {
 
   void finish() {
     out_.upper_bound = upper_bound();
-    out_.gap = out_.best != 0.0 ? (out_.upper_bound - out_.best) / std::abs(out_.best)
-                                : (out_.upper_bound > 0.0 ? INFINITY : 0.0);
-    out_.certified = out_.gap <= options_.gap;
+    set_gap(out_);
     if (out_.certified) out_.stop_reason = "gap reached";
     out_.seconds = elapsed();
     // The optimum may have come from a local search that left its box: give it to the box holding it.
@@ -425,9 +429,7 @@ Certificate certify_phi(const CostFunction& cost, const MountRotation& mount, co
   // The best as the whole cost scores it (the same sum, but in the whole cost's order).
   certificate.best = cost.objective(T_from_xi(certificate.optimum, mount));
   certificate.upper_bound = std::max(certificate.upper_bound, certificate.best);
-  if (certificate.best != 0.0)
-    certificate.gap = (certificate.upper_bound - certificate.best) / std::abs(certificate.best);
-  certificate.certified = certificate.gap <= certificate.target_gap;
+  set_gap(certificate);
   return certificate;
 }
 

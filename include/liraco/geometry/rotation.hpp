@@ -1,5 +1,7 @@
 #pragma once
 // Elementary rotations and angle units. Angles in names carry their unit.
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -24,7 +26,11 @@ struct RollPitchYaw {
 // Inverse of rotation_from_rpy, pitch in [-pi/2, pi/2].
 RollPitchYaw rpy_from_rotation(const Eigen::Matrix3d& R);
 
-// Wraps an angle into [-pi, pi).
-double wrap_angle_rad(double angle_rad);
+// Wraps an angle into [-pi, pi) (inline: the certificate's bound wraps a few a point).
+inline double wrap_angle_rad(double angle_rad) {
+  constexpr double kTurn = 2.0 * kPi, kPerTurn = 1.0 / kTurn;
+  const double wrapped = angle_rad - kTurn * std::floor((angle_rad + kPi) * kPerTurn);
+  return wrapped < kPi ? wrapped : wrapped - kTurn;  // rounding can land on +pi
+}
 
 }  // namespace liraco
