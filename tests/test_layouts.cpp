@@ -234,6 +234,11 @@ TEST(Layouts, StampFilesAndTextScansRefuseWhatTheyCannotRead) {
   std::vector<std::uint8_t> truncated(pcd.begin(), pcd.end());
   truncated.resize(truncated.size() + 20);
   expect_input_error([&] { decode_lidar_pcd(truncated, "c.pcd"); }, "(truncated?)");
+  // A fuzz finding: the DATA line the file's last, without its newline (read past the end before).
+  for (const char* data : {"binary", "ascii"}) {
+    const std::string unterminated = std::string("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ") + data;
+    expect_input_error([&] { decode_lidar_pcd({unterminated.begin(), unterminated.end()}, "u.pcd"); }, "u.pcd");
+  }
   const std::string compressed = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n";
   expect_input_error(
       [&] {

@@ -83,7 +83,7 @@ PcdHeader read_header(const std::vector<std::uint8_t>& bytes, const std::string&
       throw InputError(name, "PCD header line '" + line.substr(0, 40) + "' is not PCD (not a PCD file?)");
     }
   }
-  header.data_start = at;
+  header.data_start = std::min(at, bytes.size());  // a DATA line without its newline ends the file
   if (!have_points) header.points = width * height;
   const std::size_t n = header.fields.size();
   if (n == 0 || sizes.size() != n || types.size() != n || (!counts.empty() && counts.size() != n))
