@@ -93,7 +93,7 @@ python3 - "$tmp/drive-cal/calibration.json" <<'PY'
 import json, sys
 result = json.load(open(sys.argv[1]))
 assert result["options"]["engine"]["motion_compensation"] is True, result["options"]["engine"]
-assert result["index"] == "embree-posed", result["index"]
+assert result["index"] == "posed", result["index"]
 assert [s["log_index"] for s in result["sweeps_used"]] == [0, 1, 2], result["sweeps_used"]
 assert all(s["radar_file"].endswith(".png") and "structure_score" not in s for s in result["sweeps_used"])
 secondary = result["secondary_parameters"]

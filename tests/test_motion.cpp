@@ -2,6 +2,7 @@
 // deskewed cost, the azimuth-based LiDAR firing times and the LiDAR time offset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "liraco/cost/cost_function.hpp"
 #include "liraco/index/polar_index.hpp"
 #include "liraco/index/posed_frusta_index.hpp"
+#include "liraco/index/posed_row_table.hpp"
 #include "liraco/lidar/spin_times.hpp"
 #include "liraco/motion/firing_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
@@ -267,6 +269,67 @@ INSTANTIATE_TEST_SUITE_P(PosedFrusta, DrivingSweep, ::testing::Values(0.9, 1.3),
                            return beam.param <= 0.9 ? std::string("exclusive_rows")
                                                     : std::string("wide_frusta");
                          });
+
+// The table's candidates are a superset: every row whose exact test holds a point is among the
+// rows of the point's cell. Fast drives and turns, rows stamped in packets (the pose jumps between
+// them), points nearer than the sweep's largest shift and beyond the table's far cell (64 m), and
+// points on the posed cells' azimuth and range edges.
+TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
+  RadarSweep sweep = blob_sweep(11);
+  sweep.range = {0.25, 0.0, 0.5};  // 150 m
+  for (int row = 0; row < 400; row += 7)  // occupied cells within the largest shift (3.8 m)
+    for (int bin = 2; bin < 14; ++bin) sweep.power[row * 600 + bin] = 250;
+  OccupancyOptions options;
+  options.max_range_m = 149.0;
+  options.min_range_m = 0.5;
+  const OccupancyGrid grid = build_occupancy_grid(sweep, options, 0.0);
+  ASSERT_TRUE(polar_index_applies(grid));
+  const std::vector<RowWedge> wedges = row_wedges(grid);
+  RadarSweep packets = sweep;
+  for (int r = 0; r < 400; ++r) packets.row_time_us[r] = sweep.row_time_us[(r / 12) * 12];
+  int accepted = 0, moved = 0, near = 0;
+  const std::vector<std::pair<const RadarSweep*, EgoMotion>> cases{
+      {&sweep, twist(30.0, 2.0, 120.0)}, {&packets, twist(15.0, 0.0, -30.0)}, {&sweep, twist(5.0, 0.0, 0.0)}};
+  for (const auto& [times, motion] : cases) {
+    const std::vector<RowPose> poses = twist_row_poses(*times, motion, times->row_time_us[200]);
+    const PosedRowTable table(grid, poses, wedges);
+    std::vector<Point> points = random_points(13, 20000, 160.0, grid.tan_half_vertical);
+    for (const Point& p : random_points(14, 5000, 6.0, grid.tan_half_vertical)) points.push_back(p);
+    for (std::size_t c = 0; c < grid.cells.size(); c += 5) {
+      const OccupiedCell& cell = grid.cells[c];
+      const RowPose& pose = poses[cell.row];
+      const double lower = grid.row_centre_rad[cell.row] - grid.half_horizontal_rad;
+      const double upper = lower + 2.0 * grid.half_horizontal_rad;
+      for (double r : {grid.bin_lower_m(cell.bin) + 1e-9, grid.range.range_of_bin_m(cell.bin),
+                       grid.bin_upper_m(cell.bin) - 1e-9})
+        for (double a : {lower + 1e-7, lower + 1e-9, upper - 1e-9, upper - 1e-7}) {
+          const double x = r * std::cos(a), y = r * std::sin(a);
+          points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
+                            pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
+        }
+    }
+    for (const Point& p : points) {
+      std::int32_t cell = 0;
+      table.cells_of(&p.x, &p.y, &p.z, 1, &cell);
+      for (int row = 0; row < grid.num_rows; ++row) {
+        const RowPose::Planar q = poses[row].into_row(p.x, p.y);
+        const BandSample sample = band_sample(grid, q.x, q.y, p.z);
+        if (!sample.in_band || grid.weight_at(row, sample.bin) == 0.0f || regular_row_of(grid, q.x, q.y) != row)
+          continue;
+        ASSERT_GE(cell, 0) << p.x << "," << p.y << "," << p.z;
+        const auto rows = table.rows_of(cell);
+        ASSERT_NE(std::find(rows.begin(), rows.end(), static_cast<std::uint16_t>(row)), rows.end())
+            << "row " << row << " holds " << p.x << "," << p.y << "," << p.z;
+        ++accepted;
+        moved += regular_row_of(grid, p.x, p.y) != row;
+        near += std::hypot(p.x, p.y) < std::hypot(poses[row].tx_m, poses[row].ty_m);
+      }
+    }
+  }
+  EXPECT_GT(accepted, 5000);
+  EXPECT_GT(moved, 1000) << "the motion must move points out of their reference-frame row";
+  EXPECT_GT(near, 5) << "points nearer than their row's shift must be exercised";
+}
 
 TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {
   auto grid = std::make_shared<OccupancyGrid>(blob_grid(8));

@@ -5,16 +5,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "liraco/index/ball_ranges.hpp"
 #include "liraco/index/containment_index.hpp"
 #include "liraco/occupancy/polar_point.hpp"
 
 namespace liraco {
 namespace {
-
-// Runs are one row wide, so balls stay small (16 to 64 points within 0.5 to 2 m were all within
-// 10% of each other on the ORR sample).
-constexpr BallRangeLimits kBallRanges{32, 1.0};
 
 std::vector<RowPose> checked_row_poses(const OccupancyGrid& grid, std::vector<RowPose> row_pose) {
   if (static_cast<int>(row_pose.size()) != grid.num_rows)
@@ -38,6 +33,7 @@ PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, con
                              const RowWedge& wedge, Restrainer restrainer, int row, int bin_begin, int bin_end,
                              double x, double y, double z) {
   const RowPose::Planar q = pose.into_row(x, y);
+  if (!wedge.may_hold(q.x, q.y)) return {};
   const BandSample sample = band_sample(grid, q.x, q.y, z);
   if (!sample.in_band || sample.bin < bin_begin || sample.bin >= bin_end) return {};
   // Well inside the row's interval no angle is needed; near its edges the exact test decides.
@@ -48,33 +44,6 @@ PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, con
   const float weight = grid.weight_at(row, sample.bin);
   if (weight == 0.0f) return {};
   return {restrainer_value(restrainer, z, sample.half_height_m) * weight, weight, row, sample.bin};
-}
-
-RTCBounds posed_bounds(const RTCBounds& local, const RowPose& pose) {
-  const double pad = 1e-4 * (1.0 + std::hypot(pose.tx_m, pose.ty_m));
-  double lo_x = 1e30, lo_y = 1e30, hi_x = -1e30, hi_y = -1e30;
-  for (double x : {double(local.lower_x), double(local.upper_x)})
-    for (double y : {double(local.lower_y), double(local.upper_y)}) {
-      const double px = pose.cos_theta * x - pose.sin_theta * y + pose.tx_m;
-      const double py = pose.sin_theta * x + pose.cos_theta * y + pose.ty_m;
-      lo_x = std::min(lo_x, px), hi_x = std::max(hi_x, px);
-      lo_y = std::min(lo_y, py), hi_y = std::max(hi_y, py);
-    }
-  RTCBounds bounds = local;
-  bounds.lower_x = static_cast<float>(lo_x - pad);
-  bounds.lower_y = static_cast<float>(lo_y - pad);
-  bounds.upper_x = static_cast<float>(hi_x + pad);
-  bounds.upper_y = static_cast<float>(hi_y + pad);
-  return bounds;
-}
-
-std::vector<RTCBounds> posed_run_bounds(const OccupancyGrid& grid, const std::vector<FrustumRun>& runs,
-                                        const std::vector<RowPose>& row_pose) {
-  std::vector<RTCBounds> bounds;
-  bounds.reserve(runs.size());
-  for (const FrustumRun& run : runs)
-    bounds.push_back(posed_bounds(frustum_run_bounds(grid, run), row_pose[run.row]));
-  return bounds;
 }
 
 }  // namespace
@@ -99,71 +68,19 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
   return wedges;
 }
 
-// The batch's points in place; those of [begin, end) are the current ball's, tested by the
-// callback against every primitive the ball meets.
-struct PosedFrustaIndex::QueryPoints {
-  const PosedFrustaIndex* self;
-  Restrainer restrainer;
-  const double *x, *y, *z;
-  std::size_t begin = 0, end = 0;
-  PosedContainment* best;  // the best containing frustum of each point so far
-};
-
-namespace {
-
-// may_hold[k]: point k of the ball lies in the run's posed box and its row's wedge, so the exact
-// test must decide. Branch-free and vectorised over the whole ball (the tests fail for most
-// points, and mispredicted branches cost more than the arithmetic).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void mark_run_candidates(
-    const double* xs, const double* ys, const double* zs, std::size_t count, const RTCBounds& box,
-    const RowPose& pose, const RowWedge& wedge, std::int64_t* may_hold) {
-  const double lo_x = box.lower_x, lo_y = box.lower_y, lo_z = box.lower_z;
-  const double hi_x = box.upper_x, hi_y = box.upper_y, hi_z = box.upper_z;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double x = xs[k], y = ys[k], z = zs[k];
-    const bool in_box = (x >= lo_x) & (x <= hi_x) & (y >= lo_y) & (y <= hi_y) & (z >= lo_z) & (z <= hi_z);
-    const RowPose::Planar q = pose.into_row(x, y);
-    may_hold[k] = in_box & wedge.may_hold(q.x, q.y);
-  }
-}
-
-}  // namespace
-
-PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, int max_run_bins,
-                                   int max_gap_bins)
+PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose)
     : grid_(grid),
       row_pose_(checked_row_poses(grid, std::move(row_pose))),
-      runs_(make_frustum_runs(grid, max_run_bins, max_gap_bins)),
-      run_bounds_(posed_run_bounds(grid, runs_, row_pose_)),
       exclusive_rows_(polar_index_applies(grid)),
       row_wedge_(row_wedges(grid)),
       max_shift_m_(largest_shift_m(row_pose_)),
-      scene_(static_cast<unsigned>(runs_.size()), this, bounds_callback, query_callback) {}
-
-void PosedFrustaIndex::bounds_callback(const RTCBoundsFunctionArguments* args) {
-  const auto* self = static_cast<const PosedFrustaIndex*>(args->geometryUserPtr);
-  *args->bounds_o = self->run_bounds_[args->primID];
-}
-
-bool PosedFrustaIndex::query_callback(RTCPointQueryFunctionArguments* args) {
-  auto* points = static_cast<QueryPoints*>(args->userPtr);
-  const PosedFrustaIndex& self = *points->self;
-  const FrustumRun& run = self.runs_[args->primID];
-  const RowPose& pose = self.row_pose_[run.row];
-  const std::size_t first = points->begin, count = points->end - points->begin;
-  // As wide as the coordinates, so the pass vectorises.
-  std::array<std::int64_t, kBallRanges.max_points> may_hold;
-  mark_run_candidates(points->x + first, points->y + first, points->z + first, count,
-                      self.run_bounds_[args->primID], pose, self.row_wedge_[run.row], may_hold.data());
-  for (std::size_t j = 0; j < count; ++j) {
-    if (!may_hold[j]) continue;
-    const std::size_t k = first + j;
-    const PosedContainment candidate =
-        test_in_row(self.grid_, self.exclusive_rows_, pose, self.row_wedge_[run.row], points->restrainer, run.row,
-                    run.bin_begin, run.bin_end, points->x[k], points->y[k], points->z[k]);
-    if (better(candidate, points->best[k])) points->best[k] = candidate;
+      table_(grid, row_pose_, row_wedge_) {
+  for (const RowPose& pose : row_pose_) {
+    pose_cos_.push_back(pose.cos_theta);
+    pose_sin_.push_back(pose.sin_theta);
+    pose_tx_.push_back(pose.tx_m);
+    pose_ty_.push_back(pose.ty_m);
   }
-  return false;
 }
 
 PosedContainment PosedFrustaIndex::locate(double x, double y, double z, Restrainer restrainer) const {
@@ -172,16 +89,148 @@ PosedContainment PosedFrustaIndex::locate(double x, double y, double z, Restrain
   return out;
 }
 
+namespace {
+
+// (point, row) candidates from the table on a regular sweep, tested in bulk: each pair's point
+// moved into its row's frame, and its band, bin and row worked out in branch-free loops -- the
+// operations of band_sample, regular_row_of and the cost kernel's batch (near_band_batch.cpp) in
+// their order, without FMA contraction, so the results are bit-identical to test_in_row's.
+// 128 pairs keep the arrays within L1.
+constexpr std::size_t kPairs = 128;
+struct RowPoses {
+  const double *cos_theta, *sin_theta, *tx_m, *ty_m;
+};
+struct CandidatePairs {
+  std::size_t count = 0;
+  double x[kPairs], y[kPairs], z[kPairs];  // the point in the row's frame
+  float azimuth[kPairs];
+  double restrainer[kPairs];  // H in the row's frame
+  double row_real[kPairs];   // the row, as the loop's width
+  std::int32_t row[kPairs];
+  std::int32_t bin[kPairs];  // -1: outside the band or the range limits, or in another row
+  std::int32_t near_edge[kPairs];  // the row's azimuth edge is too near for the fast angle
+  std::uint32_t point[kPairs];
+};
+
+template <Restrainer kRestrainer>
+__attribute__((always_inline)) inline void test_pairs_with(const OccupancyGrid& grid, const RowPoses& pose,
+                                                           const double* xs, const double* ys, const double* zs,
+                                                           CandidatePairs& p) {
+  constexpr double kTwoPi = 2.0 * kPi, kSafeRad = kFastAngleFloatSafeRad;
+  const std::size_t n = p.count;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t k = p.point[j];
+    const std::int32_t row = p.row[j];
+    const double c = pose.cos_theta[row], s = pose.sin_theta[row];
+    const double dx = xs[k] - pose.tx_m[row], dy = ys[k] - pose.ty_m[row];
+    p.x[j] = c * dx + s * dy;
+    p.y[j] = -s * dx + c * dy;
+    p.z[j] = zs[k];
+    p.row_real[j] = static_cast<double>(row);
+  }
+  for (std::size_t j = 0; j < n; ++j) p.azimuth[j] = fast_atan2f(static_cast<float>(p.y[j]), static_cast<float>(p.x[j]));
+  const double tan_half = grid.tan_half_vertical, tan2 = tan_half * tan_half;
+  const double offset = grid.range.offset_m, inverse_resolution = grid.inverse_resolution;
+  const double centre_fraction = grid.range.bin_centre_fraction;
+  const double min_bin = grid.min_bin, max_bin = grid.max_bin, num_rows = grid.num_rows;
+  const double first_lower = grid.first_row_lower_rad, inverse_spacing = grid.inverse_azimuth_spacing;
+  const double spacing = grid.azimuth_spacing_rad, beam = 2.0 * grid.half_horizontal_rad;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = p.x[j], y = p.y[j], z = p.z[j];
+    const double r2 = x * x + y * y;
+    const double r = std::sqrt(r2);
+    const double bin = std::floor((r - offset) * inverse_resolution - centre_fraction + 0.5);
+    const bool in_band = !(z * z > r2 * tan2) & !(bin < min_bin) & !(bin > max_bin);
+    const double larger = std::abs(x) > std::abs(y) ? std::abs(x) : std::abs(y);
+    const bool outside_float_range = !(larger >= 1e-20) | !(larger <= 1e30);
+    double past = p.azimuth[j] - first_lower;
+    past = past < 0.0 ? past + kTwoPi : past;
+    past = past < 0.0 ? past + kTwoPi : past;
+    past = past >= kTwoPi ? past - kTwoPi : past;
+    const double u = past * inverse_spacing;
+    const double row_real = std::floor(u);
+    const double within = past - row_real * spacing;
+    const bool near_edge = (within < kSafeRad) | (within > spacing - kSafeRad) |
+                           (std::abs(within - beam) < kSafeRad) | (past > kTwoPi - kSafeRad) | outside_float_range;
+    const double row_clamped = row_real >= num_rows ? 0.0 : row_real;
+    const bool in_row = ((u - row_clamped) * spacing < beam) & (row_clamped == p.row_real[j]);
+    p.restrainer[j] = restrainer_value(kRestrainer, z, r * tan_half);
+    p.near_edge[j] = near_edge ? 1 : 0;
+    const double accepted = in_band & (near_edge | in_row) ? bin : -1.0;
+    p.bin[j] = static_cast<std::int32_t>(accepted);
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void test_pairs(const OccupancyGrid& grid,
+                                                                             Restrainer restrainer,
+                                                                             const RowPoses& pose, const double* xs,
+                                                                             const double* ys, const double* zs,
+                                                                             CandidatePairs& p) {
+  switch (restrainer) {
+    case Restrainer::kParabolic:
+      return test_pairs_with<Restrainer::kParabolic>(grid, pose, xs, ys, zs, p);
+    case Restrainer::kPaper:
+      return test_pairs_with<Restrainer::kPaper>(grid, pose, xs, ys, zs, p);
+    case Restrainer::kBox:
+      return test_pairs_with<Restrainer::kBox>(grid, pose, xs, ys, zs, p);
+    case Restrainer::kAuthors:
+      return test_pairs_with<Restrainer::kAuthors>(grid, pose, xs, ys, zs, p);
+  }
+}
+
+// visit(k, row) for every row the table lists for point k.
+template <typename Visit>
+void for_each_candidate(const PosedRowTable& table, const double* x, const double* y, const double* z,
+                        std::size_t n, const Visit& visit) {
+  constexpr std::size_t kChunk = 256;
+  std::array<std::int32_t, kChunk> cell;
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t count = std::min(kChunk, n - begin);
+    table.cells_of(x + begin, y + begin, z + begin, count, cell.data());
+    for (std::size_t j = 0; j < count; ++j) {
+      if (cell[j] < 0) continue;
+      for (const std::uint16_t row : table.rows_of(cell[j])) visit(begin + j, static_cast<int>(row));
+    }
+  }
+}
+
+}  // namespace
+
 void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
                                   Restrainer restrainer, PosedContainment* out) const {
   std::fill(out, out + n, PosedContainment{});
-  EmbreeUserScene::Query query;
-  QueryPoints points{this, restrainer, x, y, z, 0, 0, out};
-  const auto every_point = [](std::size_t) { return true; };
-  for_each_ball_range(x, y, z, n, kBallRanges, every_point, [&](const BallRange& range) {
-    points.begin = range.begin, points.end = range.end;
-    scene_.query_ball(query, range.centre_x, range.centre_y, range.centre_z, range.radius_m, &points);
+  if (!exclusive_rows_) {  // frusta wider than the rows: each row's own interval, one pair at a time
+    for_each_candidate(table_, x, y, z, n, [&](std::size_t k, int row) {
+      const PosedContainment candidate = test_in_row(grid_, false, row_pose_[row], row_wedge_[row], restrainer, row,
+                                                     0, grid_.num_bins, x[k], y[k], z[k]);
+      if (better(candidate, out[k])) out[k] = candidate;
+    });
+    return;
+  }
+  CandidatePairs pairs;
+  const auto flush = [&] {
+    test_pairs(grid_, restrainer, {pose_cos_.data(), pose_sin_.data(), pose_tx_.data(), pose_ty_.data()}, x, y, z,
+               pairs);
+    for (std::size_t j = 0; j < pairs.count; ++j) {
+      const int bin = pairs.bin[j];
+      if (bin < 0) continue;
+      const int row = pairs.row[j];
+      const float weight = grid_.weight_at(row, bin);
+      if (weight == 0.0f) continue;
+      if (pairs.near_edge[j] && regular_row_of(grid_, pairs.x[j], pairs.y[j]) != row) [[unlikely]]
+        continue;
+      const PosedContainment candidate{pairs.restrainer[j] * weight, weight, row, bin};
+      PosedContainment& best = out[pairs.point[j]];
+      if (better(candidate, best)) best = candidate;
+    }
+    pairs.count = 0;
+  };
+  for_each_candidate(table_, x, y, z, n, [&](std::size_t k, int row) {
+    if (pairs.count == kPairs) flush();
+    pairs.row[pairs.count] = row;
+    pairs.point[pairs.count++] = static_cast<std::uint32_t>(k);
   });
+  flush();
 }
 
 Containment PosedFrustaIndex::locate(double x, double y, double z, const BandSample&) const {

@@ -1,20 +1,17 @@
 #pragma once
 // Motion-compensated occupancy: every occupied frustum posed by its own row's time and
 // expressed in the radar frame at one reference time (a LiDAR scan's). The frusta of a moving
-// sweep no longer form a polar grid, so this index is Embree user geometry: one primitive per
-// run of frusta along range, bounded by its posed box; the point-query callback moves the point
-// into the row's own frame and tests it exactly there (band, range bin, azimuth interval), and
+// sweep no longer form a polar grid, so this index looks the rows that can hold a point up in a
+// table of reference-frame azimuth and inverse range (posed_row_table.hpp), moves the point into
+// each such row's own frame and tests it exactly there (band, range bin, azimuth interval), and
 // scores it with the restrainer asked for, in that frame. Built once per (sweep, scan) pair.
 // As a ContainmentIndex (the batch interface of the other indexes) it names the containing
 // frustum with the largest I; with every row at the identity it is the sweep's polar grid.
-#include <embree3/rtcore.h>
-
 #include <vector>
 
 #include "liraco/occupancy/restrainer.hpp"
 #include "liraco/index/containment_index.hpp"
-#include "liraco/index/embree_user_scene.hpp"
-#include "liraco/index/frustum_runs.hpp"
+#include "liraco/index/posed_row_table.hpp"
 #include "liraco/occupancy/occupancy_grid.hpp"
 
 namespace liraco {
@@ -68,8 +65,7 @@ struct PosedContainment {
 class PosedFrustaIndex final : public ContainmentIndex {
  public:
   // `row_pose[i]` poses row i in the reference frame; `grid` must outlive the index.
-  PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose, int max_run_bins = 64,
-                   int max_gap_bins = 8);
+  PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPose> row_pose);
   PosedFrustaIndex(const PosedFrustaIndex&) = delete;
   PosedFrustaIndex& operator=(const PosedFrustaIndex&) = delete;
 
@@ -77,8 +73,7 @@ class PosedFrustaIndex final : public ContainmentIndex {
   // point near the sweep's seam can lie in the first and the last rows at once); ties go to the
   // lower row.
   PosedContainment locate(double x, double y, double z, Restrainer restrainer) const;
-  // out[k] = locate(x[k], y[k], z[k], restrainer) for a batch, neighbouring points sharing one
-  // ball query.
+  // out[k] = locate(x[k], y[k], z[k], restrainer) for a batch.
   void locate_all(const double* x, const double* y, const double* z, std::size_t n, Restrainer restrainer,
                   PosedContainment* out) const;
 
@@ -87,7 +82,7 @@ class PosedFrustaIndex final : public ContainmentIndex {
   Containment locate(double x, double y, double z, const BandSample& sample) const override;
   void locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
                       const std::int32_t* regular_row, std::size_t n, float* weight) const override;
-  const char* name() const override { return "embree-posed"; }
+  const char* name() const override { return "posed"; }
   static constexpr Restrainer kContainmentRestrainer = Restrainer::kBox;
 
   // The farthest any row is moved [m]: a point in band in some row's frame is within this of
@@ -96,18 +91,13 @@ class PosedFrustaIndex final : public ContainmentIndex {
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
-  struct QueryPoints;  // a ball query's points, read in place by the callback
-  static void bounds_callback(const RTCBoundsFunctionArguments* args);
-  static bool query_callback(RTCPointQueryFunctionArguments* args);
-
   const OccupancyGrid& grid_;
   std::vector<RowPose> row_pose_;
-  std::vector<FrustumRun> runs_;
-  std::vector<RTCBounds> run_bounds_;  // each run's posed box, to reject a ball's far points cheaply
   bool exclusive_rows_;
   std::vector<RowWedge> row_wedge_;  // each row's cheap conservative azimuth test
   double max_shift_m_;
-  EmbreeUserScene scene_;  // last: its build calls back into the members above
+  PosedRowTable table_;  // built from the members above
+  std::vector<double> pose_cos_, pose_sin_, pose_tx_, pose_ty_;  // row_pose_ by field, for the batch's gathers
 };
 
 // The brute-force reference: every occupied cell tested in its row's frame.
