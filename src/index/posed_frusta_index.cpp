@@ -211,14 +211,21 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
   const auto flush = [&] {
     test_pairs(grid_, restrainer, {pose_cos_.data(), pose_sin_.data(), pose_tx_.data(), pose_ty_.data()}, x, y, z,
                pairs);
+    // The pairs in an occupied cell, gathered without a branch (whether a pair scores is a coin flip).
+    std::uint32_t scoring[kPairs];
+    std::size_t count = 0;
     for (std::size_t j = 0; j < pairs.count; ++j) {
-      const int bin = pairs.bin[j];
-      if (bin < 0) continue;
-      const int row = pairs.row[j];
-      const float weight = grid_.weight_at(row, bin);
-      if (weight == 0.0f) continue;
+      const bool in_band = pairs.bin[j] >= 0;
+      const std::size_t cell = grid_.cell_of(in_band ? pairs.row[j] : 0, in_band ? pairs.bin[j] : 0);
+      scoring[count] = static_cast<std::uint32_t>(j);
+      count += in_band & (grid_.weight_code[cell] != 0);
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t j = scoring[i];
+      const int bin = pairs.bin[j], row = pairs.row[j];
       if (pairs.near_edge[j] && regular_row_of(grid_, pairs.x[j], pairs.y[j]) != row) [[unlikely]]
         continue;
+      const float weight = grid_.weight_at(row, bin);
       const PosedContainment candidate{pairs.restrainer[j] * weight, weight, row, bin};
       PosedContainment& best = out[pairs.point[j]];
       if (better(candidate, best)) best = candidate;
