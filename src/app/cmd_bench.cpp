@@ -217,7 +217,7 @@ CommandRunner add_bench_command(CLI::App& app) {
       if (!cli->json) {
         const nlohmann::json& c = posed.back();
         std::cout << "posed frusta, " << c["workload"].get<std::string>() << ": " << c["candidates"].get<std::size_t>()
-                  << " in-band candidates, exact Embree " << std::setprecision(1)
+                  << " in-band candidates, exact posed index " << std::setprecision(1)
                   << c["exact_ns_per_candidate"].get<double>() << " ns each, polar approximation "
                   << c["polar_approximation_ns_per_candidate"].get<double>() << " ns; they disagree on "
                   << c["disagreements"].get<std::size_t>() << " (of " << c["contained_exact"].get<std::size_t>()
