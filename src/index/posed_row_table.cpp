@@ -18,9 +18,12 @@ namespace {
 constexpr double kRangeScaleM = 64.0;
 constexpr int kRangeCells = 65;  // the last one: within 1 m
 constexpr int kAzimuthCellsPerRow = 1;  // 2 was no faster (ORR, a simulated drive)
-// Beyond fast_atan2's error (2e-10 rad), the rounding of the wedge edges and of the asin below.
-constexpr double kAzimuthMarginRad = 1e-6;
-constexpr double kRangeMargin = 1e-9;  // relative
+// Beyond the rounding of a point's cell in single precision (fast_atan2f within 1e-6 rad, its
+// inputs' and the cell's product within 1e-6 rad together; 1 / rho within 1e-6 relative) and of
+// the wedge edges and the asin below.
+constexpr double kAzimuthMarginRad = 1e-5;
+constexpr double kRangeMargin = 1e-6;  // relative
+constexpr double kBandMargin = 1e-5;   // relative, on tan^2 of the band
 
 // The azimuth in the reference frame of a point at reference range rho on the ray from `t` along
 // direction (dx, dy) at angle `alpha`: alpha + asin((d x t) / rho), valid for rho > |t|.
@@ -93,7 +96,7 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
       const double rho1 =
           b == 0 ? std::numeric_limits<double>::infinity() : range_scale_m_ / b * (1.0 + kRangeMargin);
       if (!occupied_within(grid, bins[row], std::max(0.0, rho0 - shift), rho1 + shift)) continue;
-      if (!w.usable || rho0 <= shift * (1.0 + kRangeMargin) + 1e-9) {
+      if (!w.usable || rho0 <= shift * (1.0 + kRangeMargin) + 1e-6) {
         mark(b, 0, azimuth_cells_ - 1, row);
         continue;
       }
@@ -119,21 +122,25 @@ double PosedRowTable::mean_rows_per_cell() const {
   return static_cast<double>(rows_.size()) / static_cast<double>(begin_.size() - 1);
 }
 
+// In single precision (twice the lanes): the table's margins cover its rounding.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void PosedRowTable::cells_of(
     const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell) const {
-  const double last_range_cell = range_cells_ - 1, last_azimuth_cell = azimuth_cells_ - 1;
-  const double tan2 = tan2_band_ * (1.0 + 1e-9), shift = max_shift_m_ + 1e-6;
-  const std::int32_t azimuth_cells = azimuth_cells_;
+  const float last_range_cell = static_cast<float>(range_cells_ - 1);
+  const float last_azimuth_cell = static_cast<float>(azimuth_cells_ - 1);
+  const float tan2 = static_cast<float>(tan2_band_ * (1.0 + kBandMargin)), shift = static_cast<float>(max_shift_m_);
+  const float cells_per_rad = static_cast<float>(cells_per_rad_), range_scale = static_cast<float>(range_scale_m_);
+  const float pi = static_cast<float>(kPi);
+  const std::int32_t azimuth_cells = azimuth_cells_, empty = -1;
   for (std::size_t k = 0; k < n; ++k) {
-    const double rho = std::sqrt(x[k] * x[k] + y[k] * y[k]);
-    const double reach = rho + shift;
-    const bool in_reach = z[k] * z[k] <= reach * reach * tan2;
-    const double azimuth_cell =
-        std::min(std::max((fast_atan2(y[k], x[k]) + kPi) * cells_per_rad_, 0.0), last_azimuth_cell);
-    const double range_cell = std::min(range_scale_m_ / rho, last_range_cell);
+    const float xf = static_cast<float>(x[k]), yf = static_cast<float>(y[k]), zf = static_cast<float>(z[k]);
+    const float rho = std::sqrt(xf * xf + yf * yf);
+    const float reach = rho * (1.0f + static_cast<float>(kRangeMargin)) + shift + 1e-3f;
+    const bool in_reach = zf * zf <= reach * reach * tan2;
+    const float azimuth_cell = std::min(std::max((fast_atan2f(yf, xf) + pi) * cells_per_rad, 0.0f), last_azimuth_cell);
+    const float range_cell = std::min(range_scale / rho, last_range_cell);
     const std::int32_t c =
         static_cast<std::int32_t>(range_cell) * azimuth_cells + static_cast<std::int32_t>(azimuth_cell);
-    cell[k] = in_reach ? c : -1;
+    cell[k] = in_reach ? c : empty;
   }
 }
 
