@@ -118,10 +118,6 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
   for (const auto& [cell, row] : cell_row) rows_[next[cell]++] = static_cast<std::uint16_t>(row);
 }
 
-double PosedRowTable::mean_rows_per_cell() const {
-  return static_cast<double>(rows_.size()) / static_cast<double>(begin_.size() - 1);
-}
-
 // In single precision (twice the lanes): the table's margins cover its rounding.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void PosedRowTable::cells_of(
     const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell) const {

@@ -30,12 +30,6 @@ class PosedRowTable {
   std::span<const std::uint16_t> rows_of(std::int32_t cell) const {
     return {rows_.data() + begin_[cell], rows_.data() + begin_[cell + 1]};
   }
-  std::size_t bytes() const { return begin_.size() * sizeof(std::uint32_t) + rows_.size() * sizeof(std::uint16_t); }
-  double mean_rows_per_cell() const;
-
-  // The table's shape (posed_row_table.cpp says why): cells in azimuth and in 1 / range.
-  int azimuth_cells() const { return azimuth_cells_; }
-  int range_cells() const { return range_cells_; }
 
  private:
   int azimuth_cells_ = 1;
