@@ -128,7 +128,8 @@ __attribute__((always_inline)) inline void test_pairs_with(const OccupancyGrid& 
     p.z[j] = zs[k];
     p.row_real[j] = static_cast<double>(row);
   }
-  for (std::size_t j = 0; j < n; ++j) p.azimuth[j] = fast_atan2f(static_cast<float>(p.y[j]), static_cast<float>(p.x[j]));
+  for (std::size_t j = 0; j < n; ++j)
+    p.azimuth[j] = fast_atan2f(static_cast<float>(p.y[j]), static_cast<float>(p.x[j]));
   const double tan_half = grid.tan_half_vertical, tan2 = tan_half * tan_half;
   const double offset = grid.range.offset_m, inverse_resolution = grid.inverse_resolution;
   const double centre_fraction = grid.range.bin_centre_fraction;
