@@ -91,21 +91,23 @@ CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& gr
   const PosedFrustaIndex& posed = *frame.posed;
   CostValue sum;
   std::vector<PosedContainment> containing;
+  double value[kBlockPoints];
   for_each_batch(frame, groups, begin, end, R, t, restrainer,
                  [&](const NearBandBatch& batch, std::size_t points) {
-                   containing.resize(points);
-                   posed.locate_all(batch.x, batch.y, batch.z, points, restrainer, containing.data());
                    if constexpr (std::is_same_v<Cells, NoCells>) {
+                     posed.locate_values(batch.x, batch.y, batch.z, points, restrainer, value);
                      for (std::size_t k = 0; k < points; ++k) {
                        const bool in_band = batch.bin[k] >= 0;
                        const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;
                        sum.band_weight += h;
                        sum.band_points += in_band;
-                       sum.phi += containing[k].value * batch.weight[k];  // exactly 0.0 when none holds it
-                       sum.contained_points += containing[k].value != 0.0;
+                       sum.phi += value[k] * batch.weight[k];  // exactly 0.0 when none holds it
+                       sum.contained_points += value[k] != 0.0;
                      }
                      return;
                    }
+                   containing.resize(points);
+                   posed.locate_all(batch.x, batch.y, batch.z, points, restrainer, containing.data());
                    for (std::size_t k = 0; k < points; ++k) {
                      const bool in_band = batch.bin[k] >= 0;
                      const double h = in_band ? batch.restrainer[k] * batch.weight[k] : 0.0;

@@ -197,14 +197,13 @@ void for_each_candidate(const PosedRowTable& table, const double* x, const doubl
 
 }  // namespace
 
-void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
-                                  Restrainer restrainer, PosedContainment* out) const {
-  std::fill(out, out + n, PosedContainment{});
+template <typename Keep>
+void PosedFrustaIndex::locate_each(const double* x, const double* y, const double* z, std::size_t n,
+                                   Restrainer restrainer, const Keep& keep) const {
   if (!exclusive_rows_) {  // frusta wider than the rows: each row's own interval, one pair at a time
     for_each_candidate(table_, x, y, z, n, [&](std::size_t k, int row) {
-      const PosedContainment candidate = test_in_row(grid_, false, row_pose_[row], row_wedge_[row], restrainer, row,
-                                                     0, grid_.num_bins, x[k], y[k], z[k]);
-      if (better(candidate, out[k])) out[k] = candidate;
+      keep(k, test_in_row(grid_, false, row_pose_[row], row_wedge_[row], restrainer, row, 0, grid_.num_bins, x[k],
+                          y[k], z[k]));
     });
     return;
   }
@@ -227,9 +226,7 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
       if (pairs.near_edge[j] && regular_row_of(grid_, pairs.x[j], pairs.y[j]) != row) [[unlikely]]
         continue;
       const float weight = grid_.weight_at(row, bin);
-      const PosedContainment candidate{pairs.restrainer[j] * weight, weight, row, bin};
-      PosedContainment& best = out[pairs.point[j]];
-      if (better(candidate, best)) best = candidate;
+      keep(pairs.point[j], PosedContainment{pairs.restrainer[j] * weight, weight, row, bin});
     }
     pairs.count = 0;
   };
@@ -239,6 +236,22 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
     pairs.point[pairs.count++] = static_cast<std::uint32_t>(k);
   });
   flush();
+}
+
+void PosedFrustaIndex::locate_all(const double* x, const double* y, const double* z, std::size_t n,
+                                  Restrainer restrainer, PosedContainment* out) const {
+  std::fill(out, out + n, PosedContainment{});
+  locate_each(x, y, z, n, restrainer, [out](std::size_t k, const PosedContainment& candidate) {
+    if (better(candidate, out[k])) out[k] = candidate;
+  });
+}
+
+void PosedFrustaIndex::locate_values(const double* x, const double* y, const double* z, std::size_t n,
+                                     Restrainer restrainer, double* value) const {
+  std::fill(value, value + n, 0.0);
+  locate_each(x, y, z, n, restrainer, [value](std::size_t k, const PosedContainment& candidate) {
+    value[k] = candidate.value > value[k] ? candidate.value : value[k];
+  });
 }
 
 Containment PosedFrustaIndex::locate(double x, double y, double z, const BandSample&) const {

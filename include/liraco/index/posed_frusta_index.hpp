@@ -76,6 +76,9 @@ class PosedFrustaIndex final : public ContainmentIndex {
   // out[k] = locate(x[k], y[k], z[k], restrainer) for a batch.
   void locate_all(const double* x, const double* y, const double* z, std::size_t n, Restrainer restrainer,
                   PosedContainment* out) const;
+  // value[k] = locate_all's out[k].value, for callers that need only phi's terms.
+  void locate_values(const double* x, const double* y, const double* z, std::size_t n, Restrainer restrainer,
+                     double* value) const;
 
   // ContainmentIndex: the containing frustum with the largest I (H = 1, kContainmentRestrainer).
   // The reference frame's band sample is not used: in band in a row's own frame is what counts.
@@ -91,6 +94,11 @@ class PosedFrustaIndex final : public ContainmentIndex {
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
+  // keep(k, candidate) for every frustum that holds point k.
+  template <typename Keep>
+  void locate_each(const double* x, const double* y, const double* z, std::size_t n, Restrainer restrainer,
+                   const Keep& keep) const;
+
   const OccupancyGrid& grid_;
   std::vector<RowPose> row_pose_;
   bool exclusive_rows_;
