@@ -252,11 +252,14 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
     for (const Point& p : points) xs.push_back(p.x), ys.push_back(p.y), zs.push_back(p.z);
     std::vector<PosedContainment> batch(points.size());
     posed.locate_all(xs.data(), ys.data(), zs.data(), points.size(), Restrainer::kPaper, batch.data());
+    std::vector<double> values(points.size());
+    posed.locate_values(xs.data(), ys.data(), zs.data(), points.size(), Restrainer::kPaper, values.data());
     int batch_contained = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
       const PosedContainment expected =
           locate_posed_brute_force(grid, poses, Restrainer::kPaper, points[k].x, points[k].y, points[k].z);
       ASSERT_EQ(batch[k].value, expected.value) << k;
+      ASSERT_EQ(values[k], expected.value) << k;
       ASSERT_EQ(batch[k].row, expected.row) << k;
       batch_contained += expected.value > 0;
     }
