@@ -147,10 +147,8 @@ PosedRows posed_rows_of(const PosedFrustaIndex& posed, const OccupancyGrid& grid
   PosedRows rows;
   rows.poses = &posed.row_poses();
   const auto& poses = *rows.poses;
-  for (const RowPose& pose : poses) {
-    rows.max_shift_m = std::max(rows.max_shift_m, std::hypot(pose.tx_m, pose.ty_m));
-    rows.max_turn_rad = std::max(rows.max_turn_rad, std::abs(turn_of(pose)));
-  }
+  rows.max_shift_m = posed.max_shift_m();
+  for (const RowPose& pose : poses) rows.max_turn_rad = std::max(rows.max_turn_rad, std::abs(turn_of(pose)));
   if (!grid.regular_azimuths) return rows;
   const double spacing = grid.azimuth_spacing_rad, beam = 2.0 * grid.half_horizontal_rad;
   rows.segment_of_row.resize(poses.size());

@@ -17,12 +17,6 @@ std::vector<RowPose> checked_row_poses(const OccupancyGrid& grid, std::vector<Ro
   return row_pose;
 }
 
-double largest_shift_m(const std::vector<RowPose>& row_pose) {
-  double shift = 0.0;
-  for (const RowPose& pose : row_pose) shift = std::max(shift, std::hypot(pose.tx_m, pose.ty_m));
-  return shift;
-}
-
 bool better(const PosedContainment& candidate, const PosedContainment& best) {
   return candidate.value > best.value ||
          (candidate.value == best.value && candidate.value > 0.0 && candidate.row < best.row);
@@ -73,7 +67,6 @@ PosedFrustaIndex::PosedFrustaIndex(const OccupancyGrid& grid, std::vector<RowPos
       row_pose_(checked_row_poses(grid, std::move(row_pose))),
       exclusive_rows_(polar_index_applies(grid)),
       row_wedge_(row_wedges(grid)),
-      max_shift_m_(largest_shift_m(row_pose_)),
       table_(grid, row_pose_, row_wedge_) {
   for (const RowPose& pose : row_pose_) {
     pose_cos_.push_back(pose.cos_theta);

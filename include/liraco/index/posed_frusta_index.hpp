@@ -90,7 +90,7 @@ class PosedFrustaIndex final : public ContainmentIndex {
 
   // The farthest any row is moved [m]: a point in band in some row's frame is within this of
   // being in band in the reference frame.
-  double max_shift_m() const { return max_shift_m_; }
+  double max_shift_m() const { return table_.max_shift_m(); }
   const std::vector<RowPose>& row_poses() const { return row_pose_; }
 
  private:
@@ -103,7 +103,6 @@ class PosedFrustaIndex final : public ContainmentIndex {
   std::vector<RowPose> row_pose_;
   bool exclusive_rows_;
   std::vector<RowWedge> row_wedge_;  // each row's cheap conservative azimuth test
-  double max_shift_m_;
   PosedRowTable table_;  // built from the members above
   std::vector<double> pose_cos_, pose_sin_, pose_tx_, pose_ty_;  // row_pose_ by field, for the batch's gathers
 };

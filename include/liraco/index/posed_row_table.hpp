@@ -27,6 +27,7 @@ class PosedRowTable {
   // cell[k]: the table cell of reference-frame point k, or -1 when no row can hold it (its height
   // is outside the band at any range within the largest shift). Vectorised.
   void cells_of(const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell) const;
+  double max_shift_m() const { return max_shift_m_; }  // the farthest any row is moved
   std::span<const std::uint16_t> rows_of(std::int32_t cell) const {
     return {rows_.data() + begin_[cell], rows_.data() + begin_[cell + 1]};
   }
