@@ -124,7 +124,8 @@ CostValue accumulate_posed(const PreparedFrame& frame, const DirectionGroups& gr
                      ++sum.contained_points;
                      cells.contained_in(found.row, found.bin, found.value / found.weight * batch.weight[k]);
                    }
-                 });
+                 },
+                 /*rows=*/!std::is_same_v<Cells, NoCells>);  // only the coverage sink's empty cells need them
   return sum;
 }
 

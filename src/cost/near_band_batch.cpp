@@ -7,9 +7,24 @@
 namespace liraco::kernel {
 namespace {
 
+// Band, bin and restrainer only: the rows of the motion-compensated path come from its own frames.
+template <Restrainer kRestrainer>
+__attribute__((always_inline)) inline void band_loop(NearBandBatch& b, std::size_t n, const BatchConstants& c) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = b.x[k], y = b.y[k], z = b.z[k];
+    const double r2 = x * x + y * y;
+    const double r = std::sqrt(r2);
+    const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
+    const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
+    b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
+    b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
+  }
+}
+
 template <Restrainer kRestrainer>
 __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n,
                                                           const BatchConstants& c) {
+  if (!c.rows) return band_loop<kRestrainer>(b, n, c);
   constexpr double kTwoPi = 2.0 * kPi, kSafeRad = kFastAngleFloatSafeRad;
   // The row guess's angle in single precision, in a loop of its own (inside the double loop the
   // mixed widths cost more than they save); within kSafeRad of an edge the exact lookup decides.
@@ -140,7 +155,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void process_near_b
   }
 }
 
-BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer) {
+BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer, bool rows) {
   return {grid.tan_half_vertical,
           grid.tan_half_vertical * grid.tan_half_vertical,
           grid.range.offset_m,
@@ -153,7 +168,8 @@ BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer)
           grid.azimuth_spacing_rad,
           2.0 * grid.half_horizontal_rad,
           static_cast<double>(grid.num_rows),
-          restrainer};
+          restrainer,
+          rows};
 }
 
 ExactTransform exact_transform(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {

@@ -35,11 +35,12 @@ struct BatchConstants {
   double first_row_lower_rad, inverse_spacing, spacing_rad, beam_width_rad;
   double num_rows;
   Restrainer restrainer;
+  bool rows;  // false: `row` is left unset (callers that find each point's row themselves)
 };
 
 // The batch's band, bin, restrainer and row (AVX-512 / AVX2 clones picked at run time).
 void process_near_band(NearBandBatch& b, std::size_t n, const BatchConstants& c);
-BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer);
+BatchConstants batch_constants(const OccupancyGrid& grid, Restrainer restrainer, bool rows = true);
 
 // The points of a block's groups that may reach the band, transformed exactly (double, the
 // same expression the scalar path evaluates), as a batch.
@@ -57,15 +58,16 @@ std::size_t gather_near_band(const PreparedFrame& frame, const DirectionGroups& 
 
 // The loop every path shares, block by block: the groups near the band (for motion-compensated
 // frames, each point deskewed after the extrinsic, the band widened by the largest row shift),
-// their points' band, bin and restrainer; then `visit(batch, points)`.
+// their points' band, bin and restrainer (and reference-frame row unless `rows` is false); then
+// `visit(batch, points)`.
 template <typename Visit>
 void for_each_batch(const PreparedFrame& frame, const DirectionGroups& groups, std::size_t begin,
                     std::size_t end, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                    Restrainer restrainer, const Visit& visit) {
+                    Restrainer restrainer, const Visit& visit, bool rows = true) {
   const OccupancyGrid& grid = *frame.grid;
   const double shift_m = frame.posed ? frame.posed->max_shift_m() + 0.01 : 0.0;
   const BandReach reach = band_reach(R, t, grid.tan_half_vertical, shift_m);
-  const BatchConstants constants = batch_constants(grid, restrainer);
+  const BatchConstants constants = batch_constants(grid, restrainer, rows);
   const ExactTransform exact = exact_transform(R, t);
   NearBandBatch batch;
   for (std::size_t block = begin; block < end; block += kBlockPoints) {
