@@ -15,8 +15,8 @@
 #include "liraco/lidar/spin_times.hpp"
 #include "liraco/motion/firing_times.hpp"
 #include "liraco/motion/planar_motion.hpp"
-#include "liraco/util/seeded_random.hpp"
 #include "liraco/util/input_error.hpp"
+#include "liraco/util/seeded_random.hpp"
 #include "test_support.hpp"
 
 using namespace liraco;
@@ -115,7 +115,8 @@ TEST(PlanarMotion, EqualsTheIntegratedTwist) {
 
 TEST(PlanarMotion, TheDeskewSeriesIsTheExactExponential) {
   // Up to the series' limit (91.7 deg of turn) and at zero turn, against sin / cos in double.
-  for (const EgoMotion& m : {twist(9.0, -0.4, 25.0), twist(8.0, 0.0, 0.0), twist(-3.0, 1.0, -360.0), twist(0.0, 0.0, 900.0)})
+  for (const EgoMotion& m :
+       {twist(9.0, -0.4, 25.0), twist(8.0, 0.0, 0.0), twist(-3.0, 1.0, -360.0), twist(0.0, 0.0, 900.0)})
     for (double dt : {-0.11, -0.05, 0.0, 1e-7, 0.0371, 0.1, 0.2}) {
       if (std::abs(m.yaw_rate_radps * dt) > kMaxSeriesTurnRad) continue;
       const Eigen::Isometry3d exact = radar_pose_after(m, dt);
@@ -222,8 +223,8 @@ TEST_P(DrivingSweep, EqualsTheBruteForceOverEveryCell) {
       const double r = grid.range.range_of_bin_m(cell.bin), centre = grid.row_centre_rad[cell.row];
       const RowPose& pose = poses[cell.row];
       const double lower = centre - grid.half_horizontal_rad, upper = centre + grid.half_horizontal_rad;
-      for (double a : {centre, lower, upper, lower + 1e-7, lower - 1e-7, upper + 1e-7, upper - 1e-7, lower + 1e-6,
-                       upper - 1e-6, lower + 2e-6, lower - 2e-6, upper + 2e-6, upper - 2e-6}) {
+      for (double a : {centre, lower, upper, lower + 1e-7, lower - 1e-7, upper + 1e-7, upper - 1e-7,
+                       lower + 1e-6, upper - 1e-6, lower + 2e-6, lower - 2e-6, upper + 2e-6, upper - 2e-6}) {
         const double x = r * std::cos(a), y = r * std::sin(a);
         points.push_back({pose.cos_theta * x - pose.sin_theta * y + pose.tx_m,
                           pose.sin_theta * x + pose.cos_theta * y + pose.ty_m, 0.0});
@@ -279,7 +280,7 @@ INSTANTIATE_TEST_SUITE_P(PosedFrusta, DrivingSweep, ::testing::Values(0.9, 1.3),
 // points on the posed cells' azimuth and range edges.
 TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
   RadarSweep sweep = blob_sweep(11);
-  sweep.range = {0.25, 0.0, 0.5};  // 150 m
+  sweep.range = {0.25, 0.0, 0.5};         // 150 m
   for (int row = 0; row < 400; row += 7)  // occupied cells within the largest shift (3.8 m)
     for (int bin = 2; bin < 14; ++bin) sweep.power[row * 600 + bin] = 250;
   OccupancyOptions options;
@@ -313,15 +314,22 @@ TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
     }
     for (const Point& p : points) {
       std::int32_t cell = 0;
-      table.cells_of(&p.x, &p.y, &p.z, 1, &cell);
+      float azimuth = 0.0f;
+      table.cells_of(&p.x, &p.y, &p.z, 1, &cell, &azimuth);
       for (int row = 0; row < grid.num_rows; ++row) {
         const RowPose::Planar q = poses[row].into_row(p.x, p.y);
         const BandSample sample = band_sample(grid, q.x, q.y, p.z);
-        if (!sample.in_band || grid.weight_at(row, sample.bin) == 0.0f || regular_row_of(grid, q.x, q.y) != row)
+        if (!sample.in_band || grid.weight_at(row, sample.bin) == 0.0f ||
+            regular_row_of(grid, q.x, q.y) != row)
           continue;
         ASSERT_GE(cell, 0) << p.x << "," << p.y << "," << p.z;
         const auto rows = table.rows_of(cell);
-        ASSERT_NE(std::find(rows.begin(), rows.end(), static_cast<std::uint16_t>(row)), rows.end())
+        ASSERT_NE(std::find_if(rows.begin(), rows.end(),
+                               [&](const PosedRowTable::CellRow& listed) {
+                                 return listed.row == static_cast<std::uint32_t>(row) &&
+                                        listed.may_hold(azimuth);
+                               }),
+                  rows.end())
             << "row " << row << " holds " << p.x << "," << p.y << "," << p.z;
         ++accepted;
         moved += regular_row_of(grid, p.x, p.y) != row;
@@ -399,7 +407,8 @@ TEST(DrivingData, CompensationAndTheTrueTimeOffsetRaiseTheCostAtTheTruth) {
   const double at_truth_on = on.evaluate(truth).phi, at_truth_off = off.evaluate(truth).phi;
   EXPECT_GT(at_truth_on, 1.05 * at_truth_off);
   for (double offset_s : {-0.02, 0.02}) {
-    EXPECT_LT(on.with_lidar_time_offset_s(offset_s).evaluate(truth).phi, at_truth_on) << "offset " << offset_s;
+    EXPECT_LT(on.with_lidar_time_offset_s(offset_s).evaluate(truth).phi, at_truth_on)
+        << "offset " << offset_s;
     EXPECT_EQ(on.evaluate_at(truth, offset_s).phi, on.with_lidar_time_offset_s(offset_s).evaluate(truth).phi);
   }
   // Ego-motion that turns the radar by more than the deskew series holds within one scan is
@@ -426,7 +435,8 @@ TEST(FiringTimes, PackedTimesAreWithinHalfAStepOfTheScansOwn) {
   EXPECT_EQ(packed.bytes(), 2 * times_s.size());
   const double span_s = 0.06 - (-0.07);
   double worst_s = 0.0;
-  for (std::size_t i = 0; i < times_s.size(); ++i) worst_s = std::max(worst_s, std::abs(packed.at_s(i) - times_s[i]));
+  for (std::size_t i = 0; i < times_s.size(); ++i)
+    worst_s = std::max(worst_s, std::abs(packed.at_s(i) - times_s[i]));
   EXPECT_LE(worst_s, span_s / (2.0 * kFiringTimeSteps) * (1.0 + 1e-6));
   EXPECT_GT(worst_s, span_s / (2.0 * kFiringTimeSteps) * 0.9);  // the bound is the real one
   EXPECT_EQ(packed.at_s(times_s.size() - 2), double(-0.07f));

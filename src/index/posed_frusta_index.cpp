@@ -24,8 +24,8 @@ bool better(const PosedContainment& candidate, const PosedContainment& best) {
 
 // The exact test of one cell (row, and any bin of [bin_begin, bin_end)) in the row's frame.
 PosedContainment test_in_row(const OccupancyGrid& grid, bool exclusive_rows, const RowPose& pose,
-                             const RowWedge& wedge, Restrainer restrainer, int row, int bin_begin, int bin_end,
-                             double x, double y, double z) {
+                             const RowWedge& wedge, Restrainer restrainer, int row, int bin_begin,
+                             int bin_end, double x, double y, double z) {
   const RowPose::Planar q = pose.into_row(x, y);
   if (!wedge.may_hold(q.x, q.y)) return {};
   const BandSample sample = band_sample(grid, q.x, q.y, z);
@@ -55,9 +55,9 @@ std::vector<RowWedge> row_wedges(const OccupancyGrid& grid) {
     const double lower = exact_lower - kMarginRad;
     const double inner_lower = exact_lower + kMarginRad;
     const double inner_upper = exact_lower + 2.0 * grid.half_horizontal_rad - kMarginRad;
-    wedges[row] = {std::cos(lower),       std::sin(lower),       std::cos(lower + width), std::sin(lower + width),
-                   true,                  std::cos(inner_lower), std::sin(inner_lower), std::cos(inner_upper),
-                   std::sin(inner_upper)};
+    wedges[row] = {
+        std::cos(lower),       std::sin(lower),       std::cos(lower + width), std::sin(lower + width), true,
+        std::cos(inner_lower), std::sin(inner_lower), std::cos(inner_upper),   std::sin(inner_upper)};
   }
   return wedges;
 }
@@ -98,17 +98,17 @@ struct CandidatePairs {
   double x[kPairs], y[kPairs], z[kPairs];  // the point in the row's frame
   float azimuth[kPairs];
   double restrainer[kPairs];  // H in the row's frame
-  double row_real[kPairs];   // the row, as the loop's width
+  double row_real[kPairs];    // the row, as the loop's width
   std::int32_t row[kPairs];
-  std::int32_t bin[kPairs];  // -1: outside the band or the range limits, or in another row
+  std::int32_t bin[kPairs];        // -1: outside the band or the range limits, or in another row
   std::int32_t near_edge[kPairs];  // the row's azimuth edge is too near for the fast angle
   std::uint32_t point[kPairs];
 };
 
 template <Restrainer kRestrainer>
 __attribute__((always_inline)) inline void test_pairs_with(const OccupancyGrid& grid, const RowPoses& pose,
-                                                           const double* xs, const double* ys, const double* zs,
-                                                           CandidatePairs& p) {
+                                                           const double* xs, const double* ys,
+                                                           const double* zs, CandidatePairs& p) {
   constexpr double kTwoPi = 2.0 * kPi, kSafeRad = kFastAngleFloatSafeRad;
   const std::size_t n = p.count;
   for (std::size_t j = 0; j < n; ++j) {
@@ -145,7 +145,8 @@ __attribute__((always_inline)) inline void test_pairs_with(const OccupancyGrid& 
     const double row_real = std::floor(u);
     const double within = past - row_real * spacing;
     const bool near_edge = (within < kSafeRad) | (within > spacing - kSafeRad) |
-                           (std::abs(within - beam) < kSafeRad) | (past > kTwoPi - kSafeRad) | outside_float_range;
+                           (std::abs(within - beam) < kSafeRad) | (past > kTwoPi - kSafeRad) |
+                           outside_float_range;
     const double row_clamped = row_real >= num_rows ? 0.0 : row_real;
     const bool in_row = ((u - row_clamped) * spacing < beam) & (row_clamped == p.row_real[j]);
     p.restrainer[j] = restrainer_value(kRestrainer, z, r * tan_half);
@@ -155,11 +156,9 @@ __attribute__((always_inline)) inline void test_pairs_with(const OccupancyGrid& 
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void test_pairs(const OccupancyGrid& grid,
-                                                                             Restrainer restrainer,
-                                                                             const RowPoses& pose, const double* xs,
-                                                                             const double* ys, const double* zs,
-                                                                             CandidatePairs& p) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void test_pairs(
+    const OccupancyGrid& grid, Restrainer restrainer, const RowPoses& pose, const double* xs,
+    const double* ys, const double* zs, CandidatePairs& p) {
   switch (restrainer) {
     case Restrainer::kParabolic:
       return test_pairs_with<Restrainer::kParabolic>(grid, pose, xs, ys, zs, p);
@@ -172,18 +171,20 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void test_pairs(con
   }
 }
 
-// visit(k, row) for every row the table lists for point k.
+// visit(k, row) for every row the table lists for point k whose azimuths there include the point's.
 template <typename Visit>
 void for_each_candidate(const PosedRowTable& table, const double* x, const double* y, const double* z,
                         std::size_t n, const Visit& visit) {
   constexpr std::size_t kChunk = 256;
   std::array<std::int32_t, kChunk> cell;
+  std::array<float, kChunk> azimuth;
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t count = std::min(kChunk, n - begin);
-    table.cells_of(x + begin, y + begin, z + begin, count, cell.data());
+    table.cells_of(x + begin, y + begin, z + begin, count, cell.data(), azimuth.data());
     for (std::size_t j = 0; j < count; ++j) {
       if (cell[j] < 0) continue;
-      for (const std::uint16_t row : table.rows_of(cell[j])) visit(begin + j, static_cast<int>(row));
+      for (const PosedRowTable::CellRow& row : table.rows_of(cell[j]))
+        if (row.may_hold(azimuth[j])) visit(begin + j, static_cast<int>(row.row));
     }
   }
 }
@@ -195,15 +196,15 @@ void PosedFrustaIndex::locate_each(const double* x, const double* y, const doubl
                                    Restrainer restrainer, const Keep& keep) const {
   if (!exclusive_rows_) {  // frusta wider than the rows: each row's own interval, one pair at a time
     for_each_candidate(table_, x, y, z, n, [&](std::size_t k, int row) {
-      keep(k, test_in_row(grid_, false, row_pose_[row], row_wedge_[row], restrainer, row, 0, grid_.num_bins, x[k],
-                          y[k], z[k]));
+      keep(k, test_in_row(grid_, false, row_pose_[row], row_wedge_[row], restrainer, row, 0, grid_.num_bins,
+                          x[k], y[k], z[k]));
     });
     return;
   }
   CandidatePairs pairs;
   const auto flush = [&] {
-    test_pairs(grid_, restrainer, {pose_cos_.data(), pose_sin_.data(), pose_tx_.data(), pose_ty_.data()}, x, y, z,
-               pairs);
+    test_pairs(grid_, restrainer, {pose_cos_.data(), pose_sin_.data(), pose_tx_.data(), pose_ty_.data()}, x,
+               y, z, pairs);
     // The pairs in an occupied cell, gathered without a branch (whether a pair scores is a coin flip).
     std::uint32_t scoring[kPairs];
     std::size_t count = 0;
@@ -223,11 +224,22 @@ void PosedFrustaIndex::locate_each(const double* x, const double* y, const doubl
     }
     pairs.count = 0;
   };
-  for_each_candidate(table_, x, y, z, n, [&](std::size_t k, int row) {
-    if (pairs.count == kPairs) flush();
-    pairs.row[pairs.count] = row;
-    pairs.point[pairs.count++] = static_cast<std::uint32_t>(k);
-  });
+  constexpr std::size_t kChunk = 256;
+  std::array<std::int32_t, kChunk> cell;
+  std::array<float, kChunk> azimuth;
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t count = std::min(kChunk, n - begin);
+    table_.cells_of(x + begin, y + begin, z + begin, count, cell.data(), azimuth.data());
+    for (std::size_t j = 0; j < count; ++j) {
+      if (cell[j] < 0) continue;
+      for (const PosedRowTable::CellRow& row : table_.rows_of(cell[j])) {
+        if (pairs.count == kPairs) flush();
+        pairs.row[pairs.count] = static_cast<std::int32_t>(row.row);
+        pairs.point[pairs.count] = static_cast<std::uint32_t>(begin + j);
+        pairs.count += row.may_hold(azimuth[j]);  // without a branch: a coin flip
+      }
+    }
+  }
   flush();
 }
 
@@ -252,8 +264,9 @@ Containment PosedFrustaIndex::locate(double x, double y, double z, const BandSam
   return {found.weight, found.row, found.bin};
 }
 
-void PosedFrustaIndex::locate_weights(const double* x, const double* y, const double* z, const std::int32_t* bin,
-                                      const std::int32_t*, std::size_t n, float* weight) const {
+void PosedFrustaIndex::locate_weights(const double* x, const double* y, const double* z,
+                                      const std::int32_t* bin, const std::int32_t*, std::size_t n,
+                                      float* weight) const {
   std::vector<PosedContainment> found(n);
   locate_all(x, y, z, n, kContainmentRestrainer, found.data());
   for (std::size_t k = 0; k < n; ++k) weight[k] = bin[k] >= 0 ? found[k].weight : 0.0f;

@@ -16,7 +16,7 @@ namespace {
 // step of 1 / rho, so a row shifted by s moves its wedge across at most s / range_scale of
 // azimuth within one cell. The last cell takes everything within range_scale / (cells - 1).
 constexpr double kRangeScaleM = 64.0;
-constexpr int kRangeCells = 65;  // the last one: within 1 m
+constexpr int kRangeCells = 65;         // the last one: within 1 m
 constexpr int kAzimuthCellsPerRow = 1;  // 2 was no faster (ORR, a simulated drive)
 // Beyond the rounding of a point's cell in single precision (fast_atan2f within 1e-6 rad, its
 // inputs' and the cell's product within 1e-6 rad together; 1 / rho within 1e-6 relative) and of
@@ -54,7 +54,8 @@ bool occupied_within(const OccupancyGrid& grid, const std::vector<int>& bins, do
   const double first = std::floor(bin_position(grid, low_m)) - 1.0;
   const double last = std::isinf(high_m) ? std::numeric_limits<double>::infinity()
                                          : std::floor(bin_position(grid, high_m)) + 1.0;
-  const auto it = std::lower_bound(bins.begin(), bins.end(), first, [](int bin, double x) { return bin < x; });
+  const auto it =
+      std::lower_bound(bins.begin(), bins.end(), first, [](int bin, double x) { return bin < x; });
   return it != bins.end() && *it <= last;
 }
 
@@ -68,15 +69,24 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
       range_scale_m_(kRangeScaleM),
       tan2_band_(grid.tan_half_vertical * grid.tan_half_vertical) {
   if (grid.num_rows > 65536) throw std::invalid_argument("posed frusta: at most 65536 rows");
-  for (const RowPose& pose : row_pose) max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
+  for (const RowPose& pose : row_pose)
+    max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
   const std::vector<std::vector<int>> bins = occupied_bins_by_row(grid);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> cell_row;  // (cell, row), rows ascending
-  const auto mark = [&](int range_cell, long first, long last, int row) {
-    if (last - first + 1 >= azimuth_cells_) first = 0, last = azimuth_cells_ - 1;
+  std::vector<std::pair<std::uint32_t, CellRow>> cell_row;  // rows ascending
+  constexpr float kEverywhere = std::numeric_limits<float>::infinity();
+  // Row `row` over azimuths [lower, upper] (table units, unwrapped) of range cell `range_cell`.
+  const auto mark = [&](int range_cell, double lower, double upper, int row) {
+    long first = static_cast<long>(std::floor(lower)), last = static_cast<long>(std::floor(upper));
+    const bool everywhere = last - first + 1 >= azimuth_cells_;
+    if (everywhere) first = 0, last = azimuth_cells_ - 1;
     for (long c = first; c <= last; ++c) {
       const long azimuth_cell = ((c % azimuth_cells_) + azimuth_cells_) % azimuth_cells_;
-      cell_row.emplace_back(static_cast<std::uint32_t>(range_cell * azimuth_cells_ + azimuth_cell),
-                            static_cast<std::uint32_t>(row));
+      const double unwrap = static_cast<double>(c - azimuth_cell);  // the interval as seen from this cell
+      const CellRow entry =
+          everywhere ? CellRow{-kEverywhere, kEverywhere, static_cast<std::uint32_t>(row)}
+                     : CellRow{static_cast<float>(lower - unwrap), static_cast<float>(upper - unwrap),
+                               static_cast<std::uint32_t>(row)};
+      cell_row.emplace_back(static_cast<std::uint32_t>(range_cell * azimuth_cells_ + azimuth_cell), entry);
     }
   };
   for (int row = 0; row < grid.num_rows; ++row) {
@@ -97,15 +107,15 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
           b == 0 ? std::numeric_limits<double>::infinity() : range_scale_m_ / b * (1.0 + kRangeMargin);
       if (!occupied_within(grid, bins[row], std::max(0.0, rho0 - shift), rho1 + shift)) continue;
       if (!w.usable || rho0 <= shift * (1.0 + kRangeMargin) + 1e-6) {
-        mark(b, 0, azimuth_cells_ - 1, row);
+        mark(b, 0.0, static_cast<double>(azimuth_cells_), row);
         continue;
       }
       const double low = std::min(apparent_azimuth_rad(alpha_lo, lo_x, lo_y, pose.tx_m, pose.ty_m, rho0),
                                   apparent_azimuth_rad(alpha_lo, lo_x, lo_y, pose.tx_m, pose.ty_m, rho1));
       const double high = std::max(apparent_azimuth_rad(alpha_hi, hi_x, hi_y, pose.tx_m, pose.ty_m, rho0),
                                    apparent_azimuth_rad(alpha_hi, hi_x, hi_y, pose.tx_m, pose.ty_m, rho1));
-      mark(b, static_cast<long>(std::floor((low - kAzimuthMarginRad + kPi) * cells_per_rad_)),
-           static_cast<long>(std::floor((high + kAzimuthMarginRad + kPi) * cells_per_rad_)), row);
+      mark(b, (low - kAzimuthMarginRad + kPi) * cells_per_rad_,
+           (high + kAzimuthMarginRad + kPi) * cells_per_rad_, row);
     }
   }
   // Counting sort by cell, stable, so each cell's rows stay ascending.
@@ -115,16 +125,19 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
   std::partial_sum(begin_.begin(), begin_.end(), begin_.begin());
   rows_.resize(cell_row.size());
   std::vector<std::uint32_t> next(begin_.begin(), begin_.end() - 1);
-  for (const auto& [cell, row] : cell_row) rows_[next[cell]++] = static_cast<std::uint16_t>(row);
+  for (const auto& [cell, row] : cell_row) rows_[next[cell]++] = row;
 }
 
 // In single precision (twice the lanes): the table's margins cover its rounding.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void PosedRowTable::cells_of(
-    const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell) const {
+    const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell,
+    float* azimuth) const {
   const float last_range_cell = static_cast<float>(range_cells_ - 1);
   const float last_azimuth_cell = static_cast<float>(azimuth_cells_ - 1);
-  const float tan2 = static_cast<float>(tan2_band_ * (1.0 + kBandMargin)), shift = static_cast<float>(max_shift_m_);
-  const float cells_per_rad = static_cast<float>(cells_per_rad_), range_scale = static_cast<float>(range_scale_m_);
+  const float tan2 = static_cast<float>(tan2_band_ * (1.0 + kBandMargin)),
+              shift = static_cast<float>(max_shift_m_);
+  const float cells_per_rad = static_cast<float>(cells_per_rad_),
+              range_scale = static_cast<float>(range_scale_m_);
   const float pi = static_cast<float>(kPi);
   const std::int32_t azimuth_cells = azimuth_cells_, empty = -1;
   for (std::size_t k = 0; k < n; ++k) {
@@ -132,11 +145,13 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void PosedRowTable:
     const float rho = std::sqrt(xf * xf + yf * yf);
     const float reach = rho * (1.0f + static_cast<float>(kRangeMargin)) + shift + 1e-3f;
     const bool in_reach = zf * zf <= reach * reach * tan2;
-    const float azimuth_cell = std::min(std::max((fast_atan2f(yf, xf) + pi) * cells_per_rad, 0.0f), last_azimuth_cell);
+    const float position = (fast_atan2f(yf, xf) + pi) * cells_per_rad;
+    const float azimuth_cell = std::min(std::max(position, 0.0f), last_azimuth_cell);
     const float range_cell = std::min(range_scale / rho, last_range_cell);
     const std::int32_t c =
         static_cast<std::int32_t>(range_cell) * azimuth_cells + static_cast<std::int32_t>(azimuth_cell);
     cell[k] = in_reach ? c : empty;
+    azimuth[k] = position;
   }
 }
 

@@ -22,13 +22,24 @@ class PosedRowTable {
  public:
   // `wedge[i]` is row i's conservative azimuth interval in its own frame (row_wedges). Throws
   // std::invalid_argument past 65536 rows.
-  PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose, const std::vector<RowWedge>& wedge);
+  PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPose>& row_pose,
+                const std::vector<RowWedge>& wedge);
 
   // cell[k]: the table cell of reference-frame point k, or -1 when no row can hold it (its height
-  // is outside the band at any range within the largest shift). Vectorised.
-  void cells_of(const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell) const;
+  // is outside the band at any range within the largest shift); azimuth[k]: its azimuth in the
+  // table's units, for CellRow::may_hold. Vectorised.
+  void cells_of(const double* x, const double* y, const double* z, std::size_t n, std::int32_t* cell,
+                float* azimuth) const;
   double max_shift_m() const { return max_shift_m_; }  // the farthest any row is moved
-  std::span<const std::uint16_t> rows_of(std::int32_t cell) const {
+
+  // A row a cell lists, with the reference azimuths its wedge covers in the cell's band of
+  // ranges (margins included): a point of the cell outside them is outside the row.
+  struct CellRow {
+    float lower, upper;  // the table's azimuth units
+    std::uint32_t row;
+    bool may_hold(float azimuth) const { return (azimuth >= lower) & (azimuth <= upper); }
+  };
+  std::span<const CellRow> rows_of(std::int32_t cell) const {
     return {rows_.data() + begin_[cell], rows_.data() + begin_[cell + 1]};
   }
 
@@ -40,7 +51,7 @@ class PosedRowTable {
   double max_shift_m_ = 0.0;
   double tan2_band_ = 0.0;
   std::vector<std::uint32_t> begin_;  // CSR: cell c's rows are rows_[begin_[c] .. begin_[c + 1])
-  std::vector<std::uint16_t> rows_;
+  std::vector<CellRow> rows_;
 };
 
 }  // namespace liraco
