@@ -189,6 +189,49 @@ void for_each_candidate(const PosedRowTable& table, const double* x, const doubl
   }
 }
 
+// Each point's best value alone (locate_values).
+struct KeepValue {
+  double* value;
+  void operator()(std::size_t k, const PosedContainment& candidate) const {
+    value[k] = candidate.value > value[k] ? candidate.value : value[k];
+  }
+};
+
+// keep(point, containment) for the tested pairs in an occupied cell, gathered without a branch
+// first (whether a pair scores is a coin flip).
+template <typename Keep>
+void score_pairs(const OccupancyGrid& grid, const CandidatePairs& pairs, const Keep& keep) {
+  std::uint32_t scoring[kPairs];
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < pairs.count; ++j) {
+    const bool in_band = pairs.bin[j] >= 0;
+    const std::size_t cell = grid.cell_of(in_band ? pairs.row[j] : 0, in_band ? pairs.bin[j] : 0);
+    scoring[count] = static_cast<std::uint32_t>(j);
+    count += in_band & (grid.weight_code[cell] != 0);
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t j = scoring[i];
+    const int bin = pairs.bin[j], row = pairs.row[j];
+    if (pairs.near_edge[j] && regular_row_of(grid, pairs.x[j], pairs.y[j]) != row) [[unlikely]]
+      continue;
+    const float weight = grid.weight_at(row, bin);
+    keep(pairs.point[j], PosedContainment{pairs.restrainer[j] * weight, weight, row, bin});
+  }
+}
+
+// The values alone, in one pass over every pair: a pair outside the band or in an empty cell
+// offers exactly 0.0, which never raises a point's value.
+void score_pairs(const OccupancyGrid& grid, const CandidatePairs& pairs, const KeepValue& keep) {
+  for (std::size_t j = 0; j < pairs.count; ++j) {
+    const bool in_band = pairs.bin[j] >= 0;
+    const int row = in_band ? pairs.row[j] : 0;
+    double value = in_band ? pairs.restrainer[j] * grid.weight_at(row, in_band ? pairs.bin[j] : 0) : 0.0;
+    if (in_band & (pairs.near_edge[j] != 0)) [[unlikely]]
+      value = regular_row_of(grid, pairs.x[j], pairs.y[j]) == row ? value : 0.0;
+    keep(pairs.point[j], PosedContainment{value, 0.0f, row, 0});
+  }
+}
+
 }  // namespace
 
 template <typename Keep>
@@ -205,23 +248,7 @@ void PosedFrustaIndex::locate_each(const double* x, const double* y, const doubl
   const auto flush = [&] {
     test_pairs(grid_, restrainer, {pose_cos_.data(), pose_sin_.data(), pose_tx_.data(), pose_ty_.data()}, x,
                y, z, pairs);
-    // The pairs in an occupied cell, gathered without a branch (whether a pair scores is a coin flip).
-    std::uint32_t scoring[kPairs];
-    std::size_t count = 0;
-    for (std::size_t j = 0; j < pairs.count; ++j) {
-      const bool in_band = pairs.bin[j] >= 0;
-      const std::size_t cell = grid_.cell_of(in_band ? pairs.row[j] : 0, in_band ? pairs.bin[j] : 0);
-      scoring[count] = static_cast<std::uint32_t>(j);
-      count += in_band & (grid_.weight_code[cell] != 0);
-    }
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::uint32_t j = scoring[i];
-      const int bin = pairs.bin[j], row = pairs.row[j];
-      if (pairs.near_edge[j] && regular_row_of(grid_, pairs.x[j], pairs.y[j]) != row) [[unlikely]]
-        continue;
-      const float weight = grid_.weight_at(row, bin);
-      keep(pairs.point[j], PosedContainment{pairs.restrainer[j] * weight, weight, row, bin});
-    }
+    score_pairs(grid_, pairs, keep);
     pairs.count = 0;
   };
   constexpr std::size_t kChunk = 256;
@@ -254,9 +281,7 @@ void PosedFrustaIndex::locate_all(const double* x, const double* y, const double
 void PosedFrustaIndex::locate_values(const double* x, const double* y, const double* z, std::size_t n,
                                      Restrainer restrainer, double* value) const {
   std::fill(value, value + n, 0.0);
-  locate_each(x, y, z, n, restrainer, [value](std::size_t k, const PosedContainment& candidate) {
-    value[k] = candidate.value > value[k] ? candidate.value : value[k];
-  });
+  locate_each(x, y, z, n, restrainer, KeepValue{value});
 }
 
 Containment PosedFrustaIndex::locate(double x, double y, double z, const BandSample&) const {
