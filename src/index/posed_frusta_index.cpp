@@ -254,19 +254,25 @@ void PosedFrustaIndex::locate_each(const double* x, const double* y, const doubl
   constexpr std::size_t kChunk = 256;
   std::array<std::int32_t, kChunk> cell;
   std::array<float, kChunk> azimuth;
+  std::size_t appended = 0;  // pairs.count in a register: through memory it chains every append's latency
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t count = std::min(kChunk, n - begin);
     table_.cells_of(x + begin, y + begin, z + begin, count, cell.data(), azimuth.data());
     for (std::size_t j = 0; j < count; ++j) {
       if (cell[j] < 0) continue;
       for (const PosedRowTable::CellRow& row : table_.rows_of(cell[j])) {
-        if (pairs.count == kPairs) flush();
-        pairs.row[pairs.count] = static_cast<std::int32_t>(row.row);
-        pairs.point[pairs.count] = static_cast<std::uint32_t>(begin + j);
-        pairs.count += row.may_hold(azimuth[j]);  // without a branch: a coin flip
+        if (appended == kPairs) {
+          pairs.count = appended;
+          flush();
+          appended = 0;
+        }
+        pairs.row[appended] = static_cast<std::int32_t>(row.row);
+        pairs.point[appended] = static_cast<std::uint32_t>(begin + j);
+        appended += row.may_hold(azimuth[j]);  // without a branch: a coin flip
       }
     }
   }
+  pairs.count = appended;
   flush();
 }
 
