@@ -7,24 +7,26 @@
 namespace liraco::kernel {
 namespace {
 
-// Band, bin and restrainer only: the rows of the motion-compensated path come from its own frames.
+// Point k's band, bin and restrainer.
 template <Restrainer kRestrainer>
-__attribute__((always_inline)) inline void band_loop(NearBandBatch& b, std::size_t n, const BatchConstants& c) {
-  for (std::size_t k = 0; k < n; ++k) {
-    const double x = b.x[k], y = b.y[k], z = b.z[k];
-    const double r2 = x * x + y * y;
-    const double r = std::sqrt(r2);
-    const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
-    const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
-    b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
-    b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
-  }
+__attribute__((always_inline)) inline void band_of_point(NearBandBatch& b, std::size_t k,
+                                                         const BatchConstants& c) {
+  const double x = b.x[k], y = b.y[k], z = b.z[k];
+  const double r2 = x * x + y * y;
+  const double r = std::sqrt(r2);
+  const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
+  const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
+  b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
+  b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
 }
 
 template <Restrainer kRestrainer>
 __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std::size_t n,
                                                           const BatchConstants& c) {
-  if (!c.rows) return band_loop<kRestrainer>(b, n, c);
+  if (!c.rows) {  // the motion-compensated path finds the rows in their own frames
+    for (std::size_t k = 0; k < n; ++k) band_of_point<kRestrainer>(b, k, c);
+    return;
+  }
   constexpr double kTwoPi = 2.0 * kPi, kSafeRad = kFastAngleFloatSafeRad;
   // The row guess's angle in single precision, in a loop of its own (inside the double loop the
   // mixed widths cost more than they save); within kSafeRad of an edge the exact lookup decides.
@@ -32,13 +34,8 @@ __attribute__((always_inline)) inline void near_band_loop(NearBandBatch& b, std:
   for (std::size_t k = 0; k < n; ++k)
     azimuth[k] = fast_atan2f(static_cast<float>(b.y[k]), static_cast<float>(b.x[k]));
   for (std::size_t k = 0; k < n; ++k) {
-    const double x = b.x[k], y = b.y[k], z = b.z[k];
-    const double r2 = x * x + y * y;
-    const double r = std::sqrt(r2);
-    const double bin = std::floor((r - c.offset_m) * c.inverse_resolution - c.centre_fraction + 0.5);
-    const bool in_band = !(z * z > r2 * c.tan2) & !(bin < c.min_bin) & !(bin > c.max_bin);
-    b.restrainer[k] = restrainer_value(kRestrainer, z, r * c.tan_half);
-    b.bin[k] = in_band ? static_cast<std::int32_t>(bin) : -1;
+    band_of_point<kRestrainer>(b, k, c);
+    const double x = b.x[k], y = b.y[k];
     const double angle = azimuth[k];
     const double larger = std::abs(x) > std::abs(y) ? std::abs(x) : std::abs(y);
     const bool outside_float_range = !(larger >= 1e-20) | !(larger <= 1e30);
