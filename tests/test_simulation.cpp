@@ -9,19 +9,21 @@
 #include <fstream>
 
 #include "liraco/geometry/rotation.hpp"
+#include "liraco/synth/embedded_presets.hpp"
 #include "liraco/synth/procedural_scene.hpp"
 #include "liraco/synth/scene_preset.hpp"
 #include "liraco/synth/scene_ray_caster.hpp"
 #include "liraco/synth/sensor_models.hpp"
 #include "liraco/synth/sensor_simulation.hpp"
 #include "liraco/synth/sensor_variants.hpp"
-#include "liraco/synth/embedded_presets.hpp"
+#include "test_support.hpp"
 
 namespace liraco {
 namespace {
 
 // Slab-method distance to an axis-aligned box, written independently of Embree.
-double slab_distance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+double slab_distance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
   double t_near = -1e300, t_far = 1e300;
   for (int a = 0; a < 3; ++a) {
     if (std::abs(d[a]) < 1e-15) {
@@ -49,7 +51,8 @@ TEST(SceneRayCaster, BoxHitsMatchTheSlabMethod) {
   int hits = 0;
   for (int i = 0; i < 400; ++i) {
     const double azimuth = deg_to_rad(-10.0 + 0.1 * i), elevation = deg_to_rad(-8.0 + 0.04 * i);
-    const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+    const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                            std::sin(elevation));
     const double expected = slab_distance(origin, d, lo, hi);
     RayHit hit;
     const bool found = caster.cast(origin, d, 100.0, hit);
@@ -67,7 +70,8 @@ TEST(SceneRayCaster, BoxHitsMatchTheSlabMethod) {
   EXPECT_GT(hits, 50);
   RayHit hit;
   EXPECT_FALSE(caster.cast(origin, Eigen::Vector3d(-1.0, 0.0, 0.0), 100.0, hit));
-  EXPECT_FALSE(caster.cast(origin, Eigen::Vector3d(1.0, 0.2, 0.0).normalized(), 5.0, hit));  // beyond max range
+  EXPECT_FALSE(
+      caster.cast(origin, Eigen::Vector3d(1.0, 0.2, 0.0).normalized(), 5.0, hit));  // beyond max range
 }
 
 TEST(Terrain, HeightsCurbsAndTheVehicleOnASlope) {
@@ -76,7 +80,8 @@ TEST(Terrain, HeightsCurbsAndTheVehicleOnASlope) {
   options.grade_period_m = 1000.0;
   const Terrain terrain(options);
   // The curb: the pavement stands curb_height above the road's edge.
-  EXPECT_NEAR(terrain.height_m(100.0, options.road_half_width_m) - terrain.height_m(100.0, options.road_half_width_m - 1e-9),
+  EXPECT_NEAR(terrain.height_m(100.0, options.road_half_width_m) -
+                  terrain.height_m(100.0, options.road_half_width_m - 1e-9),
               options.curb_height_m, 1e-6);
   EXPECT_NEAR(terrain.height_m(0.0, 1.0) - terrain.height_m(0.0, 0.0), -options.crown_slope, 1e-12);
   // Where the grade is largest (x = period / 4) the vehicle on the centre line pitches by it.
@@ -90,7 +95,8 @@ TEST(Terrain, HeightsCurbsAndTheVehicleOnASlope) {
 TEST(Terrain, MeshFollowsTheHeightFunction) {
   const Terrain terrain{TerrainOptions{}};
   SceneMesh mesh;
-  const std::uint32_t road = mesh.add_material(material(0.05, 0.8)), verge = mesh.add_material(material(0.1, 0.8));
+  const std::uint32_t road = mesh.add_material(material(0.05, 0.8)),
+                      verge = mesh.add_material(material(0.1, 0.8));
   mesh.add_terrain(terrain, -20.0, 40.0, 20.0, 2.0, road, verge);
   const SceneRayCaster caster(mesh);
   for (double y : {-12.0, -4.6, -4.4, -1.0, 0.0, 0.5, 3.0, 4.49, 4.51, 9.0}) {
@@ -130,8 +136,7 @@ TEST(Presets, EveryCompiledInPresetLoadsAndBuildsItsWorld) {
 }
 
 TEST(Presets, BadFilesGiveOneLineNamingTheFileAndTheProblem) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "liraco-test-presets").string();
-  std::filesystem::create_directories(dir);
+  const std::string dir = test::scratch_dir("presets");
   const auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream(dir + "/" + name) << text;
     return dir + "/" + name;
@@ -146,21 +151,34 @@ TEST(Presets, BadFilesGiveOneLineNamingTheFileAndTheProblem) {
   };
   const std::string truncated = write("truncated.json", "{\"name\": \"x\", \"layout\": \"street\", \"mater");
   EXPECT_NE(message([&] { load_scene_preset(truncated); }).find("truncated.json"), std::string::npos);
-  const std::string layout = write("layout.json", R"({"name": "x", "layout": "moon", "materials": {}, "ranges": {}})");
+  const std::string layout =
+      write("layout.json", R"({"name": "x", "layout": "moon", "materials": {}, "ranges": {}})");
   EXPECT_NE(message([&] { load_scene_preset(layout); }).find("unknown layout 'moon'"), std::string::npos);
-  const std::string sparse = write("sparse.json", R"({"name": "x", "layout": "street", "materials": {"road": {}, "verge": {}}, "ranges": {}})");
+  const std::string sparse =
+      write("sparse.json",
+            R"({"name": "x", "layout": "street", "materials": {"road": {}, "verge": {}}, "ranges": {}})");
   const std::string missing = message([&] { make_world(load_scene_preset(sparse), 50.0, 1); });
   EXPECT_NE(missing.find("sparse.json"), std::string::npos) << missing;
   EXPECT_NE(missing.find("no range"), std::string::npos) << missing;
-  const std::string radar_as_lidar = write("radar.json", embedded_presets().at("sensors/navtech-cts350x.json"));
+  const std::string radar_as_lidar =
+      write("radar.json", embedded_presets().at("sensors/navtech-cts350x.json"));
   EXPECT_NE(message([&] { load_lidar_model(radar_as_lidar); }).find("not a lidar model"), std::string::npos);
   EXPECT_NE(message([&] { load_scene_preset("mars"); }).find("unknown scene 'mars'"), std::string::npos);
-  EXPECT_NE(message([&] { load_radar_model(dir + "/absent.json"); }).find("absent.json: no such radar model file"), std::string::npos);
-  const std::string bad_shape = write("shape.json", R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"elevation_shape": "cone"}})");
-  EXPECT_NE(message([&] { load_radar_model(bad_shape); }).find("elevation_shape must be gaussian, flat or sinc2"), std::string::npos);
-  const std::string bad_tilt = write("tilt.json", R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"tilt_deg": 9}})");
+  EXPECT_NE(
+      message([&] { load_radar_model(dir + "/absent.json"); }).find("absent.json: no such radar model file"),
+      std::string::npos);
+  const std::string bad_shape = write(
+      "shape.json",
+      R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"elevation_shape": "cone"}})");
+  EXPECT_NE(
+      message([&] { load_radar_model(bad_shape); }).find("elevation_shape must be gaussian, flat or sinc2"),
+      std::string::npos);
+  const std::string bad_tilt = write(
+      "tilt.json",
+      R"({"type": "radar", "name": "r", "rows": 400, "bins": 100, "resolution_m": 0.05, "beam": {"tilt_deg": 9}})");
   EXPECT_NE(message([&] { load_radar_model(bad_tilt); }).find("tilt_deg"), std::string::npos);
-  const std::string bad_rows = write("rows.json", R"({"type": "radar", "name": "r", "rows": 399, "bins": 100, "resolution_m": 0.05})");
+  const std::string bad_rows =
+      write("rows.json", R"({"type": "radar", "name": "r", "rows": 399, "bins": 100, "resolution_m": 0.05})");
   EXPECT_NE(message([&] { load_radar_model(bad_rows); }).find("rows must divide"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
@@ -243,7 +261,8 @@ TEST(RadarSimulation, AWallAppearsAtItsRangeBinAndNoiseStaysBelowTheThreshold) {
       facing = row;
   const double range_of_brightest = model.range.range_of_bin_m(brightest_bin(sweep, facing));
   EXPECT_NEAR(range_of_brightest, 29.9, model.range.resolution_m);
-  EXPECT_GT(sweep.power[static_cast<std::size_t>(facing) * sweep.num_bins + brightest_bin(sweep, facing)], 80);
+  EXPECT_GT(sweep.power[static_cast<std::size_t>(facing) * sweep.num_bins + brightest_bin(sweep, facing)],
+            80);
   // Looking away from the wall only noise: the 8-bit noise floor stays below V_th = 50.
   const int away = (facing + sweep.num_rows / 2) % sweep.num_rows;
   const std::uint8_t* p = sweep.power.data() + static_cast<std::size_t>(away) * sweep.num_bins;
@@ -263,10 +282,12 @@ TEST(RadarSimulation, SameSweepWhateverTheThreadCount) {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const RadarSweep one = simulate_radar_sweep(caster, fixed_pose(T), model, 5'000'000, 3);
-  const LidarScan scan_one = simulate_lidar_scan(caster, fixed_pose(T), load_lidar_model("velodyne-hdl32e"), 5'000'000, 3);
+  const LidarScan scan_one =
+      simulate_lidar_scan(caster, fixed_pose(T), load_lidar_model("velodyne-hdl32e"), 5'000'000, 3);
   omp_set_num_threads(2);
   const RadarSweep two = simulate_radar_sweep(caster, fixed_pose(T), model, 5'000'000, 3);
-  const LidarScan scan_two = simulate_lidar_scan(caster, fixed_pose(T), load_lidar_model("velodyne-hdl32e"), 5'000'000, 3);
+  const LidarScan scan_two =
+      simulate_lidar_scan(caster, fixed_pose(T), load_lidar_model("velodyne-hdl32e"), 5'000'000, 3);
   omp_set_num_threads(threads);
   EXPECT_EQ(one.power, two.power);
   EXPECT_EQ(scan_one.x_m, scan_two.x_m);
@@ -278,7 +299,8 @@ TEST(RadarSimulation, MultipathPutsAGhostBehindASmoothWall) {
   // A smooth wall at 45 deg ahead bounces the beam sideways onto a second wall 15 m away: the
   // ghost appears in the same row at the path's length, 20 + 15 m, only with multipath on.
   SceneMesh mesh;
-  const std::uint32_t mirror = mesh.add_material(material(1.0, 0.0)), target = mesh.add_material(material(1.0, 1.0));
+  const std::uint32_t mirror = mesh.add_material(material(1.0, 0.0)),
+                      target = mesh.add_material(material(1.0, 1.0));
   mesh.add_box(20.0, 0.0, kPi / 4, {0.05, 3.0}, 0.0, 10.0, mirror);
   mesh.add_box(20.0, -15.1, 0.0, {10.0, 0.1}, 0.0, 10.0, target);  // the bounce turns to -y
   const SceneRayCaster caster(mesh);
@@ -288,7 +310,8 @@ TEST(RadarSimulation, MultipathPutsAGhostBehindASmoothWall) {
   model.power.multipath = true;
   const RadarSweep ghosted = simulate_radar_sweep(caster, fixed_pose(radar_at_height()), model, 1'000'000, 7);
   // The row along +x is row 0 (encoder 13 of 5600, read as its start).
-  const int ghost_bin = static_cast<int>(std::lround((20.0 - 0.05 + 15.0 - model.range.offset_m) / model.range.resolution_m - 0.5));
+  const int ghost_bin = static_cast<int>(
+      std::lround((20.0 - 0.05 + 15.0 - model.range.offset_m) / model.range.resolution_m - 0.5));
   const auto at = [&](const RadarSweep& s, int bin) { return s.power[static_cast<std::size_t>(bin)]; };
   std::uint8_t plain_max = 0, ghost_max = 0;
   for (int bin = ghost_bin - 5; bin <= ghost_bin + 5; ++bin) {

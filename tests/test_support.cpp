@@ -4,9 +4,11 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <vector>
 
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/index/polar_index.hpp"
@@ -21,12 +23,44 @@ std::string shared_data(const std::string& name) {
   return fs::exists(path, error) ? path.string() : std::string();
 }
 
+namespace {
+
+// Every scratch directory of this process, removed when it exits (kept with LIRACO_KEEP_TEST_DIRS
+// set, to look into a failure): a suite run used to leave ~150 behind in the temp directory.
+class ScratchDirs {
+ public:
+  void add(const fs::path& path) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    paths_.push_back(path);
+  }
+  ~ScratchDirs() {
+    if (std::getenv("LIRACO_KEEP_TEST_DIRS") != nullptr) return;
+    for (const fs::path& path : paths_) {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<fs::path> paths_;
+};
+
+ScratchDirs& scratch_dirs() {
+  static ScratchDirs dirs;
+  return dirs;
+}
+
+}  // namespace
+
 std::string scratch_dir(const std::string& label) {
   static std::atomic<int> counter{0};
-  const fs::path path = fs::temp_directory_path() /
-                        ("liraco-test-" + std::to_string(getpid()) + "-" + label + "-" + std::to_string(counter++));
+  ScratchDirs& dirs = scratch_dirs();  // constructed before, so destroyed after, any cache of paths
+  const fs::path path = fs::temp_directory_path() / ("liraco-test-" + std::to_string(getpid()) + "-" + label +
+                                                     "-" + std::to_string(counter++));
   fs::remove_all(path);
   fs::create_directories(path);
+  dirs.add(path);
   return path.string();
 }
 
