@@ -291,7 +291,7 @@ TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
   const std::vector<RowWedge> wedges = row_wedges(grid);
   RadarSweep packets = sweep;
   for (int r = 0; r < 400; ++r) packets.row_time_us[r] = sweep.row_time_us[(r / 12) * 12];
-  int accepted = 0, moved = 0, near = 0;
+  int accepted = 0, moved = 0, near = 0, everywhere_rows = 0;
   const std::vector<std::pair<const RadarSweep*, EgoMotion>> cases{
       {&sweep, twist(30.0, 2.0, 120.0)}, {&packets, twist(15.0, 0.0, -30.0)}, {&sweep, twist(5.0, 0.0, 0.0)}};
   for (const auto& [times, motion] : cases) {
@@ -324,13 +324,16 @@ TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
           continue;
         ASSERT_GE(cell, 0) << p.x << "," << p.y << "," << p.z;
         const auto rows = table.rows_of(cell);
-        ASSERT_NE(std::find_if(rows.begin(), rows.end(),
-                               [&](const PosedRowTable::CellRow& listed) {
-                                 return listed.row == static_cast<std::uint32_t>(row) &&
-                                        listed.may_hold(azimuth);
-                               }),
-                  rows.end())
+        const auto everywhere = table.rows_everywhere(cell);
+        const bool listed_here =
+            std::find_if(rows.begin(), rows.end(), [&](const PosedRowTable::CellRow& listed) {
+              return listed.row == static_cast<std::uint32_t>(row) && listed.may_hold(azimuth);
+            }) != rows.end();
+        const bool listed_for_the_band = std::find(everywhere.begin(), everywhere.end(),
+                                                   static_cast<std::uint32_t>(row)) != everywhere.end();
+        ASSERT_TRUE(listed_here || listed_for_the_band)
             << "row " << row << " holds " << p.x << "," << p.y << "," << p.z;
+        everywhere_rows += listed_for_the_band;
         ++accepted;
         moved += regular_row_of(grid, p.x, p.y) != row;
         near += std::hypot(p.x, p.y) < std::hypot(poses[row].tx_m, poses[row].ty_m);
@@ -340,6 +343,7 @@ TEST(PosedRowTable, ListsEveryRowWhoseFrustumHoldsThePoint) {
   EXPECT_GT(accepted, 5000);
   EXPECT_GT(moved, 1000) << "the motion must move points out of their reference-frame row";
   EXPECT_GT(near, 5) << "points nearer than their row's shift must be exercised";
+  EXPECT_GT(everywhere_rows, 5) << "rows listed for a whole band of ranges must be exercised";
 }
 
 TEST(DeskewedCost, WithoutMotionEqualsTheUncompensatedCost) {

@@ -185,6 +185,7 @@ void for_each_candidate(const PosedRowTable& table, const double* x, const doubl
       if (cell[j] < 0) continue;
       for (const PosedRowTable::CellRow& row : table.rows_of(cell[j]))
         if (row.may_hold(azimuth[j])) visit(begin + j, static_cast<int>(row.row));
+      for (const std::uint32_t row : table.rows_everywhere(cell[j])) visit(begin + j, static_cast<int>(row));
     }
   }
 }
@@ -269,6 +270,15 @@ void PosedFrustaIndex::locate_each(const double* x, const double* y, const doubl
         pairs.row[appended] = static_cast<std::int32_t>(row.row);
         pairs.point[appended] = static_cast<std::uint32_t>(begin + j);
         appended += row.may_hold(azimuth[j]);  // without a branch: a coin flip
+      }
+      for (const std::uint32_t row : table_.rows_everywhere(cell[j])) {
+        if (appended == kPairs) {
+          pairs.count = appended;
+          flush();
+          appended = 0;
+        }
+        pairs.row[appended] = static_cast<std::int32_t>(row);
+        pairs.point[appended++] = static_cast<std::uint32_t>(begin + j);
       }
     }
   }

@@ -72,20 +72,21 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
   for (const RowPose& pose : row_pose)
     max_shift_m_ = std::max(max_shift_m_, std::hypot(pose.tx_m, pose.ty_m));
   const std::vector<std::vector<int>> bins = occupied_bins_by_row(grid);
-  std::vector<std::pair<std::uint32_t, CellRow>> cell_row;  // rows ascending
-  constexpr float kEverywhere = std::numeric_limits<float>::infinity();
+  std::vector<std::pair<std::uint32_t, CellRow>> cell_row;                   // rows ascending
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> band_row_everywhere;  // (band, row)
   // Row `row` over azimuths [lower, upper] (table units, unwrapped) of range cell `range_cell`.
   const auto mark = [&](int range_cell, double lower, double upper, int row) {
-    long first = static_cast<long>(std::floor(lower)), last = static_cast<long>(std::floor(upper));
-    const bool everywhere = last - first + 1 >= azimuth_cells_;
-    if (everywhere) first = 0, last = azimuth_cells_ - 1;
+    const long first = static_cast<long>(std::floor(lower)), last = static_cast<long>(std::floor(upper));
+    if (last - first + 1 >= azimuth_cells_) {
+      band_row_everywhere.emplace_back(static_cast<std::uint32_t>(range_cell),
+                                       static_cast<std::uint32_t>(row));
+      return;
+    }
     for (long c = first; c <= last; ++c) {
       const long azimuth_cell = ((c % azimuth_cells_) + azimuth_cells_) % azimuth_cells_;
       const double unwrap = static_cast<double>(c - azimuth_cell);  // the interval as seen from this cell
-      const CellRow entry =
-          everywhere ? CellRow{-kEverywhere, kEverywhere, static_cast<std::uint32_t>(row)}
-                     : CellRow{static_cast<float>(lower - unwrap), static_cast<float>(upper - unwrap),
-                               static_cast<std::uint32_t>(row)};
+      const CellRow entry{static_cast<float>(lower - unwrap), static_cast<float>(upper - unwrap),
+                          static_cast<std::uint32_t>(row)};
       cell_row.emplace_back(static_cast<std::uint32_t>(range_cell * azimuth_cells_ + azimuth_cell), entry);
     }
   };
@@ -126,6 +127,16 @@ PosedRowTable::PosedRowTable(const OccupancyGrid& grid, const std::vector<RowPos
   rows_.resize(cell_row.size());
   std::vector<std::uint32_t> next(begin_.begin(), begin_.end() - 1);
   for (const auto& [cell, row] : cell_row) rows_[next[cell]++] = row;
+  everywhere_begin_.assign(static_cast<std::size_t>(range_cells_) + 1, 0);
+  for (const auto& [band, row] : band_row_everywhere) ++everywhere_begin_[band + 1];
+  std::partial_sum(everywhere_begin_.begin(), everywhere_begin_.end(), everywhere_begin_.begin());
+  everywhere_rows_.resize(band_row_everywhere.size());
+  std::vector<std::uint32_t> next_band(everywhere_begin_.begin(), everywhere_begin_.end() - 1);
+  for (const auto& [band, row] : band_row_everywhere) {
+    everywhere_rows_[next_band[band]++] = row;
+    first_everywhere_cell_ =
+        std::min(first_everywhere_cell_, static_cast<std::int32_t>(band) * azimuth_cells_);
+  }
 }
 
 // In single precision (twice the lanes): the table's margins cover its rounding.

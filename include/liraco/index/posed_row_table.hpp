@@ -42,6 +42,15 @@ class PosedRowTable {
   std::span<const CellRow> rows_of(std::int32_t cell) const {
     return {rows_.data() + begin_[cell], rows_.data() + begin_[cell + 1]};
   }
+  // The rows that reach every azimuth of the cell's band of ranges (near the radar, within a
+  // row's shift of it, where a sweep with occupied bins there lists most of its rows): held once
+  // per band instead of once per cell. Any cells_of answer (-1: none).
+  std::span<const std::uint32_t> rows_everywhere(std::int32_t cell) const {
+    if (cell < first_everywhere_cell_) return {};
+    const auto band = static_cast<std::size_t>(cell / azimuth_cells_);
+    return {everywhere_rows_.data() + everywhere_begin_[band],
+            everywhere_rows_.data() + everywhere_begin_[band + 1]};
+  }
 
  private:
   int azimuth_cells_ = 1;
@@ -52,6 +61,9 @@ class PosedRowTable {
   double tan2_band_ = 0.0;
   std::vector<std::uint32_t> begin_;  // CSR: cell c's rows are rows_[begin_[c] .. begin_[c + 1])
   std::vector<CellRow> rows_;
+  std::int32_t first_everywhere_cell_ = INT32_MAX;  // the first cell of the first band with such rows
+  std::vector<std::uint32_t> everywhere_begin_;     // CSR by band of ranges
+  std::vector<std::uint32_t> everywhere_rows_;
 };
 
 }  // namespace liraco
