@@ -161,6 +161,7 @@ grep -q "POORLY CONSTRAINED" "$tmp/open-cal.log"
 grep "^calibrate: " "$tmp/open-cal.err" | sed 's/ (.*//' >"$tmp/open-stages"
 printf '%s\n' "calibrate: preparing 6 frames" "calibrate: local search from the guess and 4 random starts" \
   "calibrate: curvature at the estimate" "calibrate: profile intervals" "calibrate: fits under 5 sensor-model variants" \
+  "calibrate: preparing the echo objective" "calibrate: roll, pitch and t_z on the echo objective" \
   | diff - "$tmp/open-stages"
 python3 - "$tmp/open-cal/calibration.json" <<'PY'
 import json, sys

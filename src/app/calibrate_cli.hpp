@@ -26,6 +26,7 @@ struct CalibrateCli {
   bool no_curves = false;
   bool no_profile = false;
   bool no_model_spread = false;
+  bool no_height_refinement = false;
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
   std::string prior;
   int overlay_frame = 0;

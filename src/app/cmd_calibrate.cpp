@@ -99,6 +99,19 @@ void print_summary(const nlohmann::json& out) {
     }
     std::cout << '\n';
   }
+  if (out.contains("height_refinement")) {
+    const auto& h = out["height_refinement"];
+    if (h.contains("skipped")) {
+      std::cout << "heights: the search's own roll, pitch and t_z (no echo refinement: " << h["skipped"].get<std::string>() << ")\n";
+    } else {
+      std::cout << "heights: roll, pitch and t_z refined on the echo objective from the search's";
+      for (const auto& name : h["parameters"]) {
+        const int k = xi_param_from_name(name.get<std::string>());
+        std::cout << ' ' << name.get<std::string>() << ' ' << h["search_xi"][k].get<double>();
+      }
+      std::cout << " (" << h["sweeps"].get<std::size_t>() << " sweeps; --no-height-refinement keeps those)\n";
+    }
+  }
   if (out.contains("prior")) {
     const auto& prior = out["prior"];
     std::cout << "prior (estimate = MAP): per parameter, moved by the data (guess -> data's estimate), by the prior "
@@ -198,6 +211,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.farm = &process_farm();
   settings.profile = !cli.no_profile;
   settings.model_spread = !cli.no_model_spread;
+  settings.refine_heights = !cli.no_height_refinement;
   settings.antenna_tilt_sigma_deg = cli.antenna_tilt_sigma_deg;
   if (!cli.prior.empty()) settings.prior = parse_prior(cli.prior);
   settings.range_offset_grid = cli.estimate_range_offset;
@@ -353,6 +367,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");
+  command->add_flag("--no-height-refinement", cli->no_height_refinement,
+                    "keep the objective's own roll, pitch and t_z: no refinement on the echo objective (docs/design.md)");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

@@ -46,6 +46,7 @@ struct StudyCli {
   bool lidar_uniform_beams = false;
   std::uint64_t seed = 1;
   bool no_model_spread = false;
+  bool no_height_refinement = false;
   std::string out = "study.h5";
 };
 
@@ -172,6 +173,8 @@ CommandRunner add_study_command(CLI::App& app) {
   add_optimiser_options(*command, t.calibration);
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster)");
   command->add_flag("--no-model-spread", cli->no_model_spread, "leave the alternative sensor models out of sigma");
+  command->add_flag("--no-height-refinement", cli->no_height_refinement,
+                    "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
@@ -206,6 +209,7 @@ CommandRunner add_study_command(CLI::App& app) {
       file->set_attribute("/", "parameter_names", std::vector<std::string>(kXiNames.begin(), kXiNames.end()));
       file->set_attribute("/", "objective", std::string(objective_name(cli->engine.cost.objective)));
       file->set_attribute("/", "model_spread", static_cast<std::int64_t>(!cli->no_model_spread));
+      file->set_attribute("/", "height_refinement", static_cast<std::int64_t>(!cli->no_height_refinement));
       file->set_attribute("/", "success_tolerance",
                           std::vector<double>(cli->trials.success_tolerance.begin(), cli->trials.success_tolerance.end()));
       file->create_group("/runs");
@@ -245,6 +249,10 @@ CommandRunner add_study_command(CLI::App& app) {
         options.seed = world_seed;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
+        const std::optional<EchoCorrelation> echo =
+            trials_echo_objective(dataset, engine, options.calibration.locked, !cli->no_height_refinement);
+        options.refine_heights = echo.has_value();
+        options.echo_objective = echo ? &*echo : nullptr;
         const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
         const TrialsResult result = run_trials(
             cost, dataset.mount, sim.truth_xi, options,

@@ -42,6 +42,7 @@ struct TrialsCli {
   std::string experiment = "guesses";
   std::string thresholds = "30:60,50:80,70:100";
   bool no_model_spread = false;
+  bool no_height_refinement = false;
   std::string prior;
   CertifyCli certify;
   WorkBudget budget;
@@ -180,6 +181,8 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--prior", cli->prior, "Gaussian prior NAME=VALUE:SIGMA,... as calibrate --prior (deg / m)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
+  command->add_flag("--no-height-refinement", cli->no_height_refinement,
+                    "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of each trial's sigma (faster; sigma then misses "
                     "the model's bias)");
@@ -258,6 +261,10 @@ CommandRunner add_trials_command(CLI::App& app) {
         TrialsOptions options = cli->trials;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
+        const std::optional<EchoCorrelation> echo =
+            trials_echo_objective(dataset, engine, options.calibration.locked, !cli->no_height_refinement);
+        options.refine_heights = echo.has_value();
+        options.echo_objective = echo ? &*echo : nullptr;
         const TrialsResult result =
             run_trials(cost, mount, reference, options, on_trial, process_farm(), resume_at(cost, section++));
         if (!root) continue;
@@ -278,6 +285,11 @@ CommandRunner add_trials_command(CLI::App& app) {
       TrialsOptions options = cli->trials;
       const ModelVariants variants = model_variants_of(dataset, cli->engine);
       if (!cli->no_model_spread) options.model_variants = &variants;
+      // The noise experiment moves the clouds; the echo objective holds them as recorded.
+      const std::optional<EchoCorrelation> echo = trials_echo_objective(
+          dataset, cli->engine, options.calibration.locked, !cli->no_height_refinement && cli->experiment != "noise");
+      options.refine_heights = echo.has_value();
+      options.echo_objective = echo ? &*echo : nullptr;
       const TrialsResume resume = resume_at(cost, section);
       const TrialsResult result = cli->experiment == "noise"
                                       ? run_noise_trials(cost, mount, reference, options, on_trial, process_farm(), resume)

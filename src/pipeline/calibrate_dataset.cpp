@@ -155,7 +155,62 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
   }
   report.reported = report_uncertainty(result, report.uncertainty, report.profile ? &*report.profile : nullptr,
                                        report.model_spread ? &report.model_spread->sigma : nullptr);
-  if (!settings.prior.empty()) apply_prior(cost, mount, settings, report);
+}
+
+// What no echo variant shows, from the main search's model spread: the antenna's tilt and the
+// LiDAR's ring spacing at the scoring range.
+std::array<double, 6> extra_height_sigma(const CalibrationReport& report) {
+  std::array<double, 6> extra{};
+  if (!report.model_spread) return extra;
+  const ModelSpread& m = *report.model_spread;
+  extra[0] = extra[1] = m.ring_sigma_deg;
+  extra[5] = std::hypot(m.tilt_tz_sigma, m.ring_tz_sigma);
+  return extra;
+}
+
+// The refined roll, pitch and t_z replace the estimate's, and their sigma the reported one.
+void adopt_heights(const CostFunction& cost, const MountRotation& mount, const EchoRefinement& heights,
+                   CalibrationReport& report) {
+  const ConstraintThresholds thresholds;
+  report.band_reported = report.reported;
+  ReportedUncertainty& r = report.reported;
+  for (std::size_t i = 0; i < heights.parameters.size(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(heights.parameters[i]);
+    report.result.xi[k] = heights.xi[k];
+    const double resampling = heights.uncertainty.data_sigma.empty() ? heights.uncertainty.sigma[i]
+                                                                     : heights.uncertainty.data_sigma[i];
+    const double model = std::hypot(heights.model_sigma[k], heights.extra_sigma[k]);
+    r.sigma[k] = heights.sigma[k];
+    r.resampling_sigma[k] = resampling;
+    r.model_sigma[k] = model;
+    r.curvature_sigma[k] = heights.uncertainty.sigma[i];
+    r.start_spread[k] = 0.0;
+    r.profile_half_width[k] = 0.0;
+    r.poorly_constrained[k] = !(r.sigma[k] <= (xi_param_is_angle(static_cast<int>(k)) ? thresholds.sigma_deg : thresholds.sigma_m));
+    r.limited_by[k] = resampling >= model ? SigmaSource::kData : SigmaSource::kSensorModel;
+  }
+  report.result.objective = cost.objective(T_from_xi(report.result.xi, mount));
+  report.result.evaluations += 1;
+  report.heights = heights;
+}
+
+// Roll, pitch and t_z refined on the echo objective, when asked for and possible.
+void refine_heights_of(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
+                       const EchoCorrelation* echo, CalibrationReport& report) {
+  if (!settings.refine_heights) return;
+  if (echo_parameters(settings.calibration.locked).empty()) {
+    report.heights_skipped = "roll, pitch and t_z are locked";
+  } else if (!echo) {
+    report.heights_skipped = "no echo objective (the sweeps move, or none could be built)";
+  } else if (echo->frames() == 0) {
+    report.heights_skipped = "no sweep with a regular azimuth grid and LiDAR points";
+  }
+  if (!report.heights_skipped.empty()) return;
+  announce(settings, "roll, pitch and t_z on the echo objective (" + std::to_string(echo->frames()) + " sweeps)");
+  adopt_heights(cost, mount,
+                refine_heights(*echo, mount, report.result.xi, settings.calibration.locked, extra_height_sigma(report),
+                               settings.echo_refinement),
+                report);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -171,6 +226,8 @@ void PipelineSettings::validate() const {
     throw std::invalid_argument("--grid-steps must be 2 to 1000 and --candidates 1 to 10000");
   if (!range_offset_grid.empty()) secondary_grid(range_offset_grid, 0.0);
   check_antenna_tilt_sigma(antenna_tilt_sigma_deg);
+  echo.validate();
+  echo_refinement.validate();
   if (!time_offset_grid.empty()) secondary_grid(time_offset_grid, 0.0);
   if (certify) certify->validate();
 }
@@ -178,6 +235,15 @@ void PipelineSettings::validate() const {
 void PipelineSettings::validate_with(const EngineSettings& engine) const {
   validate();
   if (certify) PhiUpperBound::check_boundable(engine.cost.objective);
+}
+
+std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
+                                                 const PipelineSettings& settings) {
+  if (!settings.refine_heights || engine.prepare.motion.compensate || echo_parameters(settings.calibration.locked).empty())
+    return std::nullopt;
+  EchoOptions options = settings.echo;
+  options.num_threads = engine.cost.num_threads;
+  return EchoCorrelation::build(dataset, engine.prepare.lidar, options);
 }
 
 Dataset with_range_offset(const Dataset& dataset, double offset_m) {
@@ -194,6 +260,8 @@ CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& 
   report.result = search(cost, mount, initial, settings, report);
   certify_estimate(cost, mount, initial, settings, report);
   report_uncertainty_of(cost, mount, settings, variants, report);
+  refine_heights_of(cost, mount, settings, settings.echo_objective, report);
+  if (!settings.prior.empty()) apply_prior(cost, mount, settings, report);
   report.seconds = seconds_since(start);
   return report;
 }
@@ -262,6 +330,10 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   if (report.range_offset_m) shifted = std::make_shared<const Dataset>(with_range_offset(dataset, report.range_offset_m->estimate));
   const ModelVariants variants = model_variants_of(shifted ? *shifted : dataset, out.engine);
   report_uncertainty_of(out.cost, mount, settings, &variants, report);
+  if (settings.refine_heights && !out.engine.prepare.motion.compensate) announce(settings, "preparing the echo objective");
+  const std::optional<EchoCorrelation> echo = echo_objective_of(shifted ? *shifted : dataset, out.engine, settings);
+  refine_heights_of(out.cost, mount, settings, echo ? &*echo : settings.echo_objective, report);
+  if (!settings.prior.empty()) apply_prior(out.cost, mount, settings, report);
   report.seconds = seconds_since(start);
   return out;
 }

@@ -28,6 +28,52 @@ nlohmann::json model_spread_json(const ModelSpread& spread) {
   return fits;
 }
 
+nlohmann::json per_parameter(const std::vector<int>& parameters, const std::array<double, 6>& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int p : parameters) out[kXiNames[p]] = finite_or_unbounded(values[static_cast<std::size_t>(p)]);
+  return out;
+}
+
+nlohmann::json heights_json(const CalibrationReport& report) {
+  nlohmann::json out;
+  if (!report.heights) {
+    out["skipped"] = report.heights_skipped;
+    return out;
+  }
+  const EchoRefinement& h = *report.heights;
+  out["objective"] = "echo";
+  out["method"] = "roll, pitch and t_z refined from the search's estimate on the echo objective (radar power predicted from "
+                  "the LiDAR points' surfaces under a Gaussian elevation beam, correlated with the image per azimuth sector "
+                  "and range band), yaw and t_x / t_y held. sigma = sqrt(resampling_sigma^2 + model_sigma^2 + extra_sigma^2): "
+                  "resampling over the azimuth sectors, the largest move under the beam variants, and the antenna tilt and "
+                  "ring terms of the search's model spread";
+  nlohmann::json names = nlohmann::json::array();
+  for (int p : h.parameters) names.push_back(kXiNames[p]);
+  out["parameters"] = names;
+  out["search_xi"] = h.start_xi;
+  out["xi"] = h.xi;
+  out["objective_at_search_xi"] = h.start_objective;
+  out["objective_value"] = h.objective;
+  out["sweeps"] = h.frames;
+  out["lidar_points"] = h.points;
+  out["evaluations"] = h.evaluations;
+  std::array<double, 6> resampling{};
+  for (std::size_t i = 0; i < h.parameters.size(); ++i)
+    resampling[static_cast<std::size_t>(h.parameters[i])] =
+        h.uncertainty.data_sigma.empty() ? h.uncertainty.sigma[i] : h.uncertainty.data_sigma[i];
+  out["sigma"] = per_parameter(h.parameters, h.sigma);
+  out["resampling_sigma"] = per_parameter(h.parameters, resampling);
+  out["model_sigma"] = per_parameter(h.parameters, h.model_sigma);
+  out["extra_sigma"] = per_parameter(h.parameters, h.extra_sigma);
+  out["resampled_units"] = h.uncertainty.units;
+  nlohmann::json variants = nlohmann::json::array();
+  for (const EchoVariantFit& fit : h.variants)
+    variants.push_back({{"beam", fit.beam.name()}, {"xi", fit.xi}, {"objective", fit.objective}});
+  out["beam_variants"] = variants;
+  if (report.band_reported) out["search_sigma"] = per_parameter(h.parameters, report.band_reported->sigma);
+  return out;
+}
+
 nlohmann::json uncertainty_json(const Uncertainty& u, const ReportedUncertainty& reported, const ModelSpread* spread) {
   nlohmann::json out;
   out["method"] = "sigma = max(sqrt(resampling_sigma^2 + model_sigma^2), start_spread, and profile_half_width with fewer than 10 sweeps where "
@@ -204,6 +250,7 @@ nlohmann::json calibration_record(const Dataset& dataset, const MountRotation& m
   out["uncertainty"] = uncertainty_json(report.uncertainty, report.reported, report.model_spread ? &*report.model_spread : nullptr);
   out["uncertainty"]["profile_point_adopted"] = report.profile_point_adopted;
   if (report.prior) out["prior"] = prior_json(*report.prior, settings.prior, result.initial_xi);
+  if (settings.refine_heights) out["height_refinement"] = heights_json(report);
   const CalibrationOptions& c = settings.calibration;
   nlohmann::json locked = nlohmann::json::array();
   for (int i = 0; i < 6; ++i)

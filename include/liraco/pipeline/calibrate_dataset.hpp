@@ -11,14 +11,19 @@
 //                 from them (reported_uncertainty.hpp)
 //   certify       optionally phi's branch-and-bound over the search box, seeded with the search's
 //                 optimum: a better point it finds becomes the estimate (before the uncertainty)
+//   heights       roll, pitch and t_z refined on the echo objective (echo_refinement.hpp) from the
+//                 estimate, yaw and t_x / t_y held; their sigma becomes the refinement's. Stationary
+//                 (uncompensated) sweeps only
 //   prior         optionally a Gaussian prior: the estimate becomes the MAP and sigma its posterior
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/pipeline/engine_settings.hpp"
 #include "liraco/pipeline/time_offset_observability.hpp"
 #include "liraco/search/branch_and_bound.hpp"
+#include "liraco/search/echo_refinement.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/model_spread.hpp"
@@ -44,6 +49,12 @@ struct PipelineSettings {
   std::string range_offset_grid;       // "RANGE_M:STEP_M" around the dataset's offset; empty: not estimated
   std::string time_offset_grid;        // "RANGE_MS:STEP_MS" around the engine's; empty: not estimated
   std::optional<CertifyOptions> certify;  // given: certify the optimum over the search box (phi only)
+  // The height refinement: on (calibrate_dataset builds the echo objective from the dataset;
+  // calibrate_cost needs `echo`), its objective's beam and its optimiser.
+  bool refine_heights = true;
+  EchoOptions echo;
+  EchoRefinementOptions echo_refinement;
+  const EchoCorrelation* echo_objective = nullptr;  // calibrate_cost's; calibrate_dataset builds its own
   std::function<void(std::size_t done, std::size_t total)> progress;  // the global search's steps
   std::function<void(const GapStep&)> certify_progress;               // the branch-and-bound's steps
   std::function<void(const std::string& stage)> stage;                // each stage as it starts
@@ -72,6 +83,11 @@ struct CalibrationReport {
   bool profile_point_adopted = false;  // a profile step beat the search's optimum and became the estimate
   std::optional<GlobalSearchResult> global;
   std::optional<CertifiedEstimate> certified;
+  // The height refinement, when it ran; the main search's own estimate and sigma are in it
+  // (start_xi) and in band_reported.
+  std::optional<EchoRefinement> heights;
+  std::optional<ReportedUncertainty> band_reported;
+  std::string heights_skipped;  // why it did not run, when asked for
   std::optional<SecondaryCurve> range_offset_m, time_offset_ms;
   std::optional<TimeOffsetObservability> time_offset_observability;  // when the time offset was asked for
   double seconds = 0.0;
@@ -91,6 +107,12 @@ struct DatasetCalibration {
 // Everything: builds the cost, searches, estimates the offsets asked for, reports.
 DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
                                      const Xi& initial, const PipelineSettings& settings);
+
+// The echo objective of the dataset for the height refinement, as calibrate_dataset builds it:
+// none when the refinement is off, roll, pitch and t_z are all locked, or the engine
+// compensates motion (`engine` as used: build_cost_function decides that).
+std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
+                                                 const PipelineSettings& settings);
 
 // The same dataset with every sweep's radar range offset replaced.
 Dataset with_range_offset(const Dataset& dataset, double offset_m);

@@ -12,6 +12,7 @@
 
 #include "liraco/io/task_checkpoint.hpp"
 #include "liraco/search/branch_and_bound.hpp"
+#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
@@ -30,6 +31,9 @@ struct TrialsOptions {
   // trial's sigma, as calibrate has it; null: none. The noise experiment never uses them (its
   // clouds are moved, the variants' are not).
   const ModelVariants* model_variants = nullptr;
+  // The height refinement as calibrate has it (echo_objective_of the dataset); null or off: none.
+  bool refine_heights = true;
+  const EchoCorrelation* echo_objective = nullptr;
   GaussianPrior prior;  // given: each trial's end is the MAP with it, as calibrate --prior
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
   std::optional<CertifyOptions> certify;  // given: each trial is certified, as calibrate --certify

@@ -1,0 +1,195 @@
+// The echo objective and the height refinement on a scene whose radar image is drawn here, in
+// long double, from the same surfaces the LiDAR samples (an independent forward model: its own
+// cell arithmetic, no code of the objective's).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "liraco/cost/echo_correlation.hpp"
+#include "liraco/geometry/rotation.hpp"
+#include "liraco/search/echo_refinement.hpp"
+
+namespace liraco {
+namespace {
+
+constexpr int kRows = 400, kBins = 500;
+constexpr double kResolution = 0.1;  // 50 m
+
+// A skyline around the radar: one surface per direction, its range and its top's elevation
+// changing smoothly with azimuth (tops -1 .. 1 deg: within the beam's reach), sampled by LiDAR
+// rings 0.2 deg apart every 0.25 deg of azimuth, in the radar frame (z down).
+struct SkylinePoints {
+  std::vector<Eigen::Vector3d> radar;
+  std::vector<std::uint16_t> ring;
+};
+
+SkylinePoints radar_points() {
+  SkylinePoints points;
+  for (int a = 0; a < 1440; ++a) {
+    const double azimuth = deg_to_rad(0.25 * a);
+    const double range = 22.0 + 12.0 * std::sin(2.0 * azimuth) + 5.0 * std::sin(5.0 * azimuth + 1.0);
+    const double top_deg = 0.7 * std::sin(3.0 * azimuth + 0.5) + 0.3 * std::sin(7.0 * azimuth);
+    for (int ring = -30; 0.2 * ring <= top_deg; ++ring) {
+      const double height = range * std::tan(deg_to_rad(0.2 * ring));
+      points.radar.emplace_back(range * std::cos(azimuth), range * std::sin(azimuth), -height);
+      points.ring.push_back(static_cast<std::uint16_t>(ring + 30));
+    }
+  }
+  return points;
+}
+
+Eigen::Isometry3d truth_T(const MountRotation& mount) { return T_from_xi({0.3, -0.4, 1.0, 0.2, -0.1, 0.25}, mount); }
+
+// The image: every point's surface (range^2 x its ring's 0.2 deg) times a Gaussian beam 1.8 deg
+// wide, summed per (nearest row, bin), as pixels 20 + 3 dB-per-unit of log(1 + power).
+RadarSweep drawn_sweep(const std::vector<Eigen::Vector3d>& points) {
+  RadarSweep sweep;
+  sweep.num_rows = kRows;
+  sweep.num_bins = kBins;
+  sweep.range.resolution_m = kResolution;
+  sweep.range.bin_centre_fraction = 0.0;
+  std::vector<long double> power(static_cast<std::size_t>(kRows) * kBins, 0.0L);
+  for (const Eigen::Vector3d& p : points) {
+    const long double r = std::hypot((long double)p.x(), (long double)p.y());
+    const long double elevation_deg = std::atan2(-(long double)p.z(), r) * 180.0L / std::numbers::pi_v<long double>;
+    const long double gain = std::exp(-4.0L * std::log(2.0L) * elevation_deg * elevation_deg / (1.8L * 1.8L));
+    long double azimuth = std::atan2((long double)p.y(), (long double)p.x());
+    if (azimuth < 0) azimuth += 2.0L * std::numbers::pi_v<long double>;
+    const int row = static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>) * kRows)) % kRows;
+    const int bin = static_cast<int>(std::floor(r / kResolution + 0.5L));
+    if (bin < 0 || bin >= kBins) continue;
+    power[static_cast<std::size_t>(row) * kBins + bin] += r * r * deg_to_rad(0.2) * gain;
+  }
+  for (int row = 0; row < kRows; ++row) {
+    sweep.encoder_count.push_back(static_cast<std::uint16_t>(row * 14));
+    sweep.encoder_angle_rad.push_back(row * 2.0 * kPi / kRows);
+    sweep.row_time_us.push_back(row * 625);
+    sweep.row_flag.push_back(255);
+    sweep.row_valid.push_back(true);
+  }
+  for (long double value : power) sweep.power.push_back(static_cast<std::uint8_t>(std::min(255.0L, 20.0L + 30.0L * std::log10(1.0L + value))));
+  return sweep;
+}
+
+Dataset drawn_dataset() {
+  Dataset dataset;
+  dataset.mount = mount_from_name("rx180");
+  const SkylinePoints points = radar_points();
+  Frame frame;
+  frame.radar = drawn_sweep(points.radar);
+  LidarScan scan;
+  const Eigen::Isometry3d lidar_from_radar = truth_T(dataset.mount).inverse();
+  scan.ring = points.ring;
+  for (const Eigen::Vector3d& p : points.radar) {
+    const Eigen::Vector3d q = lidar_from_radar * p;
+    scan.x_m.push_back(static_cast<float>(q.x()));
+    scan.y_m.push_back(static_cast<float>(q.y()));
+    scan.z_m.push_back(static_cast<float>(q.z()));
+    scan.intensity.push_back(1.0f);
+  }
+  frame.lidar_scans.push_back(scan);
+  frame.stationary = true;
+  dataset.frames.push_back(frame);
+  dataset.radar_min_range_m = 2.5;
+  return dataset;
+}
+
+LidarPreprocessOptions no_ground() {
+  LidarPreprocessOptions lidar;
+  lidar.ground.enabled = false;
+  return lidar;
+}
+
+const EchoCorrelation& drawn_echo() {
+  static const EchoCorrelation echo = [] {
+    EchoOptions options;
+    options.max_range_m = 50.0;
+    return EchoCorrelation::build(drawn_dataset(), no_ground(), options);
+  }();
+  return echo;
+}
+
+TEST(EchoCorrelation, PeaksAtTheExtrinsicThatDrewTheImage) {
+  const EchoCorrelation& echo = drawn_echo();
+  ASSERT_EQ(echo.frames(), 1u);
+  const MountRotation mount = mount_from_name("rx180");
+  const Xi truth = xi_from_T(truth_T(mount), mount);
+  const double at_truth = echo.evaluate(T_from_xi(truth, mount));
+  EXPECT_GT(at_truth, 0.5);
+  for (int k : {0, 1, 2, 3, 4, 5})
+    for (double sign : {-1.0, 1.0}) {
+      Xi moved = truth;
+      moved[static_cast<std::size_t>(k)] += sign * (xi_param_is_angle(k) ? 0.3 : 0.08);
+      EXPECT_LT(echo.evaluate(T_from_xi(moved, mount)), at_truth) << kXiNames[k] << " moved by " << sign;
+    }
+}
+
+TEST(EchoCorrelation, SectorSharesAddUpToTheObjectiveAndThreadsDoNotChangeIt) {
+  const MountRotation mount = mount_from_name("rx180");
+  const Eigen::Isometry3d T = T_from_xi({0.5, -0.2, 1.1, 0.18, -0.12, 0.2}, mount);
+  const EchoCorrelation& echo = drawn_echo();
+  const EchoSums at = echo.sums(T);
+  double n = 0.0, d = 0.0;
+  for (std::size_t s = 0; s < at.weight.size(); ++s) {
+    n += at.weighted[s];
+    d += at.weight[s];
+  }
+  EXPECT_NEAR(n / d, echo.evaluate(T), 1e-12);
+  // Linearised about themselves the shares sum to 0; about another pose, their sum moves as the
+  // objective does to first order.
+  double zero = 0.0;
+  for (double share : at.linearised_shares(at)) zero += share;
+  EXPECT_NEAR(zero, 0.0, 1e-12);
+  const EchoSums near = echo.sums(T_from_xi({0.5, -0.19, 1.1, 0.18, -0.12, 0.2}, mount));
+  double moved = 0.0;
+  for (double share : near.linearised_shares(at)) moved += share;
+  const double change = near.objective() - at.objective();
+  EXPECT_NEAR(moved, change, 0.05 * std::abs(change) + 1e-9);
+  EchoOptions one_thread = echo.options();
+  one_thread.num_threads = 1;
+  const EchoCorrelation serial = EchoCorrelation::build(drawn_dataset(), no_ground(), one_thread);
+  EXPECT_EQ(serial.evaluate(T), echo.evaluate(T));
+}
+
+TEST(EchoCorrelation, RefusesBadOptionsAndSkipsIrregularSweeps) {
+  EchoOptions options;
+  options.beam.fwhm_deg = 0.0;
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  options = EchoOptions{};
+  options.sectors = 1;
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  Dataset dataset = drawn_dataset();
+  dataset.frames[0].radar.encoder_count[7] += 3;
+  const EchoCorrelation echo = EchoCorrelation::build(dataset, no_ground(), EchoOptions{});
+  EXPECT_EQ(echo.frames(), 0u);
+  EXPECT_EQ(echo.skipped(), 1u);
+}
+
+TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
+  const MountRotation mount = mount_from_name("rx180");
+  const Xi truth = xi_from_T(truth_T(mount), mount);
+  Xi start = truth;
+  start[0] += 0.6;
+  start[1] -= 0.5;
+  start[5] += 0.12;
+  const EchoRefinement refined = refine_heights(drawn_echo(), mount, start, {}, {0, 0, 0, 0, 0, 0.02});
+  ASSERT_EQ(refined.parameters, (std::vector<int>{0, 1, 5}));
+  // The single skyline leaves a second, lower t_z peak within a few cm (the surface's tops trade
+  // against its bottoms): the start's 0.6 / 0.5 deg / 0.12 m shrink to a fraction.
+  EXPECT_NEAR(refined.xi[0], truth[0], 0.15);
+  EXPECT_NEAR(refined.xi[1], truth[1], 0.15);
+  EXPECT_NEAR(refined.xi[5], truth[5], 0.08);
+  for (int k : {2, 3, 4}) EXPECT_EQ(refined.xi[static_cast<std::size_t>(k)], start[static_cast<std::size_t>(k)]);
+  EXPECT_GT(refined.objective, refined.start_objective);
+  EXPECT_EQ(refined.variants.size(), 3u);
+  for (int k : {0, 1, 5}) EXPECT_GE(refined.sigma[static_cast<std::size_t>(k)], refined.model_sigma[static_cast<std::size_t>(k)]);
+  EXPECT_GE(refined.sigma[5], 0.02);  // the extra term joins in quadrature
+  const EchoRefinement locked = refine_heights(drawn_echo(), mount, start, {true, false, false, false, false, true}, {});
+  EXPECT_EQ(locked.parameters, std::vector<int>{1});
+  EXPECT_EQ(locked.xi[0], start[0]);
+  EXPECT_EQ(locked.xi[5], start[5]);
+}
+
+}  // namespace
+}  // namespace liraco
