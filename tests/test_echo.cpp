@@ -166,6 +166,63 @@ TEST(EchoCorrelation, RefusesBadOptionsAndSkipsIrregularSweeps) {
   EXPECT_EQ(echo.skipped(), 1u);
 }
 
+// The same skyline seen from a radar driving along x at 10 m/s through a 0.25 s sweep: row i
+// fires at i x 625 us and sees the skyline from where the radar then is; the LiDAR scan (one
+// stamp, 0.1 s into the sweep) from where it was then.
+Dataset driven_dataset(bool with_motion) {
+  constexpr double kSpeed = 10.0, kLidarTime = 0.1;
+  Dataset dataset;
+  dataset.mount = mount_from_name("rx180");
+  const SkylinePoints world = radar_points();  // in the world frame: the radar's at time 0
+  std::vector<Eigen::Vector3d> seen;  // each point where the row that looks at it sees it
+  for (const Eigen::Vector3d& w : world.radar)
+    for (int row = 0; row < kRows; ++row) {
+      const Eigen::Vector3d p(w.x() - kSpeed * row * 625e-6, w.y(), w.z());
+      long double azimuth = std::atan2((long double)p.y(), (long double)p.x());
+      if (azimuth < 0) azimuth += 2.0L * std::numbers::pi_v<long double>;
+      if (static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>) * kRows)) % kRows == row) {
+        seen.push_back(p);
+        break;
+      }
+    }
+  Frame frame;
+  frame.radar = drawn_sweep(seen);
+  if (with_motion) frame.ego_motion = EgoMotion{kSpeed, kSpeed, 0.0, 0.0, 0.0};
+  LidarScan scan;
+  scan.time_us = static_cast<std::int64_t>(kLidarTime * 1e6);
+  scan.ring = world.ring;
+  const Eigen::Isometry3d lidar_from_radar = truth_T(dataset.mount).inverse();
+  for (const Eigen::Vector3d& w : world.radar) {
+    const Eigen::Vector3d q = lidar_from_radar * Eigen::Vector3d(w.x() - kSpeed * kLidarTime, w.y(), w.z());
+    scan.x_m.push_back(static_cast<float>(q.x()));
+    scan.y_m.push_back(static_cast<float>(q.y()));
+    scan.z_m.push_back(static_cast<float>(q.z()));
+    scan.intensity.push_back(1.0f);
+  }
+  frame.lidar_scans.push_back(scan);
+  dataset.frames.push_back(frame);
+  dataset.radar_min_range_m = 2.5;
+  return dataset;
+}
+
+TEST(EchoCorrelation, ScoresAMovingSweepWhereEachRowSawItsPoints) {
+  EchoOptions options;
+  options.max_range_m = 50.0;
+  const EchoCorrelation moving = EchoCorrelation::build(driven_dataset(true), no_ground(), options);
+  const EchoCorrelation as_if_still = EchoCorrelation::build(driven_dataset(false), no_ground(), options);
+  const MountRotation mount = mount_from_name("rx180");
+  const Xi truth = xi_from_T(truth_T(mount), mount);
+  const double at_truth = moving.evaluate(T_from_xi(truth, mount));
+  EXPECT_GT(at_truth, 0.9);
+  EXPECT_GT(at_truth, as_if_still.evaluate(T_from_xi(truth, mount)) + 0.05);
+  for (int k : {0, 1, 2, 3, 4, 5})
+    for (double sign : {-1.0, 1.0}) {
+      Xi moved = truth;
+      moved[static_cast<std::size_t>(k)] += sign * (xi_param_is_angle(k) ? 0.3 : 0.08);
+      EXPECT_LT(moving.evaluate(T_from_xi(moved, mount)), at_truth) << kXiNames[k] << " moved by " << sign;
+    }
+}
+
 TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   const MountRotation mount = mount_from_name("rx180");
   const Xi truth = xi_from_T(truth_T(mount), mount);

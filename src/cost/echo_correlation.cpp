@@ -7,8 +7,6 @@
 
 #include "liraco/cost/cost_value.hpp"
 #include "liraco/geometry/rotation.hpp"
-#include "liraco/lidar/beam_density.hpp"
-#include "liraco/lidar/ground_removal.hpp"
 #include "liraco/util/parallel_for_each.hpp"
 
 namespace liraco {
@@ -36,20 +34,16 @@ std::vector<float> observed_cells(const RadarSweep& sweep, int cells, int bins_p
   return observed;
 }
 
-// The scans' points after cropping and ground removal, each weighing the surface it samples.
+// The scans' points after cropping and ground removal, each weighing the surface it samples
+// (and, on a moving sweep, with its firing time from the first row).
 void append_points(const Frame& frame, const LidarPreprocessOptions& lidar, EchoFrame& out) {
+  std::size_t ground_removed = 0;
+  const std::int64_t first_row_us = frame.radar.row_time_us.empty() ? 0 : frame.radar.row_time_us.front();
   for (const LidarScan& source : frame.lidar_scans) {
-    LidarScan scan = source;
-    scan.point_weight = beam_density_weights(scan);
-    std::vector<bool> keep(scan.size());
+    const LidarScan scan = preprocessed_scan(source, lidar, true, ground_removed);
+    const double stamp_s = static_cast<double>(scan.time_us - first_row_us) * 1e-6;
     for (std::size_t i = 0; i < scan.size(); ++i) {
-      const double r = std::sqrt(double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
-                                 double(scan.z_m[i]) * scan.z_m[i]);
-      keep[i] = std::isfinite(r) && r >= lidar.min_range_m && r <= lidar.max_range_m;
-    }
-    scan.keep_if(keep);
-    remove_ground(scan, lidar.ground);
-    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (out.moving) out.time_s.push_back(static_cast<float>(stamp_s + (scan.point_time_s.empty() ? 0.0 : scan.point_time_s[i])));
       const double r2 = double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
                         double(scan.z_m[i]) * scan.z_m[i];
       out.x_m.push_back(scan.x_m[i]);
@@ -113,6 +107,13 @@ bool echo_frame_of(const Frame& frame, const LidarPreprocessOptions& lidar, cons
     out.bands = std::max(out.bands, band + 1);
   }
   out.observed = observed_cells(sweep, out.cells, options.bins_per_cell);
+  const EgoMotion* motion = frame.ego_motion ? &*frame.ego_motion : nullptr;
+  out.moving = motion && (motion->vx_mps != 0.0 || motion->vy_mps != 0.0 || motion->yaw_rate_radps != 0.0) &&
+               sweep.row_time_us.size() == static_cast<std::size_t>(sweep.num_rows);
+  if (out.moving) {
+    out.twist = {motion->vx_mps, motion->vy_mps, motion->yaw_rate_radps};
+    for (std::int64_t t : sweep.row_time_us) out.row_time_s.push_back(static_cast<float>(double(t - sweep.row_time_us.front()) * 1e-6));
+  }
   append_points(frame, lidar, out);
   if (out.x_m.empty()) return false;
   out.band_scale = band_scales(out, options.band_m);
@@ -125,13 +126,38 @@ double beam_gain(const EchoBeam& beam, double elevation_deg) {
   return std::exp(-4.0 * std::log(2.0) * e * e / (beam.fwhm_deg * beam.fwhm_deg));
 }
 
+int nearest_row(const EchoFrame& frame, const Eigen::Vector3d& p) {
+  const double turns = (std::atan2(p.y(), p.x()) - frame.first_azimuth_rad) / frame.azimuth_step_rad;
+  const int row = static_cast<int>(std::lround(turns)) % frame.rows;
+  return row < 0 ? row + frame.rows : row;
+}
+
+// Point i, in the radar frame at its firing time, moved into the radar frame at the time of the
+// row that looks at it (found from its direction, then once more from where it lands: the radar
+// moves centimetres within a row). False for a turn beyond the twist's series.
+bool seen_by_its_row(const EchoFrame& frame, std::size_t i, Eigen::Vector3d& p) {
+  const Eigen::Vector3d fired = p;
+  int row = nearest_row(frame, fired);
+  for (int pass = 0; pass < 2; ++pass) {
+    const double dt_s = double(frame.row_time_s[static_cast<std::size_t>(row)]) - frame.time_s[i];
+    if (!(std::abs(frame.twist.yaw_rate_radps * dt_s) <= kMaxSeriesTurnRad)) return false;
+    // p_fired = S p_row + t (S: [c -s; s c]), so p_row = S^T (p_fired - t).
+    const PlanarStep step = planar_step(frame.twist, dt_s);
+    const double x = fired.x() - step.tx_m, y = fired.y() - step.ty_m;
+    p = Eigen::Vector3d(step.c * x + step.s * y, -step.s * x + step.c * y, fired.z());
+    row = nearest_row(frame, p);
+  }
+  return true;
+}
+
 // The predicted power of every cell (rows x cells) at T.
 std::vector<double> predicted_cells(const EchoFrame& frame, const EchoBeam& beam, const Eigen::Isometry3d& T) {
   std::vector<double> predicted(static_cast<std::size_t>(frame.rows) * frame.cells, 0.0);
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
   for (std::size_t i = 0; i < frame.x_m.size(); ++i) {
-    const Eigen::Vector3d p = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]) + t;
+    Eigen::Vector3d p = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]) + t;
+    if (frame.moving && !seen_by_its_row(frame, i, p)) continue;
     const double r = std::hypot(p.x(), p.y());
     const double bin = std::floor((r - frame.range_offset_m) * frame.inverse_resolution - frame.bin_centre_fraction + 0.5);
     if (!(bin >= 0.0)) continue;
@@ -139,9 +165,7 @@ std::vector<double> predicted_cells(const EchoFrame& frame, const EchoBeam& beam
     if (cell < frame.first_cell || cell > frame.last_cell) continue;
     const double gain = beam_gain(beam, rad_to_deg(std::atan2(-p.z(), r)));
     if (gain < kMinBeamGain) continue;
-    const double turns = (std::atan2(p.y(), p.x()) - frame.first_azimuth_rad) / frame.azimuth_step_rad;
-    int row = static_cast<int>(std::lround(turns)) % frame.rows;
-    if (row < 0) row += frame.rows;
+    const int row = nearest_row(frame, p);
     predicted[static_cast<std::size_t>(row) * frame.cells + cell] += frame.area[i] * gain;
   }
   return predicted;

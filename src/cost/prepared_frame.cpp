@@ -9,6 +9,21 @@
 #include "liraco/util/parallel_for_each.hpp"
 
 namespace liraco {
+
+LidarScan preprocessed_scan(const LidarScan& source, const LidarPreprocessOptions& options, bool weigh_rings,
+                            std::size_t& ground_removed) {
+  LidarScan scan = source;
+  if (weigh_rings) scan.point_weight = beam_density_weights(scan);
+  std::vector<bool> keep(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double r = std::sqrt(double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
+                               double(scan.z_m[i]) * scan.z_m[i]);
+    keep[i] = std::isfinite(r) && r >= options.min_range_m && r <= options.max_range_m;
+  }
+  scan.keep_if(keep);
+  ground_removed += remove_ground(scan, options.ground);
+  return scan;
+}
 namespace {
 
 // Each point's firing time, from which deskew_step gives the radar's motion from then to the
@@ -29,16 +44,7 @@ void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame
 
 void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, const EgoMotion* deskew_motion,
                     PreparedFrame& out) {
-  LidarScan scan = source;
-  if (options.beam_density_weighting) scan.point_weight = beam_density_weights(scan);
-  std::vector<bool> keep(scan.size());
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    const double r = std::sqrt(double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
-                               double(scan.z_m[i]) * scan.z_m[i]);
-    keep[i] = std::isfinite(r) && r >= options.min_range_m && r <= options.max_range_m;
-  }
-  scan.keep_if(keep);
-  out.ground_points_removed += remove_ground(scan, options.ground);
+  const LidarScan scan = preprocessed_scan(source, options, options.beam_density_weighting, out.ground_points_removed);
   if (deskew_motion) append_deskew(scan, *deskew_motion, out);
   out.x_m.insert(out.x_m.end(), scan.x_m.begin(), scan.x_m.end());
   out.y_m.insert(out.y_m.end(), scan.y_m.begin(), scan.y_m.end());

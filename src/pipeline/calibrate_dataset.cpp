@@ -201,7 +201,7 @@ void refine_heights_of(const CostFunction& cost, const MountRotation& mount, con
   if (echo_parameters(settings.calibration.locked).empty()) {
     report.heights_skipped = "roll, pitch and t_z are locked";
   } else if (!echo) {
-    report.heights_skipped = "no echo objective (the sweeps move, or none could be built)";
+    report.heights_skipped = "no echo objective was given";
   } else if (echo->frames() == 0) {
     report.heights_skipped = "no sweep with a regular azimuth grid and LiDAR points";
   }
@@ -239,8 +239,7 @@ void PipelineSettings::validate_with(const EngineSettings& engine) const {
 
 std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
                                                  const PipelineSettings& settings) {
-  if (!settings.refine_heights || engine.prepare.motion.compensate || echo_parameters(settings.calibration.locked).empty())
-    return std::nullopt;
+  if (!settings.refine_heights || echo_parameters(settings.calibration.locked).empty()) return std::nullopt;
   EchoOptions options = settings.echo;
   options.num_threads = engine.cost.num_threads;
   return EchoCorrelation::build(dataset, engine.prepare.lidar, options);
@@ -330,7 +329,7 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   if (report.range_offset_m) shifted = std::make_shared<const Dataset>(with_range_offset(dataset, report.range_offset_m->estimate));
   const ModelVariants variants = model_variants_of(shifted ? *shifted : dataset, out.engine);
   report_uncertainty_of(out.cost, mount, settings, &variants, report);
-  if (settings.refine_heights && !out.engine.prepare.motion.compensate) announce(settings, "preparing the echo objective");
+  if (settings.refine_heights) announce(settings, "preparing the echo objective");
   const std::optional<EchoCorrelation> echo = echo_objective_of(shifted ? *shifted : dataset, out.engine, settings);
   refine_heights_of(out.cost, mount, settings, echo ? &*echo : settings.echo_objective, report);
   if (!settings.prior.empty()) apply_prior(out.cost, mount, settings, report);

@@ -15,7 +15,9 @@
 // radar's real elevation tails pull their height parameters towards object tops; here every
 // point contributes as the beam weighs it, and the objective is smooth in roll, pitch and t_z.
 // A constant tilt of the antenna in its housing (a cone, not a plane) still moves t_z by the
-// scoring range times the tilt: no stationary scene separates the two.
+// scoring range times the tilt: no stationary scene separates the two. A sweep with ego-motion
+// is scored with each point moved, by the sweep's constant twist, from its firing time to the
+// time of the row that sees it.
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <memory>
@@ -24,6 +26,7 @@
 
 #include "liraco/cost/prepared_frame.hpp"
 #include "liraco/io/dataset.hpp"
+#include "liraco/motion/planar_motion.hpp"
 
 namespace liraco {
 
@@ -56,6 +59,11 @@ struct EchoFrame {
   int bands = 0;
   std::vector<double> band_scale;      // per band: the median area of its points
   std::vector<float> observed;         // rows x cells, mean pixel
+  // A moving sweep: its planar twist, each point's firing time and each row's, from the first
+  // row [s]. A point is scored where the radar was when the row that looks at it fired.
+  bool moving = false;
+  PlanarTwist twist;
+  std::vector<float> time_s, row_time_s;
 };
 
 // Sums for a Pearson correlation; they add over sweeps.

@@ -61,6 +61,12 @@ struct PreparedFrame {
   Eigen::Vector3d radar_point(std::size_t i, const Eigen::Isometry3d& T_radar_lidar) const;
 };
 
+// The scan as the cost sees it: weighed by its rings' spacing (when `weigh_rings`; before the
+// crop, so the rings are found from every point), cropped to the options' ranges, its ground
+// removed (counted into `ground_removed`).
+LidarScan preprocessed_scan(const LidarScan& source, const LidarPreprocessOptions& options, bool weigh_rings,
+                            std::size_t& ground_removed);
+
 // The frame with only the points given (indices into it), each with its weight and firing time.
 PreparedFrame frame_with_points(const PreparedFrame& frame, const std::vector<std::uint32_t>& points);
 

@@ -12,8 +12,7 @@
 //   certify       optionally phi's branch-and-bound over the search box, seeded with the search's
 //                 optimum: a better point it finds becomes the estimate (before the uncertainty)
 //   heights       roll, pitch and t_z refined on the echo objective (echo_refinement.hpp) from the
-//                 estimate, yaw and t_x / t_y held; their sigma becomes the refinement's. Stationary
-//                 (uncompensated) sweeps only
+//                 estimate, yaw and t_x / t_y held; their sigma becomes the refinement's
 //   prior         optionally a Gaussian prior: the estimate becomes the MAP and sigma its posterior
 #include <functional>
 #include <optional>
@@ -108,9 +107,9 @@ struct DatasetCalibration {
 DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSettings& engine, const MountRotation& mount,
                                      const Xi& initial, const PipelineSettings& settings);
 
-// The echo objective of the dataset for the height refinement, as calibrate_dataset builds it:
-// none when the refinement is off, roll, pitch and t_z are all locked, or the engine
-// compensates motion (`engine` as used: build_cost_function decides that).
+// The echo objective of the dataset for the height refinement, as calibrate_dataset builds it
+// (the engine's LiDAR preprocessing and threads): none when the refinement is off or roll,
+// pitch and t_z are all locked.
 std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
                                                  const PipelineSettings& settings);
 
