@@ -150,6 +150,7 @@ PipelineSettings pipeline_settings(const py::kwargs& settings, EngineSettings& e
     else if (name == "bound_m") out.calibration.bound_m = value.cast<double>();
     else if (name == "profile") out.profile = value.cast<bool>();
     else if (name == "model_spread") out.model_spread = value.cast<bool>();
+    else if (name == "refine_heights") out.refine_heights = value.cast<bool>();
     else if (name == "prior") out.prior = parse_prior(value.cast<std::string>());
     else if (name == "global_search") out.global = value.cast<bool>();
     else if (name == "estimate_range_offset") out.range_offset_grid = value.cast<std::string>();
@@ -259,7 +260,7 @@ PYBIND11_MODULE(liraco, m) {
       },
       py::arg("dataset"), py::arg("init"),
       "calibrate(dataset, init, lock='', starts=4, max_evals=1500, seed=1, algorithm='bobyqa', bound_deg=10,\n"
-      "          bound_m=2, profile=True, model_spread=True, prior='', global_search=False, estimate_range_offset='',\n"
+      "          bound_m=2, profile=True, model_spread=True, refine_heights=True, prior='', global_search=False, estimate_range_offset='',\n"
       "          estimate_time_offset='',\n"
       "          objective=..., restrainer=..., index=..., motion_compensation=..., threads=...) -> dict\n"
       "The pipeline `liraco calibrate` runs; the dict holds what calibration.json holds.");
@@ -295,7 +296,8 @@ PYBIND11_MODULE(liraco, m) {
   m.def(
       "trials",
       [](const PyObjective& objective, const py::object& reference, int trials, double spread_deg, double spread_m,
-         std::uint64_t seed, const std::string& lock, int starts, int max_evals, bool profile, bool model_spread) {
+         std::uint64_t seed, const std::string& lock, int starts, int max_evals, bool profile, bool model_spread,
+         bool refine_heights) {
         TrialsOptions options;
         options.trials = trials;
         options.spread_deg = spread_deg;
@@ -311,6 +313,12 @@ PYBIND11_MODULE(liraco, m) {
         const Xi xi = xi_of(reference, objective.mount);
         const ModelVariants variants = model_variants_of(*objective.dataset, objective.engine);
         if (model_spread) options.model_variants = &variants;
+        PipelineSettings heights;
+        heights.refine_heights = refine_heights;
+        heights.calibration.locked = options.calibration.locked;
+        const std::optional<EchoCorrelation> echo = echo_objective_of(*objective.dataset, objective.engine, heights);
+        options.refine_heights = echo.has_value();
+        options.echo_objective = echo ? &*echo : nullptr;
         TrialsResult r;
         {
           py::gil_scoped_release release;
@@ -332,6 +340,8 @@ PYBIND11_MODULE(liraco, m) {
       py::arg("objective"), py::arg("reference"), py::arg("trials") = 10, py::arg("spread_deg") = 5.0,
       py::arg("spread_m") = 1.0, py::arg("seed") = 1, py::arg("lock") = "", py::arg("starts") = 4,
       py::arg("max_evals") = 1500, py::arg("profile") = true, py::arg("model_spread") = true,
+      py::arg("refine_heights") = true,
       "Seeded random guesses around `reference`, each calibrated as liraco calibrate would (model_spread: the\n"
-      "alternative sensor models in each sigma, as calibrate has them): dict of numpy arrays.");
+      "alternative sensor models in each sigma, as calibrate has them; refine_heights: roll, pitch and t_z on\n"
+      "the echo objective, as calibrate does): dict of numpy arrays.");
 }
