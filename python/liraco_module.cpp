@@ -260,8 +260,8 @@ PYBIND11_MODULE(liraco, m) {
       },
       py::arg("dataset"), py::arg("init"),
       "calibrate(dataset, init, lock='', starts=4, max_evals=1500, seed=1, algorithm='bobyqa', bound_deg=10,\n"
-      "          bound_m=2, profile=True, model_spread=True, refine_heights=True, prior='', global_search=False, estimate_range_offset='',\n"
-      "          estimate_time_offset='',\n"
+      "          bound_m=2, profile=True, model_spread=True, prior='', global_search=False, estimate_range_offset='',\n"
+      "          estimate_time_offset='', refine_heights=True,\n"
       "          objective=..., restrainer=..., index=..., motion_compensation=..., threads=...) -> dict\n"
       "The pipeline `liraco calibrate` runs; the dict holds what calibration.json holds.");
 
@@ -313,11 +313,9 @@ PYBIND11_MODULE(liraco, m) {
         const Xi xi = xi_of(reference, objective.mount);
         const ModelVariants variants = model_variants_of(*objective.dataset, objective.engine);
         if (model_spread) options.model_variants = &variants;
-        PipelineSettings heights;
-        heights.refine_heights = refine_heights;
-        heights.calibration.locked = options.calibration.locked;
-        const std::optional<EchoCorrelation> echo = echo_objective_of(*objective.dataset, objective.engine, heights);
-        options.refine_heights = echo.has_value();
+        std::optional<EchoCorrelation> echo;
+        if (refine_heights)
+          echo = echo_objective_of(*objective.dataset, objective.engine, options.calibration.locked);
         options.echo_objective = echo ? &*echo : nullptr;
         TrialsResult r;
         {

@@ -39,7 +39,9 @@ SkylinePoints radar_points() {
   return points;
 }
 
-Eigen::Isometry3d truth_T(const MountRotation& mount) { return T_from_xi({0.3, -0.4, 1.0, 0.2, -0.1, 0.25}, mount); }
+Eigen::Isometry3d truth_T(const MountRotation& mount) {
+  return T_from_xi({0.3, -0.4, 1.0, 0.2, -0.1, 0.25}, mount);
+}
 
 // The image: every point's surface (range^2 x its ring's 0.2 deg) times a Gaussian beam 1.8 deg
 // wide, summed per (nearest row, bin), as pixels 20 + 3 dB-per-unit of log(1 + power).
@@ -52,11 +54,13 @@ RadarSweep drawn_sweep(const std::vector<Eigen::Vector3d>& points) {
   std::vector<long double> power(static_cast<std::size_t>(kRows) * kBins, 0.0L);
   for (const Eigen::Vector3d& p : points) {
     const long double r = std::hypot((long double)p.x(), (long double)p.y());
-    const long double elevation_deg = std::atan2(-(long double)p.z(), r) * 180.0L / std::numbers::pi_v<long double>;
+    const long double elevation_deg =
+        std::atan2(-(long double)p.z(), r) * 180.0L / std::numbers::pi_v<long double>;
     const long double gain = std::exp(-4.0L * std::log(2.0L) * elevation_deg * elevation_deg / (1.8L * 1.8L));
     long double azimuth = std::atan2((long double)p.y(), (long double)p.x());
     if (azimuth < 0) azimuth += 2.0L * std::numbers::pi_v<long double>;
-    const int row = static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>) * kRows)) % kRows;
+    const int row =
+        static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>)*kRows)) % kRows;
     const int bin = static_cast<int>(std::floor(r / kResolution + 0.5L));
     if (bin < 0 || bin >= kBins) continue;
     power[static_cast<std::size_t>(row) * kBins + bin] += r * r * deg_to_rad(0.2) * gain;
@@ -68,7 +72,9 @@ RadarSweep drawn_sweep(const std::vector<Eigen::Vector3d>& points) {
     sweep.row_flag.push_back(255);
     sweep.row_valid.push_back(true);
   }
-  for (long double value : power) sweep.power.push_back(static_cast<std::uint8_t>(std::min(255.0L, 20.0L + 30.0L * std::log10(1.0L + value))));
+  for (long double value : power)
+    sweep.power.push_back(
+        static_cast<std::uint8_t>(std::min(255.0L, 20.0L + 30.0L * std::log10(1.0L + value))));
   return sweep;
 }
 
@@ -110,6 +116,17 @@ const EchoCorrelation& drawn_echo() {
   return echo;
 }
 
+// Every parameter moved either way by 0.3 deg / 0.08 m from `truth` lowers the objective.
+void expect_peak_at(const EchoCorrelation& echo, const Xi& truth, const MountRotation& mount) {
+  const double at_truth = echo.evaluate(T_from_xi(truth, mount));
+  for (int k : {0, 1, 2, 3, 4, 5})
+    for (double sign : {-1.0, 1.0}) {
+      Xi moved = truth;
+      moved[static_cast<std::size_t>(k)] += sign * (xi_param_is_angle(k) ? 0.3 : 0.08);
+      EXPECT_LT(echo.evaluate(T_from_xi(moved, mount)), at_truth) << kXiNames[k] << " moved by " << sign;
+    }
+}
+
 TEST(EchoCorrelation, PeaksAtTheExtrinsicThatDrewTheImage) {
   const EchoCorrelation& echo = drawn_echo();
   ASSERT_EQ(echo.frames(), 1u);
@@ -117,12 +134,7 @@ TEST(EchoCorrelation, PeaksAtTheExtrinsicThatDrewTheImage) {
   const Xi truth = xi_from_T(truth_T(mount), mount);
   const double at_truth = echo.evaluate(T_from_xi(truth, mount));
   EXPECT_GT(at_truth, 0.5);
-  for (int k : {0, 1, 2, 3, 4, 5})
-    for (double sign : {-1.0, 1.0}) {
-      Xi moved = truth;
-      moved[static_cast<std::size_t>(k)] += sign * (xi_param_is_angle(k) ? 0.3 : 0.08);
-      EXPECT_LT(echo.evaluate(T_from_xi(moved, mount)), at_truth) << kXiNames[k] << " moved by " << sign;
-    }
+  expect_peak_at(echo, truth, mount);
 }
 
 TEST(EchoCorrelation, SectorSharesAddUpToTheObjectiveAndThreadsDoNotChangeIt) {
@@ -174,13 +186,14 @@ Dataset driven_dataset(bool with_motion) {
   Dataset dataset;
   dataset.mount = mount_from_name("rx180");
   const SkylinePoints world = radar_points();  // in the world frame: the radar's at time 0
-  std::vector<Eigen::Vector3d> seen;  // each point where the row that looks at it sees it
+  std::vector<Eigen::Vector3d> seen;           // each point where the row that looks at it sees it
   for (const Eigen::Vector3d& w : world.radar)
     for (int row = 0; row < kRows; ++row) {
       const Eigen::Vector3d p(w.x() - kSpeed * row * 625e-6, w.y(), w.z());
       long double azimuth = std::atan2((long double)p.y(), (long double)p.x());
       if (azimuth < 0) azimuth += 2.0L * std::numbers::pi_v<long double>;
-      if (static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>) * kRows)) % kRows == row) {
+      if (static_cast<int>(std::lround(azimuth / (2.0L * std::numbers::pi_v<long double>)*kRows)) % kRows ==
+          row) {
         seen.push_back(p);
         break;
       }
@@ -215,12 +228,7 @@ TEST(EchoCorrelation, ScoresAMovingSweepWhereEachRowSawItsPoints) {
   const double at_truth = moving.evaluate(T_from_xi(truth, mount));
   EXPECT_GT(at_truth, 0.9);
   EXPECT_GT(at_truth, as_if_still.evaluate(T_from_xi(truth, mount)) + 0.05);
-  for (int k : {0, 1, 2, 3, 4, 5})
-    for (double sign : {-1.0, 1.0}) {
-      Xi moved = truth;
-      moved[static_cast<std::size_t>(k)] += sign * (xi_param_is_angle(k) ? 0.3 : 0.08);
-      EXPECT_LT(moving.evaluate(T_from_xi(moved, mount)), at_truth) << kXiNames[k] << " moved by " << sign;
-    }
+  expect_peak_at(moving, truth, mount);
 }
 
 TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
@@ -237,12 +245,15 @@ TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   EXPECT_NEAR(refined.xi[0], truth[0], 0.15);
   EXPECT_NEAR(refined.xi[1], truth[1], 0.15);
   EXPECT_NEAR(refined.xi[5], truth[5], 0.08);
-  for (int k : {2, 3, 4}) EXPECT_EQ(refined.xi[static_cast<std::size_t>(k)], start[static_cast<std::size_t>(k)]);
+  for (int k : {2, 3, 4})
+    EXPECT_EQ(refined.xi[static_cast<std::size_t>(k)], start[static_cast<std::size_t>(k)]);
   EXPECT_GT(refined.objective, refined.start_objective);
   EXPECT_EQ(refined.variants.size(), 3u);
-  for (int k : {0, 1, 5}) EXPECT_GE(refined.sigma[static_cast<std::size_t>(k)], refined.model_sigma[static_cast<std::size_t>(k)]);
+  for (int k : {0, 1, 5})
+    EXPECT_GE(refined.sigma[static_cast<std::size_t>(k)], refined.model_sigma[static_cast<std::size_t>(k)]);
   EXPECT_GE(refined.sigma[5], 0.02);  // the extra term joins in quadrature
-  const EchoRefinement locked = refine_heights(drawn_echo(), mount, start, {true, false, false, false, false, true}, {});
+  const EchoRefinement locked =
+      refine_heights(drawn_echo(), mount, start, {true, false, false, false, false, true}, {});
   EXPECT_EQ(locked.parameters, std::vector<int>{1});
   EXPECT_EQ(locked.xi[0], start[0]);
   EXPECT_EQ(locked.xi[5], start[5]);

@@ -102,7 +102,8 @@ void print_summary(const nlohmann::json& out) {
   if (out.contains("height_refinement")) {
     const auto& h = out["height_refinement"];
     if (h.contains("skipped")) {
-      std::cout << "heights: the search's own roll, pitch and t_z (no echo refinement: " << h["skipped"].get<std::string>() << ")\n";
+      std::cout << "heights: the search's own roll, pitch and t_z (no echo refinement: "
+                << h["skipped"].get<std::string>() << ")\n";
     } else {
       std::cout << "heights: roll, pitch and t_z refined on the echo objective from the search's";
       for (const auto& name : h["parameters"]) {
@@ -367,8 +368,9 @@ CommandRunner add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");
-  command->add_flag("--no-height-refinement", cli->no_height_refinement,
-                    "keep the objective's own roll, pitch and t_z: no refinement on the echo objective (docs/design.md)");
+  command->add_flag(
+      "--no-height-refinement", cli->no_height_refinement,
+      "keep the objective's own roll, pitch and t_z: no refinement on the echo objective (docs/design.md)");
   command->add_flag("--global", cli->global, "multi-resolution global search over the bounds box instead of multi-start");
   command->add_option("--grid-steps", cli->global_options.grid_steps, "global: coarse grid samples per free parameter")
       ->capture_default_str();

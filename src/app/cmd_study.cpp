@@ -14,9 +14,10 @@
 #include "calibrate_cli.hpp"
 #include "engine_cli.hpp"
 #include "liraco/app/commands.hpp"
-#include "liraco/io/hdf5_file.hpp"
 #include "liraco/io/file_bytes.hpp"
+#include "liraco/io/hdf5_file.hpp"
 #include "liraco/io/pending_output.hpp"
+#include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/pipeline/model_variants.hpp"
 #include "liraco/pipeline/trials.hpp"
 #include "liraco/search/uncertainty.hpp"
@@ -249,9 +250,8 @@ CommandRunner add_study_command(CLI::App& app) {
         options.seed = world_seed;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
-        const std::optional<EchoCorrelation> echo =
-            trials_echo_objective(dataset, engine, options.calibration.locked, !cli->no_height_refinement);
-        options.refine_heights = echo.has_value();
+        std::optional<EchoCorrelation> echo;
+        if (!cli->no_height_refinement) echo = echo_objective_of(dataset, engine, options.calibration.locked);
         options.echo_objective = echo ? &*echo : nullptr;
         const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
         const TrialsResult result = run_trials(

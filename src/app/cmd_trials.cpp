@@ -261,9 +261,8 @@ CommandRunner add_trials_command(CLI::App& app) {
         TrialsOptions options = cli->trials;
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
-        const std::optional<EchoCorrelation> echo =
-            trials_echo_objective(dataset, engine, options.calibration.locked, !cli->no_height_refinement);
-        options.refine_heights = echo.has_value();
+        std::optional<EchoCorrelation> echo;
+        if (!cli->no_height_refinement) echo = echo_objective_of(dataset, engine, options.calibration.locked);
         options.echo_objective = echo ? &*echo : nullptr;
         const TrialsResult result =
             run_trials(cost, mount, reference, options, on_trial, process_farm(), resume_at(cost, section++));
@@ -286,9 +285,9 @@ CommandRunner add_trials_command(CLI::App& app) {
       const ModelVariants variants = model_variants_of(dataset, cli->engine);
       if (!cli->no_model_spread) options.model_variants = &variants;
       // The noise experiment moves the clouds; the echo objective holds them as recorded.
-      const std::optional<EchoCorrelation> echo = trials_echo_objective(
-          dataset, cli->engine, options.calibration.locked, !cli->no_height_refinement && cli->experiment != "noise");
-      options.refine_heights = echo.has_value();
+      std::optional<EchoCorrelation> echo;
+      if (!cli->no_height_refinement && cli->experiment != "noise")
+        echo = echo_objective_of(dataset, cli->engine, options.calibration.locked);
       options.echo_objective = echo ? &*echo : nullptr;
       const TrialsResume resume = resume_at(cost, section);
       const TrialsResult result = cli->experiment == "noise"

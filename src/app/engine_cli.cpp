@@ -1,7 +1,5 @@
 #include "engine_cli.hpp"
 
-#include "liraco/pipeline/calibrate_dataset.hpp"
-
 #include <algorithm>
 #include <cmath>
 
@@ -89,14 +87,6 @@ nlohmann::json EngineCli::to_json() const {
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine) {
   engine.resolve();
   return build_cost_function(dataset, engine);
-}
-
-std::optional<EchoCorrelation> trials_echo_objective(const Dataset& dataset, const EngineSettings& engine,
-                                                     const std::array<bool, 6>& locked, bool on) {
-  PipelineSettings settings;
-  settings.refine_heights = on;
-  settings.calibration.locked = locked;
-  return echo_objective_of(dataset, engine, settings);
 }
 
 }  // namespace liraco::app

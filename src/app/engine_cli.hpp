@@ -2,12 +2,9 @@
 // Occupancy, preprocessing and cost options shared by the commands that evaluate the cost.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <array>
-#include <optional>
 #include <string>
 
 #include "liraco/cost/cost_function.hpp"
-#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/io/dataset.hpp"
 #include "liraco/pipeline/engine_settings.hpp"
 
@@ -33,10 +30,5 @@ struct EngineCli : EngineSettings {
 
 // Resolves the options and prepares the dataset's frames (pipeline/engine_settings); prints nothing.
 CostFunction build_cost(const Dataset& dataset, EngineCli& engine);
-
-// The dataset's echo objective for trials' height refinement (pipeline echo_objective_of), with
-// `engine` as build_cost left it; none when `on` is false or it cannot apply.
-std::optional<EchoCorrelation> trials_echo_objective(const Dataset& dataset, const EngineSettings& engine,
-                                                     const std::array<bool, 6>& locked, bool on);
 
 }  // namespace liraco::app

@@ -29,7 +29,8 @@ std::vector<float> observed_cells(const RadarSweep& sweep, int cells, int bins_p
       const int first = cell * bins_per_cell, last = std::min(sweep.num_bins, first + bins_per_cell);
       double sum = 0.0;
       for (int bin = first; bin < last; ++bin) sum += sweep.power_at(row, bin);
-      observed[static_cast<std::size_t>(row) * cells + cell] = static_cast<float>(sum / std::max(1, last - first));
+      observed[static_cast<std::size_t>(row) * cells + cell] =
+          static_cast<float>(sum / std::max(1, last - first));
     }
   return observed;
 }
@@ -43,7 +44,9 @@ void append_points(const Frame& frame, const LidarPreprocessOptions& lidar, Echo
     const LidarScan scan = preprocessed_scan(source, lidar, true, ground_removed);
     const double stamp_s = static_cast<double>(scan.time_us - first_row_us) * 1e-6;
     for (std::size_t i = 0; i < scan.size(); ++i) {
-      if (out.moving) out.time_s.push_back(static_cast<float>(stamp_s + (scan.point_time_s.empty() ? 0.0 : scan.point_time_s[i])));
+      if (out.moving)
+        out.time_s.push_back(
+            static_cast<float>(stamp_s + (scan.point_time_s.empty() ? 0.0 : scan.point_time_s[i])));
       const double r2 = double(scan.x_m[i]) * scan.x_m[i] + double(scan.y_m[i]) * scan.y_m[i] +
                         double(scan.z_m[i]) * scan.z_m[i];
       out.x_m.push_back(scan.x_m[i]);
@@ -72,8 +75,10 @@ std::vector<double> band_scales(const EchoFrame& frame, double band_m) {
   }
   for (std::size_t b = 0; b < scales.size(); ++b) {
     for (std::size_t d = 1; scales[b] == 0.0 && d < scales.size(); ++d) {
-      if (b >= d && areas[b - d].size() > 0) scales[b] = scales[b - d];
-      else if (b + d < scales.size() && areas[b + d].size() > 0) scales[b] = scales[b + d];
+      if (b >= d && areas[b - d].size() > 0)
+        scales[b] = scales[b - d];
+      else if (b + d < scales.size() && areas[b + d].size() > 0)
+        scales[b] = scales[b + d];
     }
     if (scales[b] == 0.0) scales[b] = 1.0;
   }
@@ -83,16 +88,16 @@ std::vector<double> band_scales(const EchoFrame& frame, double band_m) {
 bool echo_frame_of(const Frame& frame, const LidarPreprocessOptions& lidar, const EchoOptions& options,
                    double min_range_m, EchoFrame& out) {
   const RadarSweep& sweep = frame.radar;
-  if (sweep.num_rows < options.sectors || sweep.num_bins < options.bins_per_cell || !sweep.has_regular_azimuths())
+  if (sweep.num_rows < options.sectors || sweep.num_bins < options.bins_per_cell ||
+      !sweep.has_regular_azimuths())
     return false;
   out.rows = sweep.num_rows;
   out.bins_per_cell = options.bins_per_cell;
   out.cells = (sweep.num_bins + options.bins_per_cell - 1) / options.bins_per_cell;
   out.first_azimuth_rad = sweep.row_centre_azimuth_rad(0);
   out.azimuth_step_rad = sweep.azimuth_spacing_rad();
+  out.range = sweep.range;
   out.inverse_resolution = 1.0 / sweep.range.resolution_m;
-  out.range_offset_m = sweep.range.offset_m;
-  out.bin_centre_fraction = sweep.range.bin_centre_fraction;
   out.first_cell = out.cells;
   for (int cell = 0; cell < out.cells; ++cell) {
     const double r = range_of_cell_centre_m(sweep, cell, options.bins_per_cell);
@@ -102,7 +107,8 @@ bool echo_frame_of(const Frame& frame, const LidarPreprocessOptions& lidar, cons
   }
   if (out.last_cell < out.first_cell) return false;
   for (int cell = out.first_cell; cell <= out.last_cell; ++cell) {
-    const int band = static_cast<int>(range_of_cell_centre_m(sweep, cell, options.bins_per_cell) / options.band_m);
+    const int band =
+        static_cast<int>(range_of_cell_centre_m(sweep, cell, options.bins_per_cell) / options.band_m);
     out.band_of_cell.push_back(band);
     out.bands = std::max(out.bands, band + 1);
   }
@@ -112,7 +118,8 @@ bool echo_frame_of(const Frame& frame, const LidarPreprocessOptions& lidar, cons
                sweep.row_time_us.size() == static_cast<std::size_t>(sweep.num_rows);
   if (out.moving) {
     out.twist = {motion->vx_mps, motion->vy_mps, motion->yaw_rate_radps};
-    for (std::int64_t t : sweep.row_time_us) out.row_time_s.push_back(static_cast<float>(double(t - sweep.row_time_us.front()) * 1e-6));
+    for (std::int64_t t : sweep.row_time_us)
+      out.row_time_s.push_back(static_cast<float>(double(t - sweep.row_time_us.front()) * 1e-6));
   }
   append_points(frame, lidar, out);
   if (out.x_m.empty()) return false;
@@ -151,7 +158,8 @@ bool seen_by_its_row(const EchoFrame& frame, std::size_t i, Eigen::Vector3d& p) 
 }
 
 // The predicted power of every cell (rows x cells) at T.
-std::vector<double> predicted_cells(const EchoFrame& frame, const EchoBeam& beam, const Eigen::Isometry3d& T) {
+std::vector<double> predicted_cells(const EchoFrame& frame, const EchoBeam& beam,
+                                    const Eigen::Isometry3d& T) {
   std::vector<double> predicted(static_cast<std::size_t>(frame.rows) * frame.cells, 0.0);
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
@@ -159,7 +167,9 @@ std::vector<double> predicted_cells(const EchoFrame& frame, const EchoBeam& beam
     Eigen::Vector3d p = R * Eigen::Vector3d(frame.x_m[i], frame.y_m[i], frame.z_m[i]) + t;
     if (frame.moving && !seen_by_its_row(frame, i, p)) continue;
     const double r = std::hypot(p.x(), p.y());
-    const double bin = std::floor((r - frame.range_offset_m) * frame.inverse_resolution - frame.bin_centre_fraction + 0.5);
+    // The bin whose interval holds r, as the occupancy's band_sample finds it.
+    const double bin = std::floor((r - frame.range.offset_m) * frame.inverse_resolution -
+                                  frame.range.bin_centre_fraction + 0.5);
     if (!(bin >= 0.0)) continue;
     const int cell = static_cast<int>(bin) / frame.bins_per_cell;
     if (cell < frame.first_cell || cell > frame.last_cell) continue;
@@ -205,11 +215,15 @@ std::string EchoBeam::name() const {
 }
 
 void EchoOptions::validate() const {
-  if (!(beam.fwhm_deg > 0.05 && beam.fwhm_deg <= 20.0)) throw std::invalid_argument("echo beam width must be 0.05 to 20 deg");
+  if (!(beam.fwhm_deg > 0.05 && beam.fwhm_deg <= 20.0))
+    throw std::invalid_argument("echo beam width must be 0.05 to 20 deg");
   if (!(std::abs(beam.tilt_deg) <= 5.0)) throw std::invalid_argument("echo beam tilt must be within +-5 deg");
-  if (bins_per_cell < 1 || bins_per_cell > 64) throw std::invalid_argument("echo bins per cell must be 1 to 64");
-  if (!(max_range_m > 1.0 && max_range_m <= 1000.0)) throw std::invalid_argument("echo maximum range must be 1 to 1000 m");
-  if (!(band_m >= 1.0 && band_m <= 1000.0)) throw std::invalid_argument("echo range band must be 1 to 1000 m");
+  if (bins_per_cell < 1 || bins_per_cell > 64)
+    throw std::invalid_argument("echo bins per cell must be 1 to 64");
+  if (!(max_range_m > 1.0 && max_range_m <= 1000.0))
+    throw std::invalid_argument("echo maximum range must be 1 to 1000 m");
+  if (!(band_m >= 1.0 && band_m <= 1000.0))
+    throw std::invalid_argument("echo range band must be 1 to 1000 m");
   if (sectors < 2 || sectors > 64) throw std::invalid_argument("echo sectors must be 2 to 64");
   if (num_threads < 0 || num_threads > kMaxThreads) throw std::invalid_argument("echo threads out of range");
 }
@@ -227,14 +241,17 @@ EchoCorrelation EchoCorrelation::build(const Dataset& dataset, const LidarPrepro
   });
   auto held = std::make_shared<std::vector<EchoFrame>>();
   for (std::size_t k = 0; k < frames.size(); ++k)
-    if (kept[k]) held->push_back(std::move(frames[k]));
-    else ++out.skipped_;
+    if (kept[k])
+      held->push_back(std::move(frames[k]));
+    else
+      ++out.skipped_;
   for (const EchoFrame& frame : *held) out.bands_ = std::max(out.bands_, frame.bands);
   out.frames_ = std::move(held);
   return out;
 }
 
-std::vector<EchoMoments> EchoCorrelation::unit_moments(const EchoFrame& frame, const Eigen::Isometry3d& T) const {
+std::vector<EchoMoments> EchoCorrelation::unit_moments(const EchoFrame& frame,
+                                                       const Eigen::Isometry3d& T) const {
   const std::vector<double> predicted = predicted_cells(frame, options_.beam, T);
   const std::vector<double>& scales = frame.band_scale;
   const int sectors = options_.sectors;
@@ -245,7 +262,8 @@ std::vector<EchoMoments> EchoCorrelation::unit_moments(const EchoFrame& frame, c
       const int band = frame.band_of_cell[cell - frame.first_cell];
       const double scale = scales[static_cast<std::size_t>(band)];
       const std::size_t at = static_cast<std::size_t>(row) * frame.cells + cell;
-      units[static_cast<std::size_t>(sector * bands_ + band)].add(std::log1p(predicted[at] / scale), frame.observed[at]);
+      units[static_cast<std::size_t>(sector * bands_ + band)].add(std::log1p(predicted[at] / scale),
+                                                                  frame.observed[at]);
     }
   }
   return units;
@@ -254,7 +272,8 @@ std::vector<EchoMoments> EchoCorrelation::unit_moments(const EchoFrame& frame, c
 EchoSums EchoCorrelation::sums(const Eigen::Isometry3d& T) const {
   const std::vector<EchoFrame>& frames = *frames_;
   std::vector<std::vector<EchoMoments>> per_frame(frames.size());
-  parallel_for_each(frames.size(), options_.num_threads, [&](std::size_t k) { per_frame[k] = unit_moments(frames[k], T); });
+  parallel_for_each(frames.size(), options_.num_threads,
+                    [&](std::size_t k) { per_frame[k] = unit_moments(frames[k], T); });
   // Moments add over sweeps: each unit pools every sweep's cells (in frame order, so any
   // number of threads gives the same sums).
   std::vector<EchoMoments> units(static_cast<std::size_t>(options_.sectors * bands_));

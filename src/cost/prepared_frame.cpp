@@ -44,7 +44,8 @@ void append_deskew(const LidarScan& scan, const EgoMotion& motion, PreparedFrame
 
 void append_cropped(const LidarScan& source, const LidarPreprocessOptions& options, const EgoMotion* deskew_motion,
                     PreparedFrame& out) {
-  const LidarScan scan = preprocessed_scan(source, options, options.beam_density_weighting, out.ground_points_removed);
+  const LidarScan scan =
+      preprocessed_scan(source, options, options.beam_density_weighting, out.ground_points_removed);
   if (deskew_motion) append_deskew(scan, *deskew_motion, out);
   out.x_m.insert(out.x_m.end(), scan.x_m.begin(), scan.x_m.end());
   out.y_m.insert(out.y_m.end(), scan.y_m.begin(), scan.y_m.end());

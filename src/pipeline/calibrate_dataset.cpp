@@ -177,8 +177,7 @@ void adopt_heights(const CostFunction& cost, const MountRotation& mount, const E
   for (std::size_t i = 0; i < heights.parameters.size(); ++i) {
     const std::size_t k = static_cast<std::size_t>(heights.parameters[i]);
     report.result.xi[k] = heights.xi[k];
-    const double resampling = heights.uncertainty.data_sigma.empty() ? heights.uncertainty.sigma[i]
-                                                                     : heights.uncertainty.data_sigma[i];
+    const double resampling = heights.resampling_sigma[k];
     const double model = std::hypot(heights.model_sigma[k], heights.extra_sigma[k]);
     r.sigma[k] = heights.sigma[k];
     r.resampling_sigma[k] = resampling;
@@ -186,7 +185,8 @@ void adopt_heights(const CostFunction& cost, const MountRotation& mount, const E
     r.curvature_sigma[k] = heights.uncertainty.sigma[i];
     r.start_spread[k] = 0.0;
     r.profile_half_width[k] = 0.0;
-    r.poorly_constrained[k] = !(r.sigma[k] <= (xi_param_is_angle(static_cast<int>(k)) ? thresholds.sigma_deg : thresholds.sigma_m));
+    r.poorly_constrained[k] =
+        !(r.sigma[k] <= (xi_param_is_angle(static_cast<int>(k)) ? thresholds.sigma_deg : thresholds.sigma_m));
     r.limited_by[k] = resampling >= model ? SigmaSource::kData : SigmaSource::kSensorModel;
   }
   report.result.objective = cost.objective(T_from_xi(report.result.xi, mount));
@@ -206,10 +206,11 @@ void refine_heights_of(const CostFunction& cost, const MountRotation& mount, con
     report.heights_skipped = "no sweep with a regular azimuth grid and LiDAR points";
   }
   if (!report.heights_skipped.empty()) return;
-  announce(settings, "roll, pitch and t_z on the echo objective (" + std::to_string(echo->frames()) + " sweeps)");
+  announce(settings,
+           "roll, pitch and t_z on the echo objective (" + std::to_string(echo->frames()) + " sweeps)");
   adopt_heights(cost, mount,
-                refine_heights(*echo, mount, report.result.xi, settings.calibration.locked, extra_height_sigma(report),
-                               settings.echo_refinement),
+                refine_heights(*echo, mount, report.result.xi, settings.calibration.locked,
+                               extra_height_sigma(report), settings.echo_refinement),
                 report);
 }
 
@@ -238,9 +239,9 @@ void PipelineSettings::validate_with(const EngineSettings& engine) const {
 }
 
 std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
-                                                 const PipelineSettings& settings) {
-  if (!settings.refine_heights || echo_parameters(settings.calibration.locked).empty()) return std::nullopt;
-  EchoOptions options = settings.echo;
+                                                 const std::array<bool, 6>& locked, const EchoOptions& echo) {
+  if (echo_parameters(locked).empty()) return std::nullopt;
+  EchoOptions options = echo;
   options.num_threads = engine.cost.num_threads;
   return EchoCorrelation::build(dataset, engine.prepare.lidar, options);
 }
@@ -329,9 +330,13 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
   if (report.range_offset_m) shifted = std::make_shared<const Dataset>(with_range_offset(dataset, report.range_offset_m->estimate));
   const ModelVariants variants = model_variants_of(shifted ? *shifted : dataset, out.engine);
   report_uncertainty_of(out.cost, mount, settings, &variants, report);
-  if (settings.refine_heights) announce(settings, "preparing the echo objective");
-  const std::optional<EchoCorrelation> echo = echo_objective_of(shifted ? *shifted : dataset, out.engine, settings);
-  refine_heights_of(out.cost, mount, settings, echo ? &*echo : settings.echo_objective, report);
+  std::optional<EchoCorrelation> echo;
+  if (settings.refine_heights && !echo_parameters(settings.calibration.locked).empty()) {
+    announce(settings, "preparing the echo objective");
+    echo = echo_objective_of(shifted ? *shifted : dataset, out.engine, settings.calibration.locked,
+                             settings.echo);
+  }
+  refine_heights_of(out.cost, mount, settings, echo ? &*echo : nullptr, report);
   if (!settings.prior.empty()) apply_prior(out.cost, mount, settings, report);
   report.seconds = seconds_since(start);
   return out;

@@ -42,11 +42,12 @@ nlohmann::json heights_json(const CalibrationReport& report) {
   }
   const EchoRefinement& h = *report.heights;
   out["objective"] = "echo";
-  out["method"] = "roll, pitch and t_z refined from the search's estimate on the echo objective (radar power predicted from "
-                  "the LiDAR points' surfaces under a Gaussian elevation beam, correlated with the image per azimuth sector "
-                  "and range band), yaw and t_x / t_y held. sigma = sqrt(resampling_sigma^2 + model_sigma^2 + extra_sigma^2): "
-                  "resampling over the azimuth sectors, the largest move under the beam variants, and the antenna tilt and "
-                  "ring terms of the search's model spread";
+  out["method"] =
+      "roll, pitch and t_z refined from the search's estimate on the echo objective (radar power "
+      "predicted from the LiDAR points' surfaces under a Gaussian elevation beam, correlated with the "
+      "image per azimuth sector and range band), yaw and t_x / t_y held. sigma = sqrt(resampling_sigma^2 "
+      "+ model_sigma^2 + extra_sigma^2): resampling over the azimuth sectors, the largest move under the "
+      "beam variants, and the antenna tilt and ring terms of the search's model spread";
   nlohmann::json names = nlohmann::json::array();
   for (int p : h.parameters) names.push_back(kXiNames[p]);
   out["parameters"] = names;
@@ -57,12 +58,8 @@ nlohmann::json heights_json(const CalibrationReport& report) {
   out["sweeps"] = h.frames;
   out["lidar_points"] = h.points;
   out["evaluations"] = h.evaluations;
-  std::array<double, 6> resampling{};
-  for (std::size_t i = 0; i < h.parameters.size(); ++i)
-    resampling[static_cast<std::size_t>(h.parameters[i])] =
-        h.uncertainty.data_sigma.empty() ? h.uncertainty.sigma[i] : h.uncertainty.data_sigma[i];
   out["sigma"] = per_parameter(h.parameters, h.sigma);
-  out["resampling_sigma"] = per_parameter(h.parameters, resampling);
+  out["resampling_sigma"] = per_parameter(h.parameters, h.resampling_sigma);
   out["model_sigma"] = per_parameter(h.parameters, h.model_sigma);
   out["extra_sigma"] = per_parameter(h.parameters, h.extra_sigma);
   out["resampled_units"] = h.uncertainty.units;

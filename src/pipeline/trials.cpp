@@ -32,7 +32,7 @@ std::vector<double> run_one(const CostFunction& cost, const MountRotation& mount
   settings.prior = options.prior;
   settings.antenna_tilt_sigma_deg = options.antenna_tilt_sigma_deg;
   settings.certify = options.certify;
-  settings.refine_heights = options.refine_heights;
+  settings.refine_heights = options.echo_objective != nullptr;
   settings.echo_objective = options.echo_objective;
   const CalibrationReport report = calibrate_cost(cost, mount, start, settings, variants);
   std::vector<double> packed;

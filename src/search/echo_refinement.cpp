@@ -1,10 +1,9 @@
 #include "liraco/search/echo_refinement.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 
 namespace liraco {
@@ -43,8 +42,9 @@ double negative_echo(const std::vector<double>& x, std::vector<double>&, void* d
 }
 
 // BOBYQA from `start` within the bounds around it; the best point seen.
-Xi maximise(const EchoCorrelation& echo, const MountRotation& mount, const Xi& start, const std::vector<int>& parameters,
-            const EchoRefinementOptions& options, double& objective, int& evaluations) {
+Xi maximise(const EchoCorrelation& echo, const MountRotation& mount, const Xi& start,
+            const std::vector<int>& parameters, const EchoRefinementOptions& options, double& objective,
+            int& evaluations) {
   EchoProblem problem{&echo, &mount, start, parameters};
   problem.value(start);
   std::vector<double> x, lower, upper, step, xtol;
@@ -75,45 +75,33 @@ Xi maximise(const EchoCorrelation& echo, const MountRotation& mount, const Xi& s
   return problem.best_xi;
 }
 
-// The central composite design (axial +-s, +-2s; corner pairs +-s) around xi, fitted with the
-// sectors' shares as the resampled units.
+// The central composite design around xi at the refinement's steps, fitted with the sectors'
+// shares as the resampled units.
 Uncertainty echo_uncertainty(const EchoCorrelation& echo, const MountRotation& mount, const Xi& xi,
-                             const std::vector<int>& parameters, const EchoRefinementOptions& options, int& evaluations) {
+                             const std::vector<int>& parameters, const EchoRefinementOptions& options,
+                             int& evaluations) {
   const int n = static_cast<int>(parameters.size());
-  std::vector<Eigen::VectorXd> offsets{Eigen::VectorXd::Zero(n)};
   std::vector<double> steps;
   for (int p : parameters) steps.push_back(xi_param_is_angle(p) ? options.step_deg : options.step_m);
-  for (int i = 0; i < n; ++i)
-    for (double m : {-2.0, -1.0, 1.0, 2.0}) {
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-      d(i) = m * steps[static_cast<std::size_t>(i)];
-      offsets.push_back(d);
-    }
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (double a : {-1.0, 1.0})
-        for (double b : {-1.0, 1.0}) {
-          Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-          d(i) = a * steps[static_cast<std::size_t>(i)];
-          d(j) = b * steps[static_cast<std::size_t>(j)];
-          offsets.push_back(d);
-        }
+  const std::vector<Eigen::VectorXd> offsets = central_composite_design(steps);
   std::vector<double> values;
   Eigen::MatrixXd shares(static_cast<Eigen::Index>(offsets.size()), echo.options().sectors);
   const EchoSums reference = echo.sums(T_from_xi(xi, mount));
   for (std::size_t s = 0; s < offsets.size(); ++s) {
     Xi at = xi;
-    for (int i = 0; i < n; ++i) at[static_cast<std::size_t>(parameters[static_cast<std::size_t>(i)])] += offsets[s](i);
+    for (int i = 0; i < n; ++i)
+      at[static_cast<std::size_t>(parameters[static_cast<std::size_t>(i)])] += offsets[s](i);
     const EchoSums sums = echo.sums(T_from_xi(at, mount));
     const std::vector<double> sector = sums.linearised_shares(reference);
-    for (std::size_t c = 0; c < sector.size(); ++c) shares(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(c)) = sector[c];
+    for (std::size_t c = 0; c < sector.size(); ++c)
+      shares(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(c)) = sector[c];
     values.push_back(sums.objective());
     ++evaluations;
   }
   return fit_uncertainty(parameters, offsets, values, ConstraintThresholds{}, shares);
 }
 
-const std::vector<EchoBeam> beam_variants(const EchoBeam& beam) {
+std::vector<EchoBeam> beam_variants(const EchoBeam& beam) {
   EchoBeam narrow = beam, wide = beam, flat = beam;
   narrow.fwhm_deg = beam.fwhm_deg * 0.78;
   wide.fwhm_deg = beam.fwhm_deg * 1.33;
@@ -155,7 +143,8 @@ EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& 
   out.uncertainty = echo_uncertainty(echo, mount, out.xi, out.parameters, options, out.evaluations);
   for (const EchoBeam& beam : beam_variants(echo.options().beam)) {
     EchoVariantFit fit{beam, {}, 0.0};
-    fit.xi = maximise(echo.with_beam(beam), mount, out.xi, out.parameters, options, fit.objective, out.evaluations);
+    fit.xi = maximise(echo.with_beam(beam), mount, out.xi, out.parameters, options, fit.objective,
+                      out.evaluations);
     for (int p : out.parameters) {
       const std::size_t k = static_cast<std::size_t>(p);
       out.model_sigma[k] = std::max(out.model_sigma[k], std::abs(fit.xi[k] - out.xi[k]));
@@ -164,10 +153,12 @@ EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& 
   }
   for (std::size_t i = 0; i < out.parameters.size(); ++i) {
     const std::size_t k = static_cast<std::size_t>(out.parameters[i]);
-    const double resampling = out.uncertainty.data_sigma.empty() ? out.uncertainty.sigma[i] : out.uncertainty.data_sigma[i];
-    out.sigma[k] = std::isfinite(resampling) ? std::sqrt(resampling * resampling + out.model_sigma[k] * out.model_sigma[k] +
-                                                         extra_sigma[k] * extra_sigma[k])
-                                             : kInfinity;
+    const double resampling = out.resampling_sigma[k] =
+        out.uncertainty.data_sigma.empty() ? out.uncertainty.sigma[i] : out.uncertainty.data_sigma[i];
+    out.sigma[k] = std::isfinite(resampling)
+                       ? std::sqrt(resampling * resampling + out.model_sigma[k] * out.model_sigma[k] +
+                                   extra_sigma[k] * extra_sigma[k])
+                       : kInfinity;
   }
   return out;
 }

@@ -152,20 +152,13 @@ double adaptive_step(const ExtrinsicObjective& cost, const MountRotation& mount,
 
 }  // namespace
 
-Uncertainty estimate_uncertainty(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
-                                 const std::vector<int>& parameters, double step_deg, double step_m,
-                                 const ConstraintThresholds& thresholds) {
-  const int n = static_cast<int>(parameters.size());
-  std::vector<Eigen::VectorXd> offsets;
-  offsets.push_back(Eigen::VectorXd::Zero(n));
-  const double peak = cost.objective(T_from_xi(xi, mount));
-  std::vector<double> steps;
-  for (int p : parameters) steps.push_back(adaptive_step(cost, mount, xi, p, xi_param_is_angle(p) ? step_deg : step_m, peak));
-  auto step_of = [&](int i) { return steps[static_cast<std::size_t>(i)]; };
+std::vector<Eigen::VectorXd> central_composite_design(const std::vector<double>& steps) {
+  const int n = static_cast<int>(steps.size());
+  std::vector<Eigen::VectorXd> offsets{Eigen::VectorXd::Zero(n)};
   for (int i = 0; i < n; ++i)
     for (double f : {-2.0, -1.0, 1.0, 2.0}) {
       Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-      d(i) = f * step_of(i);
+      d(i) = f * steps[static_cast<std::size_t>(i)];
       offsets.push_back(d);
     }
   for (int i = 0; i < n; ++i)
@@ -173,10 +166,22 @@ Uncertainty estimate_uncertainty(const ExtrinsicObjective& cost, const MountRota
       for (double fi : {-1.0, 1.0})
         for (double fj : {-1.0, 1.0}) {
           Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-          d(i) = fi * step_of(i);
-          d(j) = fj * step_of(j);
+          d(i) = fi * steps[static_cast<std::size_t>(i)];
+          d(j) = fj * steps[static_cast<std::size_t>(j)];
           offsets.push_back(d);
         }
+  return offsets;
+}
+
+Uncertainty estimate_uncertainty(const ExtrinsicObjective& cost, const MountRotation& mount, const Xi& xi,
+                                 const std::vector<int>& parameters, double step_deg, double step_m,
+                                 const ConstraintThresholds& thresholds) {
+  const int n = static_cast<int>(parameters.size());
+  const double peak = cost.objective(T_from_xi(xi, mount));
+  std::vector<double> steps;
+  for (int p : parameters)
+    steps.push_back(adaptive_step(cost, mount, xi, p, xi_param_is_angle(p) ? step_deg : step_m, peak));
+  const std::vector<Eigen::VectorXd> offsets = central_composite_design(steps);
   // The resampled units: sweeps, or with fewer than kMinSweepUnits of them, sectors of each sweep.
   const std::vector<std::size_t> sweep = cost.sweep_of_frame();
   const std::size_t sweeps = sweep.empty() ? 0 : *std::max_element(sweep.begin(), sweep.end()) + 1;

@@ -6,10 +6,10 @@
 // elevation spacing), and returns radar power in proportion to that area times the beam's power
 // pattern at its elevation in the radar frame. Per radar cell (a row by `bins_per_cell` range
 // bins) the predicted power is the sum over the points in it; the objective is the Pearson
-// correlation between log(1 + predicted / a point's median area at that range) and the image's pixels (mean over the
-// cell's bins), formed per unit (azimuth sector x range band, pooled over sweeps) so that the receiver's
-// range-dependent gain, its log compression and the scene's overall reflectivity do not enter,
-// and averaged over the units weighted by their predicted signal (the sum of that logarithm).
+// correlation between log(1 + predicted / a point's median area at that range) and the image's pixels (mean
+// over the cell's bins), formed per unit (azimuth sector x range band, pooled over sweeps) so that the
+// receiver's range-dependent gain, its log compression and the scene's overall reflectivity do not enter, and
+// averaged over the units weighted by their predicted signal (the sum of that logarithm).
 //
 // The hard band of phi / coverage counts what lies within +-0.9 deg and nothing beyond, so the
 // radar's real elevation tails pull their height parameters towards object tops; here every
@@ -52,13 +52,15 @@ struct EchoFrame {
   std::vector<float> x_m, y_m, z_m, area;  // LiDAR frame; area: range^2 x the ring's spacing
   int rows = 0, cells = 0;
   double first_azimuth_rad = 0.0, azimuth_step_rad = 0.0;
-  double inverse_resolution = 0.0, range_offset_m = 0.0, bin_centre_fraction = 0.0;
+  RangeReading range;
+  double inverse_resolution = 0.0;  // 1 / range.resolution_m
   int bins_per_cell = 1;
-  int first_cell = 0, last_cell = -1;  // the cells scored: past the dataset's minimum range, within max_range_m
-  std::vector<int> band_of_cell;       // per scored cell, from first_cell
+  int first_cell = 0,
+      last_cell = -1;             // the cells scored: past the dataset's minimum range, within max_range_m
+  std::vector<int> band_of_cell;  // per scored cell, from first_cell
   int bands = 0;
-  std::vector<double> band_scale;      // per band: the median area of its points
-  std::vector<float> observed;         // rows x cells, mean pixel
+  std::vector<double> band_scale;  // per band: the median area of its points
+  std::vector<float> observed;     // rows x cells, mean pixel
   // A moving sweep: its planar twist, each point's firing time and each row's, from the first
   // row [s]. A point is scored where the radar was when the row that looks at it fired.
   bool moving = false;
@@ -88,7 +90,8 @@ class EchoCorrelation {
  public:
   // The dataset's frames, each sweep with its LiDAR scans cropped and ground-removed as `lidar`
   // says. Sweeps whose rows are not a regular azimuth grid are left out (`skipped`).
-  static EchoCorrelation build(const Dataset& dataset, const LidarPreprocessOptions& lidar, const EchoOptions& options);
+  static EchoCorrelation build(const Dataset& dataset, const LidarPreprocessOptions& lidar,
+                               const EchoOptions& options);
 
   // The objective at T_radar_lidar: the signal-weighted mean of the units' correlations.
   double evaluate(const Eigen::Isometry3d& T_radar_lidar) const;

@@ -22,8 +22,8 @@
 #include "liraco/pipeline/engine_settings.hpp"
 #include "liraco/pipeline/time_offset_observability.hpp"
 #include "liraco/search/branch_and_bound.hpp"
-#include "liraco/search/echo_refinement.hpp"
 #include "liraco/search/calibration.hpp"
+#include "liraco/search/echo_refinement.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
@@ -49,7 +49,7 @@ struct PipelineSettings {
   std::string time_offset_grid;        // "RANGE_MS:STEP_MS" around the engine's; empty: not estimated
   std::optional<CertifyOptions> certify;  // given: certify the optimum over the search box (phi only)
   // The height refinement: on (calibrate_dataset builds the echo objective from the dataset;
-  // calibrate_cost needs `echo`), its objective's beam and its optimiser.
+  // calibrate_cost needs `echo_objective`), its objective's beam and its optimiser.
   bool refine_heights = true;
   EchoOptions echo;
   EchoRefinementOptions echo_refinement;
@@ -108,10 +108,11 @@ DatasetCalibration calibrate_dataset(const Dataset& dataset, const EngineSetting
                                      const Xi& initial, const PipelineSettings& settings);
 
 // The echo objective of the dataset for the height refinement, as calibrate_dataset builds it
-// (the engine's LiDAR preprocessing and threads): none when the refinement is off or roll,
-// pitch and t_z are all locked.
+// (the engine's LiDAR preprocessing and threads): none when roll, pitch and t_z are all locked.
+// trials and study hand it to each trial (TrialsOptions::echo_objective).
 std::optional<EchoCorrelation> echo_objective_of(const Dataset& dataset, const EngineSettings& engine,
-                                                 const PipelineSettings& settings);
+                                                 const std::array<bool, 6>& locked,
+                                                 const EchoOptions& echo = {});
 
 // The same dataset with every sweep's radar range offset replaced.
 Dataset with_range_offset(const Dataset& dataset, double offset_m);

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/io/task_checkpoint.hpp"
 #include "liraco/search/branch_and_bound.hpp"
-#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/model_spread.hpp"
 #include "liraco/search/prior.hpp"
@@ -31,8 +31,7 @@ struct TrialsOptions {
   // trial's sigma, as calibrate has it; null: none. The noise experiment never uses them (its
   // clouds are moved, the variants' are not).
   const ModelVariants* model_variants = nullptr;
-  // The height refinement as calibrate has it (echo_objective_of the dataset); null or off: none.
-  bool refine_heights = true;
+  // The height refinement as calibrate has it (echo_objective_of the dataset); null: none.
   const EchoCorrelation* echo_objective = nullptr;
   GaussianPrior prior;  // given: each trial's end is the MAP with it, as calibrate --prior
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;

@@ -44,6 +44,8 @@ struct EchoRefinement {
   Xi start_xi{}, xi{};
   double start_objective = 0.0, objective = 0.0;
   Uncertainty uncertainty;  // curvature and the resampling over sectors at xi
+  // Per xi entry: the resampling sigma (the curvature's where no resampling could be formed).
+  std::array<double, 6> resampling_sigma{};
   std::vector<EchoVariantFit> variants;
   std::array<double, 6> model_sigma{};  // the largest |variant optimum - xi|
   std::array<double, 6> extra_sigma{};  // as given

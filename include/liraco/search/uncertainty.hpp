@@ -61,6 +61,10 @@ Uncertainty fit_uncertainty(const std::vector<int>& parameters, const std::vecto
                             const std::vector<double>& values, const ConstraintThresholds& thresholds = {},
                             const Eigen::MatrixXd& sweep_shares = {});
 
+// The offsets of a central composite design with these steps per parameter: the centre, then
+// each axis at -2, -1, +1, +2 steps, then each pair's four corners at +-1 step.
+std::vector<Eigen::VectorXd> central_composite_design(const std::vector<double>& steps);
+
 // Samples the cost on a central composite design around xi (axial +-s, +-2s, and +-s corner
 // pairs) over the free parameters and fits it. Each parameter's s is the smallest of
 // step/8 .. 4 step (doubling; step = step_deg or step_m) at which the cost drops by 2%.
