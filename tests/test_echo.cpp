@@ -8,6 +8,7 @@
 
 #include "liraco/cost/echo_correlation.hpp"
 #include "liraco/geometry/rotation.hpp"
+#include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/search/echo_refinement.hpp"
 
 namespace liraco {
@@ -257,6 +258,29 @@ TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   EXPECT_EQ(locked.parameters, std::vector<int>{1});
   EXPECT_EQ(locked.xi[0], start[0]);
   EXPECT_EQ(locked.xi[5], start[5]);
+}
+
+TEST(EchoRefinement, ThePriorCorrelatesRefinedParametersAsTheRefinementsResamplingSays) {
+  CalibrationReport report;
+  report.uncertainty.parameters = {0, 1, 2, 3, 4, 5};
+  report.uncertainty.data_covariance = Eigen::MatrixXd::Identity(6, 6);
+  report.uncertainty.data_covariance(0, 3) = report.uncertainty.data_covariance(3, 0) = 0.9;   // roll, t_x
+  report.uncertainty.data_covariance(2, 4) = report.uncertainty.data_covariance(4, 2) = -0.5;  // yaw, t_y
+  EXPECT_NEAR(estimate_correlation(report)(0, 3), 0.9, 1e-12);
+
+  EchoRefinement heights;
+  heights.parameters = {0, 1, 5};
+  heights.uncertainty.parameters = heights.parameters;
+  heights.uncertainty.data_covariance = Eigen::Matrix3d{{4.0, 1.0, 0.0}, {1.0, 1.0, 0.0}, {0.0, 0.0, 9.0}};
+  report.heights = heights;
+  const Eigen::MatrixXd c = estimate_correlation(report);
+  EXPECT_NEAR(c(0, 1), 0.5, 1e-12);  // 1 / sqrt(4 * 1)
+  EXPECT_NEAR(c(1, 0), 0.5, 1e-12);
+  EXPECT_EQ(c(0, 3), 0.0);  // the search's roll-t_x correlation is not the refined roll's
+  EXPECT_EQ(c(3, 0), 0.0);
+  EXPECT_EQ(c(0, 5), 0.0);
+  EXPECT_NEAR(c(2, 4), -0.5, 1e-12);  // the held parameters keep the search's
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(c(k, k), 1.0);
 }
 
 }  // namespace

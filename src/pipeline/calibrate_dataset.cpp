@@ -96,23 +96,20 @@ void certify_estimate(const CostFunction& cost, const MountRotation& mount, cons
   report.certified = std::move(certified);
 }
 
-// The correlation of the estimate's parameters from the resampling covariance (identity where
-// there is none).
-Eigen::MatrixXd estimate_correlation(const Uncertainty& u) {
-  Eigen::MatrixXd correlation = Eigen::MatrixXd::Identity(6, 6);
+// The correlation of the parameters in one resampling covariance, into `correlation`'s entries.
+void add_correlation(const Uncertainty& u, Eigen::MatrixXd& correlation) {
   const Eigen::MatrixXd& c = u.data_covariance;
-  if (c.rows() != static_cast<Eigen::Index>(u.parameters.size())) return correlation;
+  if (c.rows() != static_cast<Eigen::Index>(u.parameters.size())) return;
   for (Eigen::Index a = 0; a < c.rows(); ++a)
     for (Eigen::Index b = 0; b < c.rows(); ++b)
       if (a != b && c(a, a) > 0.0 && c(b, b) > 0.0)
         correlation(u.parameters[a], u.parameters[b]) = c(a, b) / std::sqrt(c(a, a) * c(b, b));
-  return correlation;
 }
 
 // The MAP with the prior replaces the estimate; its posterior sigma the reported one.
 void apply_prior(const CostFunction& cost, const MountRotation& mount, const PipelineSettings& settings,
                  CalibrationReport& report) {
-  const PriorFusion fused = fuse_prior(report.result.xi, report.reported.sigma, estimate_correlation(report.uncertainty),
+  const PriorFusion fused = fuse_prior(report.result.xi, report.reported.sigma, estimate_correlation(report),
                                        settings.calibration.locked, settings.prior);
   report.prior = fused;
   report.result.xi = fused.map_xi;
@@ -219,6 +216,17 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd estimate_correlation(const CalibrationReport& report) {
+  Eigen::MatrixXd correlation = Eigen::MatrixXd::Identity(6, 6);
+  add_correlation(report.uncertainty, correlation);
+  if (!report.heights) return correlation;
+  for (int k : report.heights->parameters)
+    for (int j = 0; j < 6; ++j)
+      if (j != k) correlation(k, j) = correlation(j, k) = 0.0;
+  add_correlation(report.heights->uncertainty, correlation);
+  return correlation;
+}
 
 void PipelineSettings::validate() const {
   calibration.validate();

@@ -92,6 +92,12 @@ struct CalibrationReport {
   double seconds = 0.0;
 };
 
+// The correlation of the estimate's six parameters, which a prior's fusion uses (identity where
+// no resampling was formed): the main search's resampling covariance, but for the parameters the
+// height refinement replaced, correlated as its own resampling says among themselves and not at
+// all with the ones it held.
+Eigen::MatrixXd estimate_correlation(const CalibrationReport& report);
+
 // The search and the uncertainty on a prepared cost (no offsets: they need the dataset).
 // `variants` (may be null: no model spread) as model_variants_of(dataset, engine) gives them.
 CalibrationReport calibrate_cost(const CostFunction& cost, const MountRotation& mount, const Xi& initial,
