@@ -327,6 +327,8 @@ PYBIND11_MODULE(liraco, m) {
         out["end_xi"] = xi_rows(r.ends);
         out["truth_xi"] = xi_rows(r.truths);
         out["reported_sigma"] = xi_rows(r.reported_sigma);
+        out["search_end_xi"] = xi_rows(r.search_ends);
+        out["search_sigma"] = xi_rows(r.search_sigma);
         out["objective_start"] = array_of(r.objective_start, {static_cast<py::ssize_t>(r.objective_start.size())});
         out["objective_end"] = array_of(r.objective_end, {static_cast<py::ssize_t>(r.objective_end.size())});
         out["trial_seed"] = array_of(r.seeds, {static_cast<py::ssize_t>(r.seeds.size())});

@@ -21,6 +21,10 @@ void write_trials_result(Hdf5File& file, const std::string& group, const TrialsR
   file.create_int64_dataset(group + "/trial_seed", {n});
   file.write_int64_row(group + "/trial_seed", 0, std::vector<std::int64_t>(r.seeds.begin(), r.seeds.end()));
   if (!r.reported_sigma.empty()) write_matrix("/reported_sigma", r.reported_sigma);
+  if (!r.search_ends.empty()) {
+    write_matrix("/search_end_xi", r.search_ends);
+    write_matrix("/search_sigma", r.search_sigma);
+  }
   std::vector<double> success;
   for (bool s : r.success) success.push_back(s ? 1.0 : 0.0);
   write_vector("/success", success);

@@ -1,14 +1,14 @@
 #include "liraco/pipeline/trials.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
-#include <bit>
 #include <stdexcept>
-
-#include <Eigen/Geometry>
+#include <utility>
 
 #include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"
@@ -18,8 +18,16 @@ namespace liraco {
 namespace {
 
 // One trial as a task's result: start, truth, end, the two objectives, evaluations, seed (its
-// bits), reported sigma, then whether certified and the certificate's six figures.
-constexpr std::size_t kTrialValues = 35;
+// bits), reported sigma, whether certified and the certificate's six figures, then the main
+// search's own estimate and sigma.
+constexpr std::size_t kTrialValues = 47;
+
+// The main search's estimate and sigma, before the height refinement and the prior replaced any.
+std::pair<Xi, Xi> search_estimate(const CalibrationReport& report) {
+  if (report.heights && report.band_reported) return {report.heights->start_xi, report.band_reported->sigma};
+  if (report.prior) return {report.prior->data_xi, report.prior->data_sigma};
+  return {report.result.xi, report.reported.sigma};
+}
 
 // Calibrates one trial exactly as `liraco calibrate` would from its guess (its own seed for the
 // random starts).
@@ -47,6 +55,8 @@ std::vector<double> run_one(const CostFunction& cost, const MountRotation& mount
   for (double value : {c ? c->certificate.gap : 0.0, c ? c->search_gap : 0.0, c ? c->search_shortfall : 0.0,
                        c ? c->certificate.best : 0.0, c && c->adopted ? 1.0 : 0.0, c && c->search_within_gap ? 1.0 : 0.0})
     packed.push_back(value);
+  const auto [search_xi, search_sigma] = search_estimate(report);
+  for (const Xi* xi : {&search_xi, &search_sigma}) packed.insert(packed.end(), xi->begin(), xi->end());
   return packed;
 }
 
@@ -66,6 +76,8 @@ void append_trial(TrialsResult& result, const std::vector<double>& packed) {
   result.evaluations.push_back(static_cast<int>(packed[20]));
   result.seeds.push_back(std::bit_cast<std::uint64_t>(packed[21]));
   result.reported_sigma.push_back(xi_at(packed, 22));
+  result.search_ends.push_back(xi_at(packed, 35));
+  result.search_sigma.push_back(xi_at(packed, 41));
   if (packed[28] == 0.0) return;
   result.certified_gap.push_back(packed[29]);
   result.search_gap.push_back(packed[30]);

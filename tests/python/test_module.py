@@ -113,6 +113,10 @@ def test_trials_equal_the_cli_trials(simulated, tmp_path):
         assert np.array_equal(result["start_xi"], f["start_xi"][...])
         assert np.array_equal(result["end_xi"], f["end_xi"][...])
         assert np.array_equal(result["trial_seed"], f["trial_seed"][...])
+        assert np.array_equal(result["search_end_xi"], f["search_end_xi"][...])
+        assert np.array_equal(result["search_sigma"], f["search_sigma"][...])
+    # Roll, pitch and t_z locked: nothing refined them, the search's estimate is the end.
+    assert np.array_equal(result["search_end_xi"], result["end_xi"])
 
 
 def test_the_convexity_study_example_runs(simulated, tmp_path):

@@ -46,6 +46,9 @@ struct TrialsResult {
   std::vector<int> evaluations;
   std::vector<std::uint64_t> seeds;  // of each trial's random starts (trial_seed)
   std::vector<Xi> reported_sigma;  // what calibrate would report per trial (reported_uncertainty.hpp); 0: locked
+  // The main search's own estimate and sigma per trial, before the height refinement (and a
+  // prior) replaced roll, pitch and t_z: the same as ends / reported_sigma where neither ran.
+  std::vector<Xi> search_ends, search_sigma;
   std::vector<bool> success;  // against the reference, free parameters only
   // With certify: per trial the certified gap, the search's own gap to the upper bound, the
   // certified best, and whether the branch-and-bound's better point became the end.
