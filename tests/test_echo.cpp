@@ -249,10 +249,23 @@ TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   for (int k : {2, 3, 4})
     EXPECT_EQ(refined.xi[static_cast<std::size_t>(k)], start[static_cast<std::size_t>(k)]);
   EXPECT_GT(refined.objective, refined.start_objective);
-  EXPECT_EQ(refined.variants.size(), 3u);
-  for (int k : {0, 1, 5})
-    EXPECT_GE(refined.sigma[static_cast<std::size_t>(k)], refined.model_sigma[static_cast<std::size_t>(k)]);
+  EXPECT_EQ(refined.variants.size(), 5u);  // three beam shapes, two tilts
+  for (int k : {0, 1, 5}) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    EXPECT_GE(refined.sigma[i], std::hypot(refined.model_sigma[i], refined.tilt_sigma[i]));
+  }
   EXPECT_GE(refined.sigma[5], 0.02);  // the extra term joins in quadrature
+  // A cone tilt of the beam raises its centre by range x tan(tilt) everywhere: t_z follows by
+  // about that at the skyline's 5-39 m.
+  const double rise_m = std::tan(deg_to_rad(kAntennaTiltSigmaDeg));
+  EXPECT_GT(refined.tilt_sigma[5], 5.0 * rise_m);
+  EXPECT_LT(refined.tilt_sigma[5], 40.0 * rise_m);
+  EchoRefinementOptions untilted;
+  untilted.tilt_sigma_deg = 0.0;
+  const EchoRefinement level =
+      refine_heights(drawn_echo(), mount, start, {}, {0, 0, 0, 0, 0, 0.02}, untilted);
+  EXPECT_EQ(level.variants.size(), 3u);
+  EXPECT_EQ(level.tilt_sigma[5], 0.0);
   const EchoRefinement locked =
       refine_heights(drawn_echo(), mount, start, {true, false, false, false, false, true}, {});
   EXPECT_EQ(locked.parameters, std::vector<int>{1});

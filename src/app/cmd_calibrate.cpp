@@ -364,7 +364,8 @@ CommandRunner add_calibrate_command(CLI::App& app) {
                       "becomes the MAP with it, and the output says how far the data and the prior moved each parameter");
   command->add_option("--antenna-tilt-sigma", cli->antenna_tilt_sigma_deg,
                       "the radar antenna's unknown tilt in its housing, a standard deviation [deg] (0.29: uniform over "
-                      "+-0.5 deg; 0 when known level): t_z's sigma takes it at the scoring points' range")
+                      "+-0.5 deg; 0 when known level): t_z's sigma takes it at the scoring points' range, the height "
+                      "refinement's from fits with the beam tilted by it")
       ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");

@@ -154,14 +154,14 @@ void report_uncertainty_of(const CostFunction& cost, const MountRotation& mount,
                                        report.model_spread ? &report.model_spread->sigma : nullptr);
 }
 
-// What no echo variant shows, from the main search's model spread: the antenna's tilt and the
-// LiDAR's ring spacing at the scoring range.
+// What no echo variant shows, from the main search's model spread: the LiDAR's ring spacing at
+// the scoring range (the antenna's tilt the echo's own tilted fits show).
 std::array<double, 6> extra_height_sigma(const CalibrationReport& report) {
   std::array<double, 6> extra{};
   if (!report.model_spread) return extra;
   const ModelSpread& m = *report.model_spread;
   extra[0] = extra[1] = m.ring_sigma_deg;
-  extra[5] = std::hypot(m.tilt_tz_sigma, m.ring_tz_sigma);
+  extra[5] = m.ring_tz_sigma;
   return extra;
 }
 
@@ -175,7 +175,7 @@ void adopt_heights(const CostFunction& cost, const MountRotation& mount, const E
     const std::size_t k = static_cast<std::size_t>(heights.parameters[i]);
     report.result.xi[k] = heights.xi[k];
     const double resampling = heights.resampling_sigma[k];
-    const double model = std::hypot(heights.model_sigma[k], heights.extra_sigma[k]);
+    const double model = std::hypot(heights.model_sigma[k], heights.tilt_sigma[k], heights.extra_sigma[k]);
     r.sigma[k] = heights.sigma[k];
     r.resampling_sigma[k] = resampling;
     r.model_sigma[k] = model;
@@ -205,9 +205,11 @@ void refine_heights_of(const CostFunction& cost, const MountRotation& mount, con
   if (!report.heights_skipped.empty()) return;
   announce(settings,
            "roll, pitch and t_z on the echo objective (" + std::to_string(echo->frames()) + " sweeps)");
+  EchoRefinementOptions options = settings.echo_refinement;
+  options.tilt_sigma_deg = settings.antenna_tilt_sigma_deg;
   adopt_heights(cost, mount,
                 refine_heights(*echo, mount, report.result.xi, settings.calibration.locked,
-                               extra_height_sigma(report), settings.echo_refinement),
+                               extra_height_sigma(report), options),
                 report);
 }
 

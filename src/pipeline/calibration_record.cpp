@@ -46,8 +46,9 @@ nlohmann::json heights_json(const CalibrationReport& report) {
       "roll, pitch and t_z refined from the search's estimate on the echo objective (radar power "
       "predicted from the LiDAR points' surfaces under a Gaussian elevation beam, correlated with the "
       "image per azimuth sector and range band), yaw and t_x / t_y held. sigma = sqrt(resampling_sigma^2 "
-      "+ model_sigma^2 + extra_sigma^2): resampling over the azimuth sectors, the largest move under the "
-      "beam variants, and the antenna tilt and ring terms of the search's model spread";
+      "+ model_sigma^2 + tilt_sigma^2 + extra_sigma^2): resampling over the azimuth sectors, the largest "
+      "move under the beam-shape variants, the larger move with the beam tilted by +-the antenna tilt "
+      "sigma, and the ring term of the search's model spread";
   nlohmann::json names = nlohmann::json::array();
   for (int p : h.parameters) names.push_back(kXiNames[p]);
   out["parameters"] = names;
@@ -61,6 +62,7 @@ nlohmann::json heights_json(const CalibrationReport& report) {
   out["sigma"] = per_parameter(h.parameters, h.sigma);
   out["resampling_sigma"] = per_parameter(h.parameters, h.resampling_sigma);
   out["model_sigma"] = per_parameter(h.parameters, h.model_sigma);
+  out["tilt_sigma"] = per_parameter(h.parameters, h.tilt_sigma);
   out["extra_sigma"] = per_parameter(h.parameters, h.extra_sigma);
   out["resampled_units"] = h.uncertainty.units;
   nlohmann::json variants = nlohmann::json::array();

@@ -117,6 +117,7 @@ void EchoRefinementOptions::validate() const {
   if (!(step_deg > 0.0 && step_deg <= bound_deg && step_m > 0.0 && step_m <= bound_m))
     throw std::invalid_argument("echo refinement steps must be positive and within the bounds");
   if (max_evaluations < 10) throw std::invalid_argument("echo refinement needs at least 10 evaluations");
+  check_antenna_tilt_sigma(tilt_sigma_deg);
 }
 
 std::vector<int> echo_parameters(const std::array<bool, 6>& locked) {
@@ -141,23 +142,30 @@ EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& 
   if (out.parameters.empty() || echo.frames() == 0) return out;
   out.xi = maximise(echo, mount, xi, out.parameters, options, out.objective, out.evaluations);
   out.uncertainty = echo_uncertainty(echo, mount, out.xi, out.parameters, options, out.evaluations);
-  for (const EchoBeam& beam : beam_variants(echo.options().beam)) {
+  const auto fit_variant = [&](const EchoBeam& beam, std::array<double, 6>& largest_move) {
     EchoVariantFit fit{beam, {}, 0.0};
     fit.xi = maximise(echo.with_beam(beam), mount, out.xi, out.parameters, options, fit.objective,
                       out.evaluations);
     for (int p : out.parameters) {
       const std::size_t k = static_cast<std::size_t>(p);
-      out.model_sigma[k] = std::max(out.model_sigma[k], std::abs(fit.xi[k] - out.xi[k]));
+      largest_move[k] = std::max(largest_move[k], std::abs(fit.xi[k] - out.xi[k]));
     }
     out.variants.push_back(fit);
-  }
+  };
+  for (const EchoBeam& beam : beam_variants(echo.options().beam)) fit_variant(beam, out.model_sigma);
+  if (options.tilt_sigma_deg > 0.0)
+    for (double sign : {1.0, -1.0}) {
+      EchoBeam tilted = echo.options().beam;
+      tilted.tilt_deg += sign * options.tilt_sigma_deg;
+      fit_variant(tilted, out.tilt_sigma);
+    }
   for (std::size_t i = 0; i < out.parameters.size(); ++i) {
     const std::size_t k = static_cast<std::size_t>(out.parameters[i]);
     const double resampling = out.resampling_sigma[k] =
         out.uncertainty.data_sigma.empty() ? out.uncertainty.sigma[i] : out.uncertainty.data_sigma[i];
     out.sigma[k] = std::isfinite(resampling)
                        ? std::sqrt(resampling * resampling + out.model_sigma[k] * out.model_sigma[k] +
-                                   extra_sigma[k] * extra_sigma[k])
+                                   out.tilt_sigma[k] * out.tilt_sigma[k] + extra_sigma[k] * extra_sigma[k])
                        : kInfinity;
   }
   return out;

@@ -7,19 +7,23 @@
 //
 // Its sigma per refined parameter is
 //
-//   sqrt(resampling^2 + model^2 + extra^2)
+//   sqrt(resampling^2 + model^2 + tilt^2 + extra^2)
 //
 //   resampling  the sandwich over the image's azimuth sectors (scene parts, pooled over sweeps:
 //               the sweeps of a stationary rig all see the same scene), t-scaled
 //   model       the largest move of the optimum when the beam is 0.78x or 1.33x as wide or flat
-//   extra       what no variant shows (the antenna's tilt for t_z, the LiDAR's ring spacing), as
-//               the main search's model spread gives them
+//   tilt        the larger move when the beam is tilted by +-tilt_sigma_deg in its housing (a
+//               cone: it moves t_z by the range it scores at, and roll and pitch where that range
+//               differs from side to side or front to back, as in a street)
+//   extra       what no variant shows (the LiDAR's ring spacing), as the main search's model
+//               spread gives it
 #include <array>
 #include <string>
 #include <vector>
 
 #include "liraco/cost/echo_correlation.hpp"
 #include "liraco/geometry/extrinsic.hpp"
+#include "liraco/search/model_spread.hpp"
 #include "liraco/search/uncertainty.hpp"
 
 namespace liraco {
@@ -30,6 +34,8 @@ struct EchoRefinementOptions {
   double step_deg = 0.25;  // the optimiser's first steps, and the curvature design's
   double step_m = 0.05;
   int max_evaluations = 400;  // per fit
+  double tilt_sigma_deg =
+      kAntennaTiltSigmaDeg;   // the antenna's tilt in its housing, 1 sigma (0: no tilt fits)
   void validate() const;      // throws std::invalid_argument
 };
 
@@ -46,8 +52,9 @@ struct EchoRefinement {
   Uncertainty uncertainty;  // curvature and the resampling over sectors at xi
   // Per xi entry: the resampling sigma (the curvature's where no resampling could be formed).
   std::array<double, 6> resampling_sigma{};
-  std::vector<EchoVariantFit> variants;
-  std::array<double, 6> model_sigma{};  // the largest |variant optimum - xi|
+  std::vector<EchoVariantFit> variants;  // the beam shapes, then the two tilts
+  std::array<double, 6> model_sigma{};   // the largest |variant optimum - xi| over the beam shapes
+  std::array<double, 6> tilt_sigma{};    // the larger |tilted optimum - xi|
   std::array<double, 6> extra_sigma{};  // as given
   std::array<double, 6> sigma{};        // the reported sigma of the refined ones (inf: unbounded)
   std::size_t frames = 0, points = 0;
