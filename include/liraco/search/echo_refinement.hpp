@@ -34,9 +34,9 @@ struct EchoRefinementOptions {
   double step_deg = 0.25;  // the optimiser's first steps, and the curvature design's
   double step_m = 0.05;
   int max_evaluations = 400;  // per fit
-  double tilt_sigma_deg =
-      kAntennaTiltSigmaDeg;   // the antenna's tilt in its housing, 1 sigma (0: no tilt fits)
-  void validate() const;      // throws std::invalid_argument
+  // The antenna's tilt in its housing, 1 sigma: the tilted fits' offset (0: none).
+  double tilt_sigma_deg = kAntennaTiltSigmaDeg;
+  void validate() const;  // throws std::invalid_argument
 };
 
 struct EchoVariantFit {
@@ -55,8 +55,8 @@ struct EchoRefinement {
   std::vector<EchoVariantFit> variants;  // the beam shapes, then the two tilts
   std::array<double, 6> model_sigma{};   // the largest |variant optimum - xi| over the beam shapes
   std::array<double, 6> tilt_sigma{};    // the larger |tilted optimum - xi|
-  std::array<double, 6> extra_sigma{};  // as given
-  std::array<double, 6> sigma{};        // the reported sigma of the refined ones (inf: unbounded)
+  std::array<double, 6> extra_sigma{};   // as given
+  std::array<double, 6> sigma{};         // the reported sigma of the refined ones (inf: unbounded)
   std::size_t frames = 0, points = 0;
   int evaluations = 0;
 };
