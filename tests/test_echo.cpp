@@ -10,6 +10,7 @@
 #include "liraco/geometry/rotation.hpp"
 #include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/search/echo_refinement.hpp"
+#include "liraco/search/model_spread.hpp"
 
 namespace liraco {
 namespace {
@@ -239,7 +240,8 @@ TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   start[0] += 0.6;
   start[1] -= 0.5;
   start[5] += 0.12;
-  const EchoRefinement refined = refine_heights(drawn_echo(), mount, start, {}, {0, 0, 0, 0, 0, 0.02});
+  const EchoRefinement refined =
+      refine_heights(drawn_echo(), mount, start, {}, kAntennaTiltSigmaDeg, {0, 0, 0, 0, 0, 0.02});
   ASSERT_EQ(refined.parameters, (std::vector<int>{0, 1, 5}));
   // The single skyline leaves a second, lower t_z peak within a few cm (the surface's tops trade
   // against its bottoms): the start's 0.6 / 0.5 deg / 0.12 m shrink to a fraction.
@@ -260,14 +262,11 @@ TEST(EchoRefinement, RecoversRollPitchAndHeightWithYawAndShiftHeld) {
   const double rise_m = std::tan(deg_to_rad(kAntennaTiltSigmaDeg));
   EXPECT_GT(refined.tilt_sigma[5], 5.0 * rise_m);
   EXPECT_LT(refined.tilt_sigma[5], 40.0 * rise_m);
-  EchoRefinementOptions untilted;
-  untilted.tilt_sigma_deg = 0.0;
-  const EchoRefinement level =
-      refine_heights(drawn_echo(), mount, start, {}, {0, 0, 0, 0, 0, 0.02}, untilted);
+  const EchoRefinement level = refine_heights(drawn_echo(), mount, start, {}, 0.0, {0, 0, 0, 0, 0, 0.02});
   EXPECT_EQ(level.variants.size(), 3u);
   EXPECT_EQ(level.tilt_sigma[5], 0.0);
-  const EchoRefinement locked =
-      refine_heights(drawn_echo(), mount, start, {true, false, false, false, false, true}, {});
+  const EchoRefinement locked = refine_heights(
+      drawn_echo(), mount, start, {true, false, false, false, false, true}, kAntennaTiltSigmaDeg, {});
   EXPECT_EQ(locked.parameters, std::vector<int>{1});
   EXPECT_EQ(locked.xi[0], start[0]);
   EXPECT_EQ(locked.xi[5], start[5]);

@@ -205,11 +205,10 @@ void refine_heights_of(const CostFunction& cost, const MountRotation& mount, con
   if (!report.heights_skipped.empty()) return;
   announce(settings,
            "roll, pitch and t_z on the echo objective (" + std::to_string(echo->frames()) + " sweeps)");
-  EchoRefinementOptions options = settings.echo_refinement;
-  options.tilt_sigma_deg = settings.antenna_tilt_sigma_deg;
   adopt_heights(cost, mount,
                 refine_heights(*echo, mount, report.result.xi, settings.calibration.locked,
-                               extra_height_sigma(report), options),
+                               settings.antenna_tilt_sigma_deg, extra_height_sigma(report),
+                               settings.echo_refinement),
                 report);
 }
 

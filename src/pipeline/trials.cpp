@@ -1,6 +1,5 @@
 #include "liraco/pipeline/trials.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -9,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 #include "liraco/pipeline/calibrate_dataset.hpp"
 #include "liraco/util/seeded_random.hpp"

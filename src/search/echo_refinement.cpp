@@ -1,10 +1,13 @@
 #include "liraco/search/echo_refinement.hpp"
 
+#include <nlopt.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <stdexcept>
+
+#include "liraco/search/model_spread.hpp"
 
 namespace liraco {
 namespace {
@@ -117,7 +120,6 @@ void EchoRefinementOptions::validate() const {
   if (!(step_deg > 0.0 && step_deg <= bound_deg && step_m > 0.0 && step_m <= bound_m))
     throw std::invalid_argument("echo refinement steps must be positive and within the bounds");
   if (max_evaluations < 10) throw std::invalid_argument("echo refinement needs at least 10 evaluations");
-  check_antenna_tilt_sigma(tilt_sigma_deg);
 }
 
 std::vector<int> echo_parameters(const std::array<bool, 6>& locked) {
@@ -128,9 +130,11 @@ std::vector<int> echo_parameters(const std::array<bool, 6>& locked) {
 }
 
 EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& mount, const Xi& xi,
-                              const std::array<bool, 6>& locked, const std::array<double, 6>& extra_sigma,
+                              const std::array<bool, 6>& locked, double tilt_sigma_deg,
+                              const std::array<double, 6>& extra_sigma,
                               const EchoRefinementOptions& options) {
   options.validate();
+  check_antenna_tilt_sigma(tilt_sigma_deg);
   EchoRefinement out;
   out.parameters = echo_parameters(locked);
   out.start_xi = out.xi = xi;
@@ -153,10 +157,10 @@ EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& 
     out.variants.push_back(fit);
   };
   for (const EchoBeam& beam : beam_variants(echo.options().beam)) fit_variant(beam, out.model_sigma);
-  if (options.tilt_sigma_deg > 0.0)
+  if (tilt_sigma_deg > 0.0)
     for (double sign : {1.0, -1.0}) {
       EchoBeam tilted = echo.options().beam;
-      tilted.tilt_deg += sign * options.tilt_sigma_deg;
+      tilted.tilt_deg += sign * tilt_sigma_deg;
       fit_variant(tilted, out.tilt_sigma);
     }
   for (std::size_t i = 0; i < out.parameters.size(); ++i) {

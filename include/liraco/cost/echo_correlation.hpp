@@ -55,8 +55,8 @@ struct EchoFrame {
   RangeReading range;
   double inverse_resolution = 0.0;  // 1 / range.resolution_m
   int bins_per_cell = 1;
-  int first_cell = 0,
-      last_cell = -1;             // the cells scored: past the dataset's minimum range, within max_range_m
+  // The cells scored: past the dataset's minimum range, within max_range_m.
+  int first_cell = 0, last_cell = -1;
   std::vector<int> band_of_cell;  // per scored cell, from first_cell
   int bands = 0;
   std::vector<double> band_scale;  // per band: the median area of its points

@@ -23,7 +23,6 @@
 
 #include "liraco/cost/echo_correlation.hpp"
 #include "liraco/geometry/extrinsic.hpp"
-#include "liraco/search/model_spread.hpp"
 #include "liraco/search/uncertainty.hpp"
 
 namespace liraco {
@@ -34,9 +33,7 @@ struct EchoRefinementOptions {
   double step_deg = 0.25;  // the optimiser's first steps, and the curvature design's
   double step_m = 0.05;
   int max_evaluations = 400;  // per fit
-  // The antenna's tilt in its housing, 1 sigma: the tilted fits' offset (0: none).
-  double tilt_sigma_deg = kAntennaTiltSigmaDeg;
-  void validate() const;  // throws std::invalid_argument
+  void validate() const;      // throws std::invalid_argument
 };
 
 struct EchoVariantFit {
@@ -64,10 +61,12 @@ struct EchoRefinement {
 // The parameters the refinement moves: roll, pitch and t_z, less the locked ones.
 std::vector<int> echo_parameters(const std::array<bool, 6>& locked);
 
-// Refines from `xi` (the main search's estimate). `extra_sigma` per xi entry joins the sigma in
-// quadrature.
+// Refines from `xi` (the main search's estimate). `tilt_sigma_deg`: the antenna's unknown tilt in
+// its housing, 1 sigma, the tilted fits' offset (0: none; as --antenna-tilt-sigma, which
+// model_spread.hpp checks); `extra_sigma` per xi entry joins the sigma in quadrature.
 EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& mount, const Xi& xi,
-                              const std::array<bool, 6>& locked, const std::array<double, 6>& extra_sigma,
+                              const std::array<bool, 6>& locked, double tilt_sigma_deg,
+                              const std::array<double, 6>& extra_sigma,
                               const EchoRefinementOptions& options = {});
 
 }  // namespace liraco
