@@ -76,6 +76,8 @@ expect_one_line_error "prior of an unknown parameter" "--prior: unknown paramete
 expect_one_line_error "zero prior sigma" "positive finite" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --prior z=0.2:0 --out "$tmp/r"
 expect_one_line_error "negative antenna tilt" "--antenna-tilt-sigma must be 0 to 5" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --antenna-tilt-sigma -1 --out "$tmp/r"
 expect_one_line_error "antenna tilt in trials" "--antenna-tilt-sigma must be 0 to 5" "$liraco" trials "$data" --trials 1 --antenna-tilt-sigma 9 --out "$tmp/r.h5"
+expect_one_line_error "echo cell of no bins" "--echo-cell-bins: Value 0 not in range 1 to 64" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --echo-cell-bins 0 --out "$tmp/r"
+expect_one_line_error "echo cell in study" "--echo-cell-bins: Value 99 not in range 1 to 64" "$liraco" study --echo-cell-bins 99 --out "$tmp/s.h5"
 expect_one_line_error "unknown study scene" "unknown scene" "$liraco" study --scenes mars --out "$tmp/r.h5"
 expect_one_line_error "prior in trials" "--prior: " "$liraco" trials "$data" --trials 1 --prior roll=nan:1 --out "$tmp/r.h5"
 expect_one_line_error "bad offset grid" "RANGE:STEP" "$liraco" calibrate "$data" --init-xi 0,0,0,0,0,0 --estimate-time-offset 40 --out "$tmp/r"

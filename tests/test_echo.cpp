@@ -113,6 +113,8 @@ const EchoCorrelation& drawn_echo() {
   static const EchoCorrelation echo = [] {
     EchoOptions options;
     options.max_range_m = 50.0;
+    // 0.4 m cells on this 0.1 m-bin image: the default's size on a Navtech's 4.4-6 cm bins.
+    options.bins_per_cell = 4;
     return EchoCorrelation::build(drawn_dataset(), no_ground(), options);
   }();
   return echo;
@@ -172,6 +174,9 @@ TEST(EchoCorrelation, RefusesBadOptionsAndSkipsIrregularSweeps) {
   EXPECT_THROW(options.validate(), std::invalid_argument);
   options = EchoOptions{};
   options.sectors = 1;
+  EXPECT_THROW(options.validate(), std::invalid_argument);
+  options = EchoOptions{};
+  options.bins_per_cell = 0;
   EXPECT_THROW(options.validate(), std::invalid_argument);
   Dataset dataset = drawn_dataset();
   dataset.frames[0].radar.encoder_count[7] += 3;

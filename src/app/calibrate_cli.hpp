@@ -6,6 +6,7 @@
 #include "dataset_cli.hpp"
 #include "engine_cli.hpp"
 #include "work_budget.hpp"
+#include "liraco/cost/echo_correlation.hpp"
 #include "liraco/search/calibration.hpp"
 #include "liraco/search/global_search.hpp"
 #include "liraco/search/model_spread.hpp"
@@ -28,6 +29,7 @@ struct CalibrateCli {
   bool no_model_spread = false;
   bool no_height_refinement = false;
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
+  int echo_cell_bins = EchoOptions{}.bins_per_cell;
   std::string prior;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;

@@ -48,6 +48,7 @@ struct StudyCli {
   std::uint64_t seed = 1;
   bool no_model_spread = false;
   bool no_height_refinement = false;
+  EchoOptions echo;
   std::string out = "study.h5";
 };
 
@@ -178,6 +179,9 @@ CommandRunner add_study_command(CLI::App& app) {
                     "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
+  command->add_option("--echo-cell-bins", cli->echo.bins_per_cell, "as calibrate --echo-cell-bins")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
   return [cli, command]() {
     const std::vector<std::string> scenes = split(cli->scenes);
@@ -211,6 +215,8 @@ CommandRunner add_study_command(CLI::App& app) {
       file->set_attribute("/", "objective", std::string(objective_name(cli->engine.cost.objective)));
       file->set_attribute("/", "model_spread", static_cast<std::int64_t>(!cli->no_model_spread));
       file->set_attribute("/", "height_refinement", static_cast<std::int64_t>(!cli->no_height_refinement));
+      file->set_attribute("/", "antenna_tilt_sigma_deg", cli->trials.antenna_tilt_sigma_deg);
+      file->set_attribute("/", "echo_cell_bins", static_cast<std::int64_t>(cli->echo.bins_per_cell));
       file->set_attribute("/", "success_tolerance",
                           std::vector<double>(cli->trials.success_tolerance.begin(), cli->trials.success_tolerance.end()));
       file->create_group("/runs");
@@ -251,7 +257,8 @@ CommandRunner add_study_command(CLI::App& app) {
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
         std::optional<EchoCorrelation> echo;
-        if (!cli->no_height_refinement) echo = echo_objective_of(dataset, engine, options.calibration.locked);
+        if (!cli->no_height_refinement)
+          echo = echo_objective_of(dataset, engine, options.calibration.locked, cli->echo);
         options.echo_objective = echo ? &*echo : nullptr;
         const auto trials_before = static_cast<std::size_t>(run) * static_cast<std::size_t>(cli->trials.trials);
         const TrialsResult result = run_trials(

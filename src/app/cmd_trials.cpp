@@ -43,6 +43,7 @@ struct TrialsCli {
   std::string thresholds = "30:60,50:80,70:100";
   bool no_model_spread = false;
   bool no_height_refinement = false;
+  EchoOptions echo;
   std::string prior;
   CertifyCli certify;
   WorkBudget budget;
@@ -112,6 +113,9 @@ void write_settings(Hdf5File& file, const TrialsCli& cli, const Dataset& dataset
   file.set_attribute("/", "success_tolerance",
                      std::vector<double>(cli.trials.success_tolerance.begin(), cli.trials.success_tolerance.end()));
   file.set_attribute("/", "locked", cli.lock.empty() ? std::string("none") : cli.lock);
+  file.set_attribute("/", "height_refinement", static_cast<std::int64_t>(!cli.no_height_refinement));
+  file.set_attribute("/", "antenna_tilt_sigma_deg", cli.trials.antenna_tilt_sigma_deg);
+  file.set_attribute("/", "echo_cell_bins", static_cast<std::int64_t>(cli.echo.bins_per_cell));
 }
 
 // Six 1-D curves of the cost around the reference (+-5 deg, +-1 m, 41 samples each).
@@ -180,6 +184,9 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_flag("!--no-profile", t.profile, "skip the profile intervals (faster; a better point on them is not adopted)");
   command->add_option("--prior", cli->prior, "Gaussian prior NAME=VALUE:SIGMA,... as calibrate --prior (deg / m)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
+      ->capture_default_str();
+  command->add_option("--echo-cell-bins", cli->echo.bins_per_cell, "as calibrate --echo-cell-bins")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   command->add_flag("--no-height-refinement", cli->no_height_refinement,
                     "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
@@ -262,7 +269,8 @@ CommandRunner add_trials_command(CLI::App& app) {
         const ModelVariants variants = model_variants_of(dataset, engine);
         if (!cli->no_model_spread) options.model_variants = &variants;
         std::optional<EchoCorrelation> echo;
-        if (!cli->no_height_refinement) echo = echo_objective_of(dataset, engine, options.calibration.locked);
+        if (!cli->no_height_refinement)
+          echo = echo_objective_of(dataset, engine, options.calibration.locked, cli->echo);
         options.echo_objective = echo ? &*echo : nullptr;
         const TrialsResult result =
             run_trials(cost, mount, reference, options, on_trial, process_farm(), resume_at(cost, section++));
@@ -287,7 +295,7 @@ CommandRunner add_trials_command(CLI::App& app) {
       // The noise experiment moves the clouds; the echo objective holds them as recorded.
       std::optional<EchoCorrelation> echo;
       if (!cli->no_height_refinement && cli->experiment != "noise")
-        echo = echo_objective_of(dataset, cli->engine, options.calibration.locked);
+        echo = echo_objective_of(dataset, cli->engine, options.calibration.locked, cli->echo);
       options.echo_objective = echo ? &*echo : nullptr;
       const TrialsResume resume = resume_at(cost, section);
       const TrialsResult result = cli->experiment == "noise"

@@ -65,6 +65,11 @@ nlohmann::json heights_json(const CalibrationReport& report) {
   out["tilt_sigma"] = per_parameter(h.parameters, h.tilt_sigma);
   out["extra_sigma"] = per_parameter(h.parameters, h.extra_sigma);
   out["resampled_units"] = h.uncertainty.units;
+  out["echo"] = {{"beam", h.echo.beam.name()},
+                 {"cell_bins", h.echo.bins_per_cell},
+                 {"max_range_m", h.echo.max_range_m},
+                 {"band_m", h.echo.band_m},
+                 {"sectors", h.echo.sectors}};
   nlohmann::json variants = nlohmann::json::array();
   for (const EchoVariantFit& fit : h.variants)
     variants.push_back({{"beam", fit.beam.name()}, {"xi", fit.xi}, {"objective", fit.objective}});

@@ -141,6 +141,7 @@ EchoRefinement refine_heights(const EchoCorrelation& echo, const MountRotation& 
   out.extra_sigma = extra_sigma;
   out.frames = echo.frames();
   out.points = echo.point_count();
+  out.echo = echo.options();
   out.start_objective = out.objective = echo.evaluate(T_from_xi(xi, mount));
   ++out.evaluations;
   if (out.parameters.empty() || echo.frames() == 0) return out;

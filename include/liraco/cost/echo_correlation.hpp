@@ -39,7 +39,7 @@ struct EchoBeam {
 
 struct EchoOptions {
   EchoBeam beam;
-  int bins_per_cell = 4;      // range bins merged per cell: the radar's range spread, the LiDAR's sampling
+  int bins_per_cell = 8;      // range bins merged per cell: the radar's range spread, the LiDAR's sampling
   double max_range_m = 60.0;  // cells beyond are left out
   double band_m = 10.0;       // range bands: the receiver's gain changes with range
   int sectors = 16;           // azimuth sectors: the units the uncertainty resamples

@@ -55,6 +55,7 @@ struct EchoRefinement {
   std::array<double, 6> extra_sigma{};   // as given
   std::array<double, 6> sigma{};         // the reported sigma of the refined ones (inf: unbounded)
   std::size_t frames = 0, points = 0;
+  EchoOptions echo;  // the objective's options (its beam: the model's)
   int evaluations = 0;
 };
 
