@@ -29,7 +29,7 @@ struct CalibrateCli {
   bool no_model_spread = false;
   bool no_height_refinement = false;
   double antenna_tilt_sigma_deg = kAntennaTiltSigmaDeg;
-  int echo_cell_bins = EchoOptions{}.bins_per_cell;
+  EchoOptions echo;
   std::string prior;
   int overlay_frame = 0;
   GlobalSearchOptions global_options;
@@ -41,6 +41,9 @@ struct CalibrateCli {
 
 // --algorithm, --max-evals, --initial-step-deg/-m, --starts and --no-phi-stage: every command that calibrates.
 void add_optimiser_options(CLI::App& command, CalibrationOptions& calibration);
+
+// --echo-cell-bins: every command that refines the heights on the echo objective.
+void add_echo_options(CLI::App& command, EchoOptions& echo);
 
 // Loads, calibrates, writes DIR/calibration.json and DIR/T_radar_lidar.txt, prints a summary.
 int run_calibrate(CalibrateCli& cli);

@@ -214,7 +214,7 @@ PipelineSettings pipeline_settings(const CalibrateCli& cli, Progress& progress) 
   settings.model_spread = !cli.no_model_spread;
   settings.refine_heights = !cli.no_height_refinement;
   settings.antenna_tilt_sigma_deg = cli.antenna_tilt_sigma_deg;
-  settings.echo.bins_per_cell = cli.echo_cell_bins;
+  settings.echo = cli.echo;
   if (!cli.prior.empty()) settings.prior = parse_prior(cli.prior);
   settings.range_offset_grid = cli.estimate_range_offset;
   settings.time_offset_grid = cli.estimate_time_offset;
@@ -319,6 +319,15 @@ int run_calibrate(CalibrateCli& cli) {
     return 0;
 }
 
+void add_echo_options(CLI::App& command, EchoOptions& echo) {
+  command
+      .add_option("--echo-cell-bins", echo.bins_per_cell,
+                  "the echo objective's range cell in radar bins (the radar's range spread and the LiDAR's "
+                  "sampling along range)")
+      ->check(CLI::Range(1, EchoOptions::kMaxBinsPerCell))
+      ->capture_default_str();
+}
+
 void add_optimiser_options(CLI::App& command, CalibrationOptions& c) {
   command.add_option("--algorithm", c.algorithm, "bobyqa, sbplx, neldermead or cobyla")->capture_default_str();
   command.add_option("--max-evals", c.max_evaluations, "evaluation budget per start")->capture_default_str();
@@ -370,12 +379,7 @@ CommandRunner add_calibrate_command(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--no-model-spread", cli->no_model_spread,
                     "leave the alternative sensor models' optima out of sigma (faster; sigma then misses the model's bias)");
-  command
-      ->add_option("--echo-cell-bins", cli->echo_cell_bins,
-                   "the echo objective's range cell in radar bins (the radar's range spread and the LiDAR's "
-                   "sampling along range)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  add_echo_options(*command, cli->echo);
   command->add_flag(
       "--no-height-refinement", cli->no_height_refinement,
       "keep the objective's own roll, pitch and t_z: no refinement on the echo objective (docs/design.md)");

@@ -179,9 +179,7 @@ CommandRunner add_study_command(CLI::App& app) {
                     "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
-  command->add_option("--echo-cell-bins", cli->echo.bins_per_cell, "as calibrate --echo-cell-bins")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  add_echo_options(*command, cli->echo);
   command->add_option("--out", cli->out, "HDF5 file")->capture_default_str();
   return [cli, command]() {
     const std::vector<std::string> scenes = split(cli->scenes);

@@ -185,9 +185,7 @@ CommandRunner add_trials_command(CLI::App& app) {
   command->add_option("--prior", cli->prior, "Gaussian prior NAME=VALUE:SIGMA,... as calibrate --prior (deg / m)");
   command->add_option("--antenna-tilt-sigma", t.antenna_tilt_sigma_deg, "as calibrate --antenna-tilt-sigma [deg]")
       ->capture_default_str();
-  command->add_option("--echo-cell-bins", cli->echo.bins_per_cell, "as calibrate --echo-cell-bins")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  add_echo_options(*command, cli->echo);
   command->add_flag("--no-height-refinement", cli->no_height_refinement,
                     "keep the objective's own roll, pitch and t_z (no refinement on the echo objective)");
   command->add_flag("--no-model-spread", cli->no_model_spread,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "liraco/cost/cost_value.hpp"
 #include "liraco/geometry/rotation.hpp"
@@ -218,8 +219,8 @@ void EchoOptions::validate() const {
   if (!(beam.fwhm_deg > 0.05 && beam.fwhm_deg <= 20.0))
     throw std::invalid_argument("echo beam width must be 0.05 to 20 deg");
   if (!(std::abs(beam.tilt_deg) <= 5.0)) throw std::invalid_argument("echo beam tilt must be within +-5 deg");
-  if (bins_per_cell < 1 || bins_per_cell > 64)
-    throw std::invalid_argument("echo bins per cell must be 1 to 64");
+  if (bins_per_cell < 1 || bins_per_cell > kMaxBinsPerCell)
+    throw std::invalid_argument("echo bins per cell must be 1 to " + std::to_string(kMaxBinsPerCell));
   if (!(max_range_m > 1.0 && max_range_m <= 1000.0))
     throw std::invalid_argument("echo maximum range must be 1 to 1000 m");
   if (!(band_m >= 1.0 && band_m <= 1000.0))

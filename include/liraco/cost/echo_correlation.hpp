@@ -38,6 +38,7 @@ struct EchoBeam {
 };
 
 struct EchoOptions {
+  static constexpr int kMaxBinsPerCell = 64;
   EchoBeam beam;
   int bins_per_cell = 8;      // range bins merged per cell: the radar's range spread, the LiDAR's sampling
   double max_range_m = 60.0;  // cells beyond are left out
